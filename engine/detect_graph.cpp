@@ -3,7 +3,8 @@
 //   job_source -> shape_limiter -> read_mesh -> prepare_mesh -> sample_vertices
 //     -> split_into_row_blocks --(row blocks)--> compute_geodesic_rows --(blocks)--> write_results
 //     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage       (after the last row block)
-//     -> finish_shape --(shape finished)--> write_results                (after the last disk block)
+//     -> find_candidates -> split_into_seed_blocks --(seed blocks)--> grow_regions --(maps)--> write_results
+//     -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last seed block)
 //   write_results --(shape closed)--> shape_limiter.decrementer()
 // A splitter whose shape has nothing to compute (it failed, or has no samples) hands the shape
 // straight to the next splitter or to finish_shape.
@@ -48,13 +49,13 @@ struct SampleBlock {
   int begin = 0, end = 0;
 };
 
-// Splits `count` samples of a shape into blocks of rows_per_block on port 0, after setting the
+// Splits `count` items (samples, seeds) of a shape into blocks of per_block on port 0, after setting the
 // stage's block count and countdown; a shape with nothing to compute (failed, or no samples)
 // goes on port 1 straight to the next stage.
 template <class Ports>
-void emit_sample_blocks(const ShapePtr& shape, int count, int& num_blocks, std::atomic<int>& remaining,
-                        Ports& out) {
-  const int per_block = std::max(1, shape->job.parameters.rows_per_block);
+void emit_sample_blocks(const ShapePtr& shape, int count, int per_block, int& num_blocks,
+                        std::atomic<int>& remaining, Ports& out) {
+  per_block = std::max(1, per_block);
   num_blocks = shape->failed() ? 0 : (count + per_block - 1) / per_block;
   remaining = num_blocks;
   if (num_blocks == 0) {
@@ -65,11 +66,12 @@ void emit_sample_blocks(const ShapePtr& shape, int count, int& num_blocks, std::
     std::get<0>(out).try_put(SampleBlock{shape, b, b * per_block, std::min(count, (b + 1) * per_block)});
 }
 
-// To the writer: block >= 0 says rows of that block are ready; kShapeFinished closes the shape.
+// To the writer: a block of geodesic rows or of grown maps is ready, or the shape is finished.
 struct WriterMessage {
-  static constexpr int kShapeFinished = -1;
+  enum Kind { kGeodesicRows, kGrownMaps, kShapeFinished };
   ShapePtr shape;
-  int block = kShapeFinished;
+  Kind kind = kShapeFinished;
+  int block = -1;
 };
 
 // Runs a stage body for a shape unless it already failed; converts exceptions into the
@@ -186,10 +188,15 @@ std::vector<double> tangent_frames(const HalfedgeMesh& mesh, const std::vector<i
 
 // The serial writer's own state: one open results file per shape in flight.
 struct ResultWriterState {
+  // Blocks of one stream (geodesic rows, grown maps) reach the file in block order.
+  struct BlockOrder {
+    std::set<int> ready;
+    int next = 0;
+  };
   struct OpenFile {
     std::unique_ptr<ResultFileWriter> file;
-    std::set<int> ready_blocks;
-    int next_block = 0;
+    BlockOrder rows, maps;
+    bool discrete_started = false;
   };
   std::map<const ShapeState*, OpenFile> open;
   std::set<const ShapeState*> closed;
@@ -226,6 +233,70 @@ void write_block(ResultFileWriter& file, ShapeState& shape, int block) {
   file.append_geodesic_rows(shape.rows.data() + begin, end - begin);
 }
 
+// Section 4.1: the non-slippable samples, thinned to candidate_spacing apart (the paper, too,
+// "samples a subset of the surface points left after removing all slippable points"), then
+// point and direction pruning into seeds.
+void find_candidates_stage(ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  const int num_samples = static_cast<int>(shape.rows.size());
+  std::vector<int> non_slippable;
+  for (int s = 0; s < num_samples; ++s)
+    if (shape.slippability[s] == 0) non_slippable.push_back(s);
+  shape.non_slippable_samples = static_cast<int>(non_slippable.size());
+  const double thinning = p.candidate_spacing_fraction * p.radius();
+  std::vector<char> taken(num_samples, 0);
+  std::vector<int> chosen;
+  for (int index : seeded_permutation(static_cast<int>(non_slippable.size()), p.seed)) {
+    if (static_cast<int>(chosen.size()) >= p.max_candidates) break;
+    const int s = non_slippable[index];
+    const GeodesicRow& row = shape.rows[s];
+    bool near_taken = false;
+    for (std::size_t j = 0; j < row.neighbor.size() && !near_taken; ++j)
+      near_taken = row.distance[j] < thinning && taken[row.neighbor[j]];
+    if (near_taken) continue;
+    taken[s] = 1;
+    chosen.push_back(s);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  DiscreteCandidatesOptions candidates;
+  candidates.radius = p.radius();
+  shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
+                                              chosen, candidates);
+  const double spacing = effective_sample_spacing(shape.rows);
+  shape.epsilon = p.epsilon_factor * spacing;
+  RegionGrowingOptions growing;
+  growing.radius = p.radius();
+  growing.table_radius = p.table_radius();
+  growing.epsilon = shape.epsilon;
+  growing.spacing = spacing;
+  growing.max_region = p.max_region;
+  const std::vector<GeodesicRow>* rows = &shape.rows;
+  shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
+      [rows, growing] { return RegionGrowingSolver(*rows, growing); });
+}
+
+// Section 4.2: approximate equivalence classes from every detected pair.
+void embed_symmetries_stage(ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  std::vector<SymmetricPair> pairs;
+  for (const auto& block : shape.grown_maps)
+    for (const ShapeState::GrownMap& map : block)
+      for (const SymmetricSamplePair& pair : map.pairs) pairs.push_back({pair.sample, pair.image});
+  std::sort(pairs.begin(), pairs.end(), [](const SymmetricPair& a, const SymmetricPair& b) {
+    return a.sample < b.sample || (a.sample == b.sample && a.image < b.image);
+  });
+  pairs.erase(std::unique(pairs.begin(), pairs.end(),
+                          [](const SymmetricPair& a, const SymmetricPair& b) {
+                            return a.sample == b.sample && a.image == b.image;
+                          }),
+              pairs.end());
+  SymmetryFactoredEmbeddingOptions embedding;
+  embedding.sigma = p.sfe_sigma;
+  embedding.diameter = 2 * p.intrinsic_radius();
+  embedding.num_eigenpairs = std::min<int>(p.sfe_dimensions, static_cast<int>(shape.rows.size()));
+  if (embedding.num_eigenpairs > 0) shape.embedding = compute_symmetry_factored_embedding(shape.rows, pairs, embedding);
+}
+
 void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
   SlippageRecord record;
@@ -238,6 +309,28 @@ void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
                                                     : slippage_threshold_rule_description();
   record.radius = p.radius();
   file.write_slippage(record);
+}
+
+void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
+  DiscreteRecord record;
+  record.candidates = &shape.candidates;
+  record.non_slippable_samples = shape.non_slippable_samples;
+  record.epsilon = shape.epsilon;
+  file.begin_discrete(record);
+}
+
+void write_grown_maps(ResultFileWriter& file, ShapeState& shape, int block) {
+  for (const ShapeState::GrownMap& map : shape.grown_maps[block]) {
+    file.append_grown_map(map.seed, map.region_size, map.max_stretch, map.pairs);
+  }
+  shape.maps_found = file.maps_written();
+  shape.pairs_found = file.pairs_written();
+}
+
+void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
+  file.end_discrete();
+  file.write_embedding(shape.embedding.coordinates, shape.embedding.eigenvalues,
+                       shape.job.parameters.sfe_sigma);
 }
 
 }  // namespace
@@ -256,6 +349,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
   using BlockSplitter = flow::multifunction_node<ShapePtr, std::tuple<SampleBlock, ShapePtr>>;
   using RowBlockStage = flow::multifunction_node<SampleBlock, std::tuple<WriterMessage, ShapePtr>>;
   using DiskBlockStage = flow::multifunction_node<SampleBlock, std::tuple<ShapePtr>>;
+  using GrownMapStage = flow::multifunction_node<SampleBlock, std::tuple<WriterMessage, ShapePtr>>;
   using FinishStage = flow::function_node<ShapePtr, WriterMessage>;
   using ResultWriter = flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg>>;
 
@@ -298,7 +392,8 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
               [mesh = shape->halfedge.get()] { return LocalGeodesicSolver(*mesh); });
         });
         shape->geodesics_started = Clock::now();
-        emit_sample_blocks(shape, num_rows, shape->num_blocks, shape->blocks_remaining, out);
+        emit_sample_blocks(shape, num_rows, shape->job.parameters.rows_per_block, shape->num_blocks,
+                           shape->blocks_remaining, out);
       });
 
   RowBlockStage compute_geodesic_rows(
@@ -319,7 +414,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         } else if (!shape.failed()) {
           shape.fail(ShapeStatus::kCancelled, "interrupted");
         }
-        std::get<0>(out).try_put(WriterMessage{job.shape, job.block});
+        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block});
         if (--shape.blocks_remaining == 0) {  // the shape's last block: tables complete
           shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
           shape.solvers.reset();
@@ -345,8 +440,8 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
               std::make_unique<tbb::enumerable_thread_specific<SlippageSolver>>(slippage);
         });
         shape->slippage_started = Clock::now();
-        emit_sample_blocks(shape, num_samples, shape->num_slippage_blocks,
-                           shape->slippage_blocks_remaining, out);
+        emit_sample_blocks(shape, num_samples, shape->job.parameters.rows_per_block,
+                           shape->num_slippage_blocks, shape->slippage_blocks_remaining, out);
       });
 
   // Section 3: the spectrum of the stretch Hessian (Eq. 9) of every sample's r-disk.
@@ -385,9 +480,59 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         }
       });
 
-  // Later stages (discrete symmetries) slot in between slippage and this node.
+  // Section 4.1: candidate pairs and seeds, from the non-slippable samples.
+  ShapeStage find_candidates(graph, flow::unlimited, [&](ShapePtr shape) {
+    run_stage(*shape, kStageCandidates, interrupted, [&] { find_candidates_stage(*shape); });
+    return shape;
+  });
+
+  BlockSplitter split_into_seed_blocks(
+      graph, flow::unlimited, [&](ShapePtr shape, BlockSplitter::output_ports_type& out) {
+        const int num_seeds = shape->failed() ? 0 : static_cast<int>(shape->candidates.seeds.size());
+        const int per_block = std::max(1, shape->job.parameters.seeds_per_block);
+        shape->grown_maps.assign((num_seeds + per_block - 1) / per_block, {});
+        shape->growing_started = Clock::now();
+        emit_sample_blocks(shape, num_seeds, per_block, shape->num_seed_blocks,
+                           shape->seed_blocks_remaining, out);
+      });
+
+  // Each seed is an independent job: grow its region and keep the map if it found pairs.
+  GrownMapStage grow_regions(
+      graph, flow::unlimited, [&](const SampleBlock& job, GrownMapStage::output_ports_type& out) {
+        ShapeState& shape = *job.shape;
+        if (!shape.failed() && !(interrupted && interrupted->load())) {
+          try {
+            RegionGrowingSolver& solver = shape.growers->local();
+            std::vector<ShapeState::GrownMap>& maps = shape.grown_maps[job.block];
+            for (int i = job.begin; i < job.end; ++i) {
+              const RegionGrowingSeed& seed = shape.candidates.seeds[i];
+              const GrownRegion grown = solver.grow(seed);
+              std::vector<SymmetricSamplePair> pairs = solver.symmetric_pairs(grown);
+              if (pairs.empty()) continue;
+              maps.push_back({seed, static_cast<int>(grown.region.size()), grown.max_stretch, std::move(pairs)});
+            }
+          } catch (const std::exception& e) {
+            shape.fail(ShapeStatus::kSolverFailed, shape.job.name + ": region growing: " + e.what());
+          }
+        } else if (!shape.failed()) {
+          shape.fail(ShapeStatus::kCancelled, "interrupted");
+        }
+        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGrownMaps, job.block});
+        if (--shape.seed_blocks_remaining == 0) {  // the shape's last seed block
+          shape.growers.reset();
+          shape.stage_seconds[kStageRegionGrowing] += seconds_since(shape.growing_started);
+          std::get<1>(out).try_put(job.shape);
+        }
+      });
+
+  // Section 4.2: the symmetry-factored embedding of all pairs.
+  ShapeStage embed_symmetries(graph, flow::unlimited, [&](ShapePtr shape) {
+    run_stage(*shape, kStageEmbedding, interrupted, [&] { embed_symmetries_stage(*shape); });
+    return shape;
+  });
+
   FinishStage finish_shape(graph, flow::unlimited, [](ShapePtr shape) {
-    return WriterMessage{shape, WriterMessage::kShapeFinished};
+    return WriterMessage{shape, WriterMessage::kShapeFinished, -1};
   });
 
   ResultWriter write_results(
@@ -396,28 +541,40 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         if (writer_state.closed.count(&shape)) return;  // a late block of a closed shape
         auto& slot = writer_state.open[&shape];
         const auto start = Clock::now();
-        const bool finishing = message.block == WriterMessage::kShapeFinished;
+        const bool finishing = message.kind == WriterMessage::kShapeFinished;
         if (!shape.failed()) {
           try {
             ResultFileWriter& file = ensure_open(slot, shape);
-            if (!finishing) slot.ready_blocks.insert(message.block);
-            // Blocks go to the file in row order, as soon as their predecessors are there;
-            // at the end every block is computed, so the rest is written from memory.
-            while (slot.next_block < shape.num_blocks &&
-                   (finishing || slot.ready_blocks.count(slot.next_block))) {
-              write_block(file, shape, slot.next_block);
-              slot.ready_blocks.erase(slot.next_block++);
+            if (message.kind == WriterMessage::kGeodesicRows) slot.rows.ready.insert(message.block);
+            if (message.kind == WriterMessage::kGrownMaps) slot.maps.ready.insert(message.block);
+            // Blocks go to the file in order, as soon as their predecessors are there; at the
+            // end every block is computed, so the rest is written from memory.
+            // Any later message means every row block is computed.
+            const bool rows_complete = message.kind != WriterMessage::kGeodesicRows;
+            while (slot.rows.next < shape.num_blocks && (rows_complete || slot.rows.ready.count(slot.rows.next))) {
+              write_block(file, shape, slot.rows.next);
+              slot.rows.ready.erase(slot.rows.next++);
             }
             shape.table_entries = file.geodesic_entries();
+            if (message.kind != WriterMessage::kGeodesicRows && !slot.discrete_started) {
+              file.end_geodesics();
+              write_slippage(file, shape);
+              write_candidates(file, shape);
+              slot.discrete_started = true;
+            }
+            while (slot.maps.next < shape.num_seed_blocks && (finishing || slot.maps.ready.count(slot.maps.next))) {
+              write_grown_maps(file, shape, slot.maps.next);
+              slot.maps.ready.erase(slot.maps.next++);
+            }
             if (options.progress) {
               char line[256];
-              std::snprintf(line, sizeof line, "rsym: %s: geodesic tables %lld/%zu rows",
-                            shape.job.name.c_str(), shape.rows_done.load(), shape.rows.size());
+              std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seed blocks %d/%d",
+                            shape.job.name.c_str(), shape.rows_done.load(), shape.rows.size(),
+                            slot.maps.next, shape.num_seed_blocks);
               options.progress->show(line);
             }
             if (finishing) {
-              file.end_geodesics();
-              write_slippage(file, shape);
+              write_embedding(file, shape);
               file.commit();
             }
           } catch (const OutputException& e) {
@@ -431,7 +588,8 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         if (slot.file && shape.failed()) slot.file->abandon();
         writer_state.open.erase(&shape);
         writer_state.closed.insert(&shape);
-        shape.rows = std::vector<GeodesicRow>();  // later stages have what they need
+        shape.rows = std::vector<GeodesicRow>();  // everything is in the file now
+        shape.grown_maps = {};
         shape.mark_done();
         std::get<0>(out).try_put(flow::continue_msg());
       });
@@ -447,8 +605,14 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
   flow::make_edge(flow::output_port<0>(compute_geodesic_rows), write_results);
   flow::make_edge(flow::output_port<1>(compute_geodesic_rows), split_into_disk_blocks);
   flow::make_edge(flow::output_port<0>(split_into_disk_blocks), analyse_slippage);
-  flow::make_edge(flow::output_port<1>(split_into_disk_blocks), finish_shape);
-  flow::make_edge(flow::output_port<0>(analyse_slippage), finish_shape);
+  flow::make_edge(flow::output_port<1>(split_into_disk_blocks), find_candidates);
+  flow::make_edge(flow::output_port<0>(analyse_slippage), find_candidates);
+  flow::make_edge(find_candidates, split_into_seed_blocks);
+  flow::make_edge(flow::output_port<0>(split_into_seed_blocks), grow_regions);
+  flow::make_edge(flow::output_port<1>(split_into_seed_blocks), embed_symmetries);
+  flow::make_edge(flow::output_port<0>(grow_regions), write_results);
+  flow::make_edge(flow::output_port<1>(grow_regions), embed_symmetries);
+  flow::make_edge(embed_symmetries, finish_shape);
   flow::make_edge(finish_shape, write_results);
   flow::make_edge(flow::output_port<0>(write_results), shape_limiter.decrementer());
 

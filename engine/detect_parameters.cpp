@@ -7,17 +7,22 @@
 namespace rsym {
 
 std::string DetectParameters::to_json() const {
-  char buffer[800];
+  char buffer[1400];
   std::snprintf(buffer, sizeof buffer,
                 "{\"target_area\": %.17g, \"radius_fraction\": %.17g, \"spacing_fraction\": %.17g, "
                 "\"table_radius_factor\": %.17g, \"seed\": %llu, \"remesh_edge_length\": %.17g, "
                 "\"max_faces\": %d, \"rows_per_block\": %d, \"R\": %.17g, \"r\": %.17g, "
                 "\"sample_spacing\": %.17g, \"table_radius\": %.17g, "
-                "\"slippage_threshold\": %.17g, \"slippage_eigenvalues\": %d}",
+                "\"slippage_threshold\": %.17g, \"slippage_eigenvalues\": %d, "
+                "\"epsilon_factor\": %.17g, \"candidate_spacing_fraction\": %.17g, "
+                "\"max_candidates\": %d, \"max_region\": %d, \"seeds_per_block\": %d, "
+                "\"sfe_sigma\": %.17g, \"sfe_dimensions\": %d}",
                 target_area, radius_fraction, spacing_fraction, table_radius_factor,
                 static_cast<unsigned long long>(seed), remesh_edge_length, max_faces,
                 rows_per_block, intrinsic_radius(), radius(), spacing(), table_radius(),
-                effective_slippage_threshold(), slippage_eigenvalues);
+                effective_slippage_threshold(), slippage_eigenvalues, epsilon_factor,
+                candidate_spacing_fraction, max_candidates, max_region, seeds_per_block, sfe_sigma,
+                sfe_dimensions);
   return buffer;
 }
 

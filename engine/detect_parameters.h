@@ -18,6 +18,13 @@ struct DetectParameters {
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)
   double slippage_threshold = -1;  // < 0: default_slippage_threshold(radius_fraction)
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
+  double epsilon_factor = 1.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing
+  double candidate_spacing_fraction = 0.5;  // non-slippable samples are thinned to r/2 apart ...
+  int max_candidates = 400;        // ... and at most this many enter the pairwise search
+  int max_region = 2000;           // a grown region stops at this many samples (cost bound)
+  int seeds_per_block = 64;        // seeds per parallel region-growing job
+  double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
+  int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 
   double intrinsic_radius() const { return std::sqrt(target_area / 3.14159265358979323846); }
   double radius() const { return radius_fraction * intrinsic_radius(); }

@@ -19,7 +19,10 @@
 #include "kernels/halfedge_mesh.h"
 #include "kernels/local_geodesics.h"
 #include "kernels/poisson_sampling.h"
+#include "kernels/discrete_candidates.h"
+#include "kernels/isometric_region_growing.h"
 #include "kernels/slippage_analysis.h"
+#include "kernels/symmetry_factored_embedding.h"
 
 namespace rsym {
 
@@ -34,10 +37,12 @@ struct ShapeJob {
 enum class ShapeStatus { kRunning, kDone, kInvalidInput, kOutputFailed, kSolverFailed, kCancelled };
 
 enum Stage : int {
-  kStageRead, kStagePrepare, kStageSample, kStageGeodesics, kStageSlippage, kStageWrite, kNumStages
+  kStageRead, kStagePrepare, kStageSample, kStageGeodesics, kStageSlippage, kStageCandidates,
+  kStageRegionGrowing, kStageEmbedding, kStageWrite, kNumStages
 };
 inline const char* stage_name(int stage) {
-  static const char* names[] = {"read", "prepare", "sample", "geodesics", "slippage", "write"};
+  static const char* names[] = {"read", "prepare", "sample", "geodesics", "slippage",
+                                "candidates", "region growing", "embedding", "write"};
   return names[stage];
 }
 
@@ -71,6 +76,25 @@ struct ShapeState {
   std::chrono::steady_clock::time_point slippage_started;
   int num_slippage_blocks = 0;
   std::atomic<int> slippage_blocks_remaining{0};
+  // find_candidates (Section 4.1): the pruned pairs and the seeds
+  int non_slippable_samples = 0;
+  DiscreteCandidates candidates;
+  double epsilon = 0;
+  // grow_regions: block b of seeds fills grown_maps[b] with the maps that found pairs
+  struct GrownMap {
+    RegionGrowingSeed seed;
+    int region_size = 0;
+    double max_stretch = 0;
+    std::vector<SymmetricSamplePair> pairs;
+  };
+  std::vector<std::vector<GrownMap>> grown_maps;
+  std::unique_ptr<tbb::enumerable_thread_specific<RegionGrowingSolver>> growers;
+  std::chrono::steady_clock::time_point growing_started;
+  int num_seed_blocks = 0;
+  std::atomic<int> seed_blocks_remaining{0};
+  long long maps_found = 0, pairs_found = 0;  // set by the writer
+  // embed_symmetries (Section 4.2)
+  SymmetryFactoredEmbedding embedding;
 
   std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape
   std::vector<std::string> warnings;

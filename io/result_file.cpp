@@ -17,6 +17,13 @@ struct ResultFileWriter::Streams {
   std::vector<float> direction_buffer;
 };
 
+// The growable /discrete datasets: one row per map and per pair, appended as maps arrive.
+struct ResultFileWriter::DiscreteStreams {
+  AppendableDataset<double> maps;   // source, target, angle, orientation, region size, max stretch
+  AppendableDataset<double> pairs;  // sample, image, map id, stretch
+  std::vector<double> buffer;
+};
+
 ResultFileWriter::ResultFileWriter(const std::string& final_path)
     : final_path_(final_path), file_(std::make_unique<Hdf5Writer>(final_path)) {}
 
@@ -113,12 +120,72 @@ void ResultFileWriter::write_slippage(const SlippageRecord& record) {
   file_->write_attribute("/slippage", "disk_size_mean", n.empty() ? 0.0 : double(total) / n.size());
 }
 
+void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
+  const DiscreteCandidates& c = *record.candidates;
+  std::vector<double> candidates;
+  candidates.reserve(3 * c.pairs_after_descriptor.size());
+  for (const CandidatePair& pair : c.pairs_after_descriptor) {
+    candidates.push_back(pair.source);
+    candidates.push_back(pair.target);
+    candidates.push_back(pair.descriptor_distance);
+  }
+  file_->write_dataset("/discrete/candidates", candidates, 3);
+  std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
+  file_->write_dataset("/discrete/candidate_samples", candidate_samples);
+  file_->write_attribute("/discrete", "epsilon", record.epsilon);
+  file_->write_attribute("/discrete", "non_slippable_samples", static_cast<std::int64_t>(record.non_slippable_samples));
+  file_->write_attribute("/discrete", "candidate_samples", static_cast<std::int64_t>(c.candidate_samples.size()));
+  file_->write_attribute("/discrete", "pairs_considered", static_cast<std::int64_t>(c.pairs_considered));
+  file_->write_attribute("/discrete", "pairs_within_tau", static_cast<std::int64_t>(c.pairs_within_tau));
+  file_->write_attribute("/discrete", "pairs_best_k", static_cast<std::int64_t>(c.pairs_best_k));
+  file_->write_attribute("/discrete", "pairs_after_pruning", static_cast<std::int64_t>(c.pairs_after_descriptor.size()));
+  file_->write_attribute("/discrete", "direction_pairs", static_cast<std::int64_t>(c.direction_pairs));
+  file_->write_attribute("/discrete", "seeds", static_cast<std::int64_t>(c.seeds.size()));
+  discrete_.reset(new DiscreteStreams{file_->create_appendable<double>("/discrete/maps", 6),
+                                      file_->create_appendable<double>("/discrete/pairs", 4), {}});
+}
+
+void ResultFileWriter::append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
+                                        const std::vector<SymmetricSamplePair>& pairs) {
+  const double map_row[6] = {double(seed.source), double(seed.target), seed.angle, double(seed.orientation),
+                             double(region_size), max_stretch};
+  discrete_->maps.append(map_row, 1);
+  std::vector<double>& buffer = discrete_->buffer;
+  buffer.clear();
+  for (const SymmetricSamplePair& pair : pairs) {
+    buffer.push_back(pair.sample);
+    buffer.push_back(pair.image);
+    buffer.push_back(static_cast<double>(maps_written_));
+    buffer.push_back(pair.stretch);
+  }
+  discrete_->pairs.append(buffer.data(), pairs.size());
+  ++maps_written_;
+  pairs_written_ += static_cast<long long>(pairs.size());
+}
+
+void ResultFileWriter::end_discrete() {
+  if (!discrete_) return;
+  discrete_->maps.close();
+  discrete_->pairs.close();
+  file_->write_attribute("/discrete", "maps", static_cast<std::int64_t>(maps_written_));
+  file_->write_attribute("/discrete", "pairs", static_cast<std::int64_t>(pairs_written_));
+}
+
+void ResultFileWriter::write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,
+                                       double sigma) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = coordinates;
+  file_->write_dataset("/sfe/embedding", rows.data(), rows.rows(), rows.cols());
+  file_->write_dataset("/sfe/eigenvalues", eigenvalues.data(), eigenvalues.size());
+  file_->write_attribute("/sfe", "sigma", sigma);
+}
+
 void ResultFileWriter::commit() {
   file_->close();  // renames PATH.tmp to PATH
   finished_ = true;
 }
 
 void ResultFileWriter::abandon() {
+  discrete_.reset();
   streams_.reset();
   file_.reset();  // the writer removes PATH.tmp when destroyed unclosed
   finished_ = true;

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "kernels/discrete_candidates.h"
+#include "kernels/isometric_region_growing.h"
 #include "kernels/local_geodesics.h"
 #include "kernels/triangle_mesh.h"
 
@@ -44,6 +46,13 @@ struct SlippageRecord {
   double radius = 0;           // r
 };
 
+// What /discrete starts with (paper Section 4.1).
+struct DiscreteRecord {
+  const DiscreteCandidates* candidates = nullptr;
+  int non_slippable_samples = 0;
+  double epsilon = 0;
+};
+
 // The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
 constexpr const char* kSlippageNormalization =
     "mu = lambda / (trace(A) / 2n): eigenvalues of the 2n x 2n tangent-frame Hessian of Eq. 9 "
@@ -72,6 +81,17 @@ class ResultFileWriter {
   // Writes the /slippage group.
   void write_slippage(const SlippageRecord& record);
 
+  // The /discrete group: candidates and pruning counts first, then grown maps as they come
+  // (map ids in order of arrival), then the attributes with the totals.
+  void begin_discrete(const DiscreteRecord& record);
+  void append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
+                        const std::vector<SymmetricSamplePair>& pairs);
+  void end_discrete();
+  long long maps_written() const { return maps_written_; }
+  long long pairs_written() const { return pairs_written_; }
+  // The /sfe group (Section 4.2): S x K coordinates, K eigenvalues.
+  void write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues, double sigma);
+
   // Closes and renames PATH.tmp to PATH.
   void commit();
   // Closes and removes PATH.tmp (a failed or interrupted shape leaves nothing behind).
@@ -81,9 +101,13 @@ class ResultFileWriter {
 
  private:
   struct Streams;
+  struct DiscreteStreams;
   std::string final_path_;
   std::unique_ptr<Hdf5Writer> file_;
+  // Declared after file_: the datasets are destroyed (flushed) before the file.
   std::unique_ptr<Streams> streams_;
+  std::unique_ptr<DiscreteStreams> discrete_;
+  long long maps_written_ = 0, pairs_written_ = 0;
   std::vector<std::int64_t> offsets_{0};
   std::vector<float> boundary_distance_;  // per row, written with the offsets
   bool finished_ = false;
