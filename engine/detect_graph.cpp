@@ -3,11 +3,17 @@
 //   job_source -> shape_limiter -> read_mesh -> prepare_mesh -> sample_vertices
 //     -> split_into_row_blocks --(row blocks)--> compute_geodesic_rows --(blocks)--> write_results
 //     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage       (after the last row block)
-//     -> find_candidates -> split_into_seed_blocks --(seed blocks)--> grow_regions --(maps)--> write_results
-//     -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last seed block)
+//     -> find_candidates -> plan_seed_wave --(seeds of one wave)--> grow_regions
+//          grow_regions --(wave grown)--> plan_seed_wave --(the wave's new maps)--> write_results
+//     -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last wave)
 //   write_results --(shape closed)--> shape_limiter.decrementer()
 // A splitter whose shape has nothing to compute (it failed, or has no samples) hands the shape
 // straight to the next splitter or to finish_shape.
+//
+// Seeds grow in waves of a fixed size (seeds_per_wave, never the thread count): the seeds of a
+// wave grow in parallel, then plan_seed_wave keeps, in seed order, the maps no earlier map
+// explains (kernels/seed_coverage.h) and drops the later seeds they explain before choosing
+// the next wave. The result is therefore the same for every thread count.
 //
 // I/O nodes (read_mesh, write_results) are serial: HDF5 is not thread-safe and parallel
 // reads only thrash the disk. Compute nodes are unlimited: the per-sample geodesic rows of
@@ -18,6 +24,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <numeric>
 #include <set>
 #include <tuple>
 
@@ -27,6 +34,7 @@
 #include "io/result_file.h"
 #include "io/sha256.h"
 #include "kernels/errors.h"
+#include "kernels/seed_coverage.h"
 #include "kernels/shape_generators.h"
 
 namespace rsym {
@@ -66,12 +74,20 @@ void emit_sample_blocks(const ShapePtr& shape, int count, int per_block, int& nu
     std::get<0>(out).try_put(SampleBlock{shape, b, b * per_block, std::min(count, (b + 1) * per_block)});
 }
 
-// To the writer: a block of geodesic rows or of grown maps is ready, or the shape is finished.
+// One seed of a shape's current wave: grow_regions grows shape->wave[slot].
+struct SeedJob {
+  ShapePtr shape;
+  int slot = 0;
+};
+
+// To the writer: a block of geodesic rows or the new maps of a wave are ready, or the shape
+// is finished.
 struct WriterMessage {
   enum Kind { kGeodesicRows, kGrownMaps, kShapeFinished };
   ShapePtr shape;
   Kind kind = kShapeFinished;
-  int block = -1;
+  int block = -1;  // row block, or wave
+  std::shared_ptr<const std::vector<GrownMap>> maps;  // kGrownMaps
 };
 
 // Runs a stage body for a shape unless it already failed; converts exceptions into the
@@ -195,7 +211,9 @@ struct ResultWriterState {
   };
   struct OpenFile {
     std::unique_ptr<ResultFileWriter> file;
-    BlockOrder rows, maps;
+    BlockOrder rows;
+    std::map<int, std::shared_ptr<const std::vector<GrownMap>>> pending_maps;  // by wave
+    int next_wave = 0;
     bool discrete_started = false;
   };
   std::map<const ShapeState*, OpenFile> open;
@@ -273,15 +291,65 @@ void find_candidates_stage(ShapeState& shape) {
   const std::vector<GeodesicRow>* rows = &shape.rows;
   shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
       [rows, growing] { return RegionGrowingSolver(*rows, growing); });
+  SeedCoverageOptions coverage;
+  coverage.position_tolerance = p.coverage_spacings * spacing;
+  shape.coverage = std::make_unique<SeedCoverage>(shape.rows, coverage);
+  // Best seeds first (smallest disk-wide WKM mismatch): the map a good seed grows explains
+  // the worse seeds of the same symmetry, which are then never grown.
+  const std::vector<RegionGrowingSeed>& seeds = shape.candidates.seeds;
+  shape.seed_order.resize(seeds.size());
+  std::iota(shape.seed_order.begin(), shape.seed_order.end(), 0);
+  std::stable_sort(shape.seed_order.begin(), shape.seed_order.end(), [&](int a, int b) {
+    return seeds[a].direction_distance < seeds[b].direction_distance;
+  });
+  shape.next_seed = 0;
+}
+
+// After a wave: its grown maps in seed order, each kept unless a map kept before it (in this
+// or an earlier wave) explains its seed. Returns the kept maps for the writer.
+std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
+  auto kept = std::make_shared<std::vector<GrownMap>>();
+  for (ShapeState::WaveSlot& slot : shape.wave) {
+    if (slot.pairs.empty()) continue;
+    if (shape.coverage->covers(slot.grown.seed)) {
+      ++shape.maps_redundant;
+      continue;
+    }
+    shape.coverage->add(slot.grown);
+    for (const SymmetricSamplePair& pair : slot.pairs) shape.symmetric_pairs.push_back({pair.sample, pair.image});
+    kept->push_back({slot.grown.seed, static_cast<int>(slot.grown.region.size()), slot.grown.max_stretch,
+                     std::move(slot.pairs)});
+  }
+  shape.wave.clear();
+  return kept;
+}
+
+// The next wave: up to seeds_per_wave seeds, in seed order, that no kept map explains.
+void choose_next_wave(ShapeState& shape) {
+  const std::vector<RegionGrowingSeed>& seeds = shape.candidates.seeds;
+  const std::size_t wave_size = static_cast<std::size_t>(std::max(1, shape.job.parameters.seeds_per_wave));
+  while (shape.next_seed < shape.seed_order.size() && shape.wave.size() < wave_size) {
+    const RegionGrowingSeed& seed = seeds[shape.seed_order[shape.next_seed++]];
+    if (shape.coverage->covers(seed)) {
+      ++shape.seeds_explained;
+      continue;
+    }
+    if (shape.job.parameters.max_seeds_grown > 0 && shape.seeds_grown >= shape.job.parameters.max_seeds_grown) {
+      shape.seeds_over_cap = static_cast<long long>(shape.seed_order.size() - shape.next_seed + 1);
+      shape.next_seed = shape.seed_order.size();
+      break;
+    }
+    ShapeState::WaveSlot slot;
+    slot.grown.seed = seed;
+    shape.wave.push_back(std::move(slot));
+    ++shape.seeds_grown;
+  }
 }
 
 // Section 4.2: approximate equivalence classes from every detected pair.
 void embed_symmetries_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  std::vector<SymmetricPair> pairs;
-  for (const auto& block : shape.grown_maps)
-    for (const ShapeState::GrownMap& map : block)
-      for (const SymmetricSamplePair& pair : map.pairs) pairs.push_back({pair.sample, pair.image});
+  std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
   std::sort(pairs.begin(), pairs.end(), [](const SymmetricPair& a, const SymmetricPair& b) {
     return a.sample < b.sample || (a.sample == b.sample && a.image < b.image);
   });
@@ -319,10 +387,8 @@ void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
   file.begin_discrete(record);
 }
 
-void write_grown_maps(ResultFileWriter& file, ShapeState& shape, int block) {
-  for (const ShapeState::GrownMap& map : shape.grown_maps[block]) {
-    file.append_grown_map(map.seed, map.region_size, map.max_stretch, map.pairs);
-  }
+void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vector<GrownMap>& maps) {
+  for (const GrownMap& map : maps) file.append_grown_map(map.seed, map.region_size, map.max_stretch, map.pairs);
   shape.maps_found = file.maps_written();
   shape.pairs_found = file.pairs_written();
 }
@@ -331,6 +397,15 @@ void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
   file.end_discrete();
   file.write_embedding(shape.embedding.coordinates, shape.embedding.eigenvalues,
                        shape.job.parameters.sfe_sigma);
+}
+
+// Stage wall times so far; the write stage includes this message's work up to now.
+void write_timing(ResultFileWriter& file, const ShapeState& shape, double current_write_seconds) {
+  std::vector<std::pair<std::string, double>> seconds;
+  for (int stage = 0; stage < kNumStages; ++stage)
+    seconds.emplace_back(stage_name(stage), shape.stage_seconds[stage] +
+                                                (stage == kStageWrite ? current_write_seconds : 0.0));
+  file.write_timing(seconds);
 }
 
 }  // namespace
@@ -349,7 +424,8 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
   using BlockSplitter = flow::multifunction_node<ShapePtr, std::tuple<SampleBlock, ShapePtr>>;
   using RowBlockStage = flow::multifunction_node<SampleBlock, std::tuple<WriterMessage, ShapePtr>>;
   using DiskBlockStage = flow::multifunction_node<SampleBlock, std::tuple<ShapePtr>>;
-  using GrownMapStage = flow::multifunction_node<SampleBlock, std::tuple<WriterMessage, ShapePtr>>;
+  using SeedWavePlanner = flow::multifunction_node<ShapePtr, std::tuple<SeedJob, WriterMessage, ShapePtr>>;
+  using SeedStage = flow::multifunction_node<SeedJob, std::tuple<ShapePtr>>;
   using FinishStage = flow::function_node<ShapePtr, WriterMessage>;
   using ResultWriter = flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg>>;
 
@@ -486,44 +562,49 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
     return shape;
   });
 
-  BlockSplitter split_into_seed_blocks(
-      graph, flow::unlimited, [&](ShapePtr shape, BlockSplitter::output_ports_type& out) {
-        const int num_seeds = shape->failed() ? 0 : static_cast<int>(shape->candidates.seeds.size());
-        const int per_block = std::max(1, shape->job.parameters.seeds_per_block);
-        shape->grown_maps.assign((num_seeds + per_block - 1) / per_block, {});
-        shape->growing_started = Clock::now();
-        emit_sample_blocks(shape, num_seeds, per_block, shape->num_seed_blocks,
-                           shape->seed_blocks_remaining, out);
+  // Waves of seeds (see the top of the file): keeps the maps of the wave that came back, then
+  // sends the next wave's seeds, or the shape on to the embedding when no seed is left.
+  SeedWavePlanner plan_seed_wave(
+      graph, flow::unlimited, [&](ShapePtr shape, SeedWavePlanner::output_ports_type& out) {
+        ShapeState& state = *shape;
+        if (state.growing_started == Clock::time_point()) state.growing_started = Clock::now();
+        try {
+          if (!state.wave.empty()) {
+            std::get<1>(out).try_put(
+                WriterMessage{shape, WriterMessage::kGrownMaps, state.waves_done++, keep_new_maps(state)});
+          }
+          if (interrupted && interrupted->load()) state.fail(ShapeStatus::kCancelled, "interrupted");
+          if (!state.failed() && state.coverage) choose_next_wave(state);
+        } catch (const std::exception& e) {
+          state.fail(ShapeStatus::kSolverFailed, state.job.name + ": region growing: " + e.what());
+        }
+        if (state.failed() || state.wave.empty()) {
+          state.wave.clear();
+          state.growers.reset();
+          state.stage_seconds[kStageRegionGrowing] += seconds_since(state.growing_started);
+          std::get<2>(out).try_put(shape);
+          return;
+        }
+        state.wave_jobs_remaining = static_cast<int>(state.wave.size());
+        for (int slot = 0; slot < static_cast<int>(state.wave.size()); ++slot)
+          std::get<0>(out).try_put(SeedJob{shape, slot});
       });
 
-  // Each seed is an independent job: grow its region and keep the map if it found pairs.
-  GrownMapStage grow_regions(
-      graph, flow::unlimited, [&](const SampleBlock& job, GrownMapStage::output_ports_type& out) {
-        ShapeState& shape = *job.shape;
-        if (!shape.failed() && !(interrupted && interrupted->load())) {
-          try {
-            RegionGrowingSolver& solver = shape.growers->local();
-            std::vector<ShapeState::GrownMap>& maps = shape.grown_maps[job.block];
-            for (int i = job.begin; i < job.end; ++i) {
-              const RegionGrowingSeed& seed = shape.candidates.seeds[i];
-              const GrownRegion grown = solver.grow(seed);
-              std::vector<SymmetricSamplePair> pairs = solver.symmetric_pairs(grown);
-              if (pairs.empty()) continue;
-              maps.push_back({seed, static_cast<int>(grown.region.size()), grown.max_stretch, std::move(pairs)});
-            }
-          } catch (const std::exception& e) {
-            shape.fail(ShapeStatus::kSolverFailed, shape.job.name + ": region growing: " + e.what());
-          }
-        } else if (!shape.failed()) {
-          shape.fail(ShapeStatus::kCancelled, "interrupted");
-        }
-        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGrownMaps, job.block});
-        if (--shape.seed_blocks_remaining == 0) {  // the shape's last seed block
-          shape.growers.reset();
-          shape.stage_seconds[kStageRegionGrowing] += seconds_since(shape.growing_started);
-          std::get<1>(out).try_put(job.shape);
-        }
-      });
+  // Each seed is an independent job: grow its region (Eq. 2) and list its (epsilon, r)-pairs.
+  SeedStage grow_regions(graph, flow::unlimited, [&](const SeedJob& job, SeedStage::output_ports_type& out) {
+    ShapeState& shape = *job.shape;
+    if (!shape.failed() && !(interrupted && interrupted->load())) {
+      try {
+        RegionGrowingSolver& solver = shape.growers->local();
+        ShapeState::WaveSlot& slot = shape.wave[job.slot];
+        slot.grown = solver.grow(slot.grown.seed);
+        slot.pairs = solver.symmetric_pairs(slot.grown);
+      } catch (const std::exception& e) {
+        shape.fail(ShapeStatus::kSolverFailed, shape.job.name + ": region growing: " + e.what());
+      }
+    }
+    if (--shape.wave_jobs_remaining == 0) std::get<0>(out).try_put(job.shape);  // the wave is grown
+  });
 
   // Section 4.2: the symmetry-factored embedding of all pairs.
   ShapeStage embed_symmetries(graph, flow::unlimited, [&](ShapePtr shape) {
@@ -546,7 +627,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
           try {
             ResultFileWriter& file = ensure_open(slot, shape);
             if (message.kind == WriterMessage::kGeodesicRows) slot.rows.ready.insert(message.block);
-            if (message.kind == WriterMessage::kGrownMaps) slot.maps.ready.insert(message.block);
+            if (message.kind == WriterMessage::kGrownMaps) slot.pending_maps[message.block] = message.maps;
             // Blocks go to the file in order, as soon as their predecessors are there; at the
             // end every block is computed, so the rest is written from memory.
             // Any later message means every row block is computed.
@@ -562,19 +643,23 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
               write_candidates(file, shape);
               slot.discrete_started = true;
             }
-            while (slot.maps.next < shape.num_seed_blocks && (finishing || slot.maps.ready.count(slot.maps.next))) {
-              write_grown_maps(file, shape, slot.maps.next);
-              slot.maps.ready.erase(slot.maps.next++);
+            // Waves reach the file in order (a wave's maps are sent before the next wave grows).
+            for (auto next = slot.pending_maps.find(slot.next_wave); next != slot.pending_maps.end();
+                 next = slot.pending_maps.find(slot.next_wave)) {
+              write_grown_maps(file, shape, *next->second);
+              slot.pending_maps.erase(next);
+              ++slot.next_wave;
             }
             if (options.progress) {
               char line[256];
-              std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seed blocks %d/%d",
+              std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seeds %zu/%zu, maps %lld",
                             shape.job.name.c_str(), shape.rows_done.load(), shape.rows.size(),
-                            slot.maps.next, shape.num_seed_blocks);
+                            shape.next_seed, shape.seed_order.size(), shape.maps_found);
               options.progress->show(line);
             }
             if (finishing) {
               write_embedding(file, shape);
+              write_timing(file, shape, seconds_since(start));
               file.commit();
             }
           } catch (const OutputException& e) {
@@ -589,7 +674,6 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         writer_state.open.erase(&shape);
         writer_state.closed.insert(&shape);
         shape.rows = std::vector<GeodesicRow>();  // everything is in the file now
-        shape.grown_maps = {};
         shape.mark_done();
         std::get<0>(out).try_put(flow::continue_msg());
       });
@@ -607,11 +691,11 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
   flow::make_edge(flow::output_port<0>(split_into_disk_blocks), analyse_slippage);
   flow::make_edge(flow::output_port<1>(split_into_disk_blocks), find_candidates);
   flow::make_edge(flow::output_port<0>(analyse_slippage), find_candidates);
-  flow::make_edge(find_candidates, split_into_seed_blocks);
-  flow::make_edge(flow::output_port<0>(split_into_seed_blocks), grow_regions);
-  flow::make_edge(flow::output_port<1>(split_into_seed_blocks), embed_symmetries);
-  flow::make_edge(flow::output_port<0>(grow_regions), write_results);
-  flow::make_edge(flow::output_port<1>(grow_regions), embed_symmetries);
+  flow::make_edge(find_candidates, plan_seed_wave);
+  flow::make_edge(flow::output_port<0>(plan_seed_wave), grow_regions);
+  flow::make_edge(flow::output_port<0>(grow_regions), plan_seed_wave);  // the wave loop
+  flow::make_edge(flow::output_port<1>(plan_seed_wave), write_results);
+  flow::make_edge(flow::output_port<2>(plan_seed_wave), embed_symmetries);
   flow::make_edge(embed_symmetries, finish_shape);
   flow::make_edge(finish_shape, write_results);
   flow::make_edge(flow::output_port<0>(write_results), shape_limiter.decrementer());

@@ -22,7 +22,11 @@ struct DetectParameters {
   double candidate_spacing_fraction = 0.5;  // non-slippable samples are thinned to r/2 apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
   int max_region = 2000;           // a grown region stops at this many samples (cost bound)
-  int seeds_per_block = 64;        // seeds per parallel region-growing job
+  int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
+                                   // depend on it, never on the thread count)
+  double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
+                                   // sample spacings of its image (kernels/seed_coverage.h)
+  int max_seeds_grown = 4000;      // cost bound per shape: seeds grown at most (0: no bound)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

@@ -19,6 +19,7 @@
 #include "kernels/halfedge_mesh.h"
 #include "kernels/local_geodesics.h"
 #include "kernels/poisson_sampling.h"
+#include "kernels/seed_coverage.h"
 #include "kernels/discrete_candidates.h"
 #include "kernels/isometric_region_growing.h"
 #include "kernels/slippage_analysis.h"
@@ -42,9 +43,17 @@ enum Stage : int {
 };
 inline const char* stage_name(int stage) {
   static const char* names[] = {"read", "prepare", "sample", "geodesics", "slippage",
-                                "candidates", "region growing", "embedding", "write"};
+                                "candidates", "region_growing", "embedding", "write"};
   return names[stage];
 }
+
+// A grown map that found (epsilon, r)-symmetric pairs (a row of /discrete/maps).
+struct GrownMap {
+  RegionGrowingSeed seed;
+  int region_size = 0;
+  double max_stretch = 0;
+  std::vector<SymmetricSamplePair> pairs;
+};
 
 struct ShapeState {
   explicit ShapeState(ShapeJob j) : job(std::move(j)) {}
@@ -80,18 +89,21 @@ struct ShapeState {
   int non_slippable_samples = 0;
   DiscreteCandidates candidates;
   double epsilon = 0;
-  // grow_regions: block b of seeds fills grown_maps[b] with the maps that found pairs
-  struct GrownMap {
-    RegionGrowingSeed seed;
-    int region_size = 0;
-    double max_stretch = 0;
+  // plan_seed_wave / grow_regions: seeds best first, grown in waves (engine/detect_graph.cpp)
+  std::unique_ptr<tbb::enumerable_thread_specific<RegionGrowingSolver>> growers;
+  std::unique_ptr<SeedCoverage> coverage;  // the maps kept so far
+  std::vector<int> seed_order;             // indices into candidates.seeds
+  std::size_t next_seed = 0;               // cursor into seed_order
+  struct WaveSlot {
+    GrownRegion grown;  // grown.seed is set when the wave is planned, the rest by grow_regions
     std::vector<SymmetricSamplePair> pairs;
   };
-  std::vector<std::vector<GrownMap>> grown_maps;
-  std::unique_ptr<tbb::enumerable_thread_specific<RegionGrowingSolver>> growers;
+  std::vector<WaveSlot> wave;  // the wave in flight; slot i is written only by its job
+  std::atomic<int> wave_jobs_remaining{0};
+  int waves_done = 0;
+  long long seeds_grown = 0, seeds_explained = 0, seeds_over_cap = 0, maps_redundant = 0;
+  std::vector<SymmetricPair> symmetric_pairs;  // of every kept map, for the embedding
   std::chrono::steady_clock::time_point growing_started;
-  int num_seed_blocks = 0;
-  std::atomic<int> seed_blocks_remaining{0};
   long long maps_found = 0, pairs_found = 0;  // set by the writer
   // embed_symmetries (Section 4.2)
   SymmetryFactoredEmbedding embedding;

@@ -179,6 +179,10 @@ void ResultFileWriter::write_embedding(const Eigen::MatrixXd& coordinates, const
   file_->write_attribute("/sfe", "sigma", sigma);
 }
 
+void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds) {
+  for (const auto& [stage, seconds] : stage_seconds) file_->write_attribute("/timing", stage + "_seconds", seconds);
+}
+
 void ResultFileWriter::commit() {
   file_->close();  // renames PATH.tmp to PATH
   finished_ = true;

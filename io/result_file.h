@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -91,6 +92,9 @@ class ResultFileWriter {
   long long pairs_written() const { return pairs_written_; }
   // The /sfe group (Section 4.2): S x K coordinates, K eigenvalues.
   void write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues, double sigma);
+
+  // The /timing group: one float64 attribute `<stage>_seconds` per (stage, wall seconds).
+  void write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds);
 
   // Closes and renames PATH.tmp to PATH.
   void commit();

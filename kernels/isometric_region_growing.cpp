@@ -81,6 +81,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     result.region.push_back(x);
     result.image.push_back(y);
     result.stretch.push_back(stretch);
+    result.frame_offset.push_back(static_cast<float>(offset));
     result.max_stretch = std::max<double>(result.max_stretch, stretch);
   };
   auto push_neighbours = [&](int x, double key) {

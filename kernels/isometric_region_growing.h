@@ -41,6 +41,8 @@ struct GrownRegion {
   std::vector<int> region;        // samples of V, in order of growth (region[0] = seed.source)
   std::vector<int> image;         // f of each
   std::vector<float> stretch;     // largest checked stretch of each sample when it was added
+  std::vector<float> frame_offset;  // rotation from each sample's tangent frame into its image's
+                                    // (radians; region[0]'s is seed.angle)
   double max_stretch = 0;         // over the whole region
 };
 

@@ -1,0 +1,190 @@
+// The discrete-symmetry stages of `rsym detect` end to end (paper Section 4): on the generated
+// body with 5 identical arms, every ordered pair of arm tips is reported (epsilon, r)-symmetric
+// with the image within 2 sample spacings of the true tip, straight and bent (the analysis is
+// intrinsic); the tips form one class of the symmetry-factored embedding; a shape without
+// repeated parts reports no pair farther apart than 2r; results do not depend on threads.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <Eigen/Core>
+
+#include "engine/exit_codes.h"
+#include "io/hdf5_file.h"
+#include "kernels/shape_generators.h"
+#include "tests/support/run_command.h"
+
+using namespace rsym;
+using namespace rsym::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+// What the tests read back from a results file.
+struct DiscreteOutput {
+  std::vector<double> vertices;          // V x 3
+  std::vector<std::int32_t> sample_vertex;
+  std::vector<std::int32_t> nearest_processed_vertex;
+  std::vector<std::int64_t> offsets;     // the geodesic table (CSR, within 2 r)
+  std::vector<std::int32_t> neighbor;
+  std::vector<float> distance;
+  std::vector<double> pairs;             // P x 4: sample, image, map id, stretch
+  Eigen::MatrixXd embedding;             // S x k
+  double r = 0;
+
+  int sample_of_vertex(int v) const {
+    const auto it = std::find(sample_vertex.begin(), sample_vertex.end(), v);
+    return it == sample_vertex.end() ? -1 : static_cast<int>(it - sample_vertex.begin());
+  }
+  // d(a, b) from row a of the table; +inf beyond 2 r.
+  double table_distance(int a, int b) const {
+    if (a == b) return 0;
+    for (auto j = offsets[a]; j < offsets[a + 1]; ++j)
+      if (neighbor[j] == b) return distance[j];
+    return INFINITY;
+  }
+  // The actual spacing: the median over samples of the nearest neighbour's distance.
+  double spacing() const {
+    std::vector<double> nearest;
+    for (std::size_t s = 0; s + 1 < offsets.size(); ++s) {
+      double d = INFINITY;
+      for (auto j = offsets[s]; j < offsets[s + 1]; ++j) d = std::min<double>(d, distance[j]);
+      if (std::isfinite(d)) nearest.push_back(d);
+    }
+    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+    return nearest[nearest.size() / 2];
+  }
+  std::vector<int> images_of(int sample) const {
+    std::vector<int> images;
+    for (std::size_t p = 0; p < pairs.size() / 4; ++p)
+      if (static_cast<int>(pairs[4 * p]) == sample) images.push_back(static_cast<int>(pairs[4 * p + 1]));
+    return images;
+  }
+  double sfe_distance(int a, int b) const { return (embedding.row(a) - embedding.row(b)).norm(); }
+};
+
+DiscreteOutput read_output(const fs::path& path) {
+  const Hdf5Reader file(path.string());
+  DiscreteOutput out;
+  out.vertices = file.read<double>("/mesh/vertices");
+  out.sample_vertex = file.read<std::int32_t>("/samples/vertex");
+  out.nearest_processed_vertex = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
+  out.offsets = file.read<std::int64_t>("/geodesics/offsets");
+  out.neighbor = file.read<std::int32_t>("/geodesics/neighbor");
+  out.distance = file.read<float>("/geodesics/distance");
+  out.pairs = file.read<double>("/discrete/pairs");
+  const std::vector<std::size_t> shape = file.shape("/sfe/embedding");
+  const std::vector<double> embedding = file.read<double>("/sfe/embedding");
+  out.embedding = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      embedding.data(), shape.at(0), shape.at(1));
+  out.r = file.read_double_attribute("/", "r");
+  return out;
+}
+
+// Runs detect once per (shape, threads) for the whole test binary.
+const fs::path& detect_output(const std::string& builtin, int threads = 0) {
+  static std::map<std::string, fs::path> done;
+  const std::string key = builtin + "-t" + std::to_string(threads);
+  auto it = done.find(key);
+  if (it != done.end()) return it->second;
+  const fs::path dir = fresh_directory("discrete-" + key);
+  const fs::path out = dir / "out.h5";
+  const CommandResult r = run_command(rsym_binary() + " detect -q builtin:" + builtin + " --threads " +
+                                          std::to_string(threads) + " -o " + out.string(),
+                                      dir / "run");
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  return done.emplace(key, out).first->second;
+}
+
+// The tip samples of the arms body, from the generator's tip vertices (input numbering).
+std::vector<int> tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
+  std::vector<int> tips;
+  for (int v : body.tip_vertices) {
+    const int s = out.sample_of_vertex(out.nearest_processed_vertex.at(v));
+    REQUIRE(s >= 0);
+    tips.push_back(s);
+  }
+  return tips;
+}
+
+void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& tips) {
+  const double spacing = out.spacing();
+  for (std::size_t i = 0; i < tips.size(); ++i) {
+    const std::vector<int> images = out.images_of(tips[i]);
+    for (std::size_t j = 0; j < tips.size(); ++j) {
+      if (i == j) continue;
+      double nearest = INFINITY;
+      for (int image : images) nearest = std::min(nearest, out.table_distance(tips[j], image));
+      INFO("tip " << i << " -> tip " << j << ": " << images.size() << " images, nearest to the true tip "
+                  << nearest / spacing << " spacings");
+      CHECK(nearest <= 2 * spacing);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images within 2 spacings",
+          "[engine][discrete]") {
+  const DiscreteOutput out = read_output(detect_output("arms"));
+  const ArmsBody body = arms_body(5, 1, 6000);
+  REQUIRE(out.nearest_processed_vertex.size() == static_cast<std::size_t>(body.mesh.num_vertices()));
+  require_every_tip_pair(out, tip_samples(out, body));
+}
+
+TEST_CASE("arms: the tips form one class of the symmetry-factored embedding", "[engine][discrete][sfe]") {
+  const DiscreteOutput out = read_output(detect_output("arms"));
+  const std::vector<int> tips = tip_samples(out, arms_body(5, 1, 6000));
+  // The body's centre: the sample nearest the centroid of the vertices.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  const std::size_t num_vertices = out.vertices.size() / 3;
+  for (std::size_t v = 0; v < num_vertices; ++v) centroid += Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * v]);
+  centroid /= static_cast<double>(num_vertices);
+  int centre = 0;
+  double best = INFINITY;
+  for (std::size_t s = 0; s < out.sample_vertex.size(); ++s) {
+    const double d = (Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.sample_vertex[s]]) - centroid).norm();
+    if (d < best) best = d, centre = static_cast<int>(s);
+  }
+  double tip_to_tip = 0, tip_to_centre = INFINITY;
+  for (int a : tips) {
+    for (int b : tips) tip_to_tip = std::max(tip_to_tip, out.sfe_distance(a, b));
+    tip_to_centre = std::min(tip_to_centre, out.sfe_distance(a, centre));
+  }
+  INFO("SFE distance: tip to tip at most " << tip_to_tip << ", tip to body centre at least " << tip_to_centre);
+  CHECK(tip_to_centre > 0);
+  CHECK(tip_to_tip < 0.1 * tip_to_centre);
+}
+
+TEST_CASE("arms bent into different poses: the tip pairs are still found (intrinsic)", "[engine][discrete]") {
+  const DiscreteOutput out = read_output(detect_output("arms-bent"));
+  const ArmsBody body = arms_body(5, 1, 6000, builtin_arm_bend_angles());
+  require_every_tip_pair(out, tip_samples(out, body));
+}
+
+TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r", "[engine][discrete]") {
+  const DiscreteOutput out = read_output(detect_output("bumpy-sphere"));
+  const double two_r = 2 * out.r;
+  long far_pairs = 0;
+  for (std::size_t p = 0; p < out.pairs.size() / 4; ++p) {
+    const int a = static_cast<int>(out.pairs[4 * p]), b = static_cast<int>(out.pairs[4 * p + 1]);
+    // Table rows reach 2 r: a pair missing from the row is farther apart than 2 r.
+    if (!(out.table_distance(a, b) <= two_r)) ++far_pairs;
+  }
+  INFO(out.pairs.size() / 4 << " pairs reported in all");
+  CHECK(far_pairs == 0);
+}
+
+TEST_CASE("discrete stages give identical results for 1 and 2 threads", "[engine][discrete][determinism]") {
+  const Hdf5Reader one(detect_output("arms", 1).string()), two(detect_output("arms", 2).string());
+  for (const char* name : {"/discrete/candidates", "/discrete/maps", "/discrete/pairs", "/sfe/embedding",
+                           "/sfe/eigenvalues"}) {
+    INFO(name);
+    CHECK(one.read<double>(name) == two.read<double>(name));
+  }
+  CHECK(one.read<double>("/discrete/pairs").size() > 0);
+}
