@@ -433,6 +433,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         writer_state.closed.insert(&shape);
         shape.rows = std::vector<GeodesicRow>();  // later stages have what they need
         shape.mark_done();
+        if (options.on_shape_closed) options.on_shape_closed(shape);
         std::get<0>(out).try_put(flow::continue_msg());
       });
 

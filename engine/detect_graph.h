@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <vector>
 
 #include "engine/progress.h"
@@ -15,6 +16,10 @@ struct DetectGraphOptions {
   ProgressLine* progress = nullptr;              // optional terminal progress line
   const std::atomic<bool>* interrupted = nullptr;  // set by SIGINT/SIGTERM: shapes cancel
   bool print_warnings = true;                    // warnings go to stderr as they happen
+  // Called from the serial writer node once per shape, after its file is committed (status
+  // kDone) or abandoned (any failure), in the order shapes close. A batch appends its summary
+  // record here, so a finished shape is on record before the next one closes. Must not throw.
+  std::function<void(const ShapeState&)> on_shape_closed;
 };
 
 // Runs every job through read -> prepare -> sample -> geodesic tables -> write and returns
