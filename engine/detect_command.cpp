@@ -1,0 +1,115 @@
+#include "engine/detect_command.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include "engine/detect_graph.h"
+#include "engine/detect_options.h"
+#include "engine/exit_codes.h"
+#include "engine/interrupt.h"
+
+namespace rsym {
+namespace {
+
+void print_summary(const ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  const auto& mesh = shape.prepared.mesh;
+  const std::size_t samples = shape.samples.sample_vertex.size();
+  std::printf("rsym detect: %s -> %s\n", shape.job.input.c_str(), shape.job.output_path.c_str());
+  std::printf("  mesh       %d vertices, %d faces, %d component(s), area scale %.6g%s\n",
+              mesh.num_vertices(), mesh.num_faces(), shape.prepared.num_components,
+              shape.prepared.area_scale,
+              shape.prepared.remesh_edge_length_used > 0 ? " (remeshed)" : "");
+  std::printf("  scales     R = %.4f, r = %.4f, s = %.4f, R_t = %.4f (area %.0f)\n",
+              p.intrinsic_radius(), p.radius(), p.spacing(), p.table_radius(), p.target_area);
+  std::printf("  samples    %zu%s\n", samples,
+              shape.samples.every_vertex_is_sample ? " (every vertex: mesh coarser than s)" : "");
+  std::printf("  geodesics  %lld table entries, %.1f per sample\n", shape.table_entries,
+              samples ? double(shape.table_entries) / samples : 0.0);
+  std::array<long, 4> classes{};
+  for (std::uint8_t t : shape.slippability) ++classes[std::min<int>(t, 3)];
+  std::printf("  slippage   threshold %.3g: %ld / %ld / %ld / %ld samples 0- / 1- / 2- / 3-slippable\n",
+              p.effective_slippage_threshold(), classes[0], classes[1], classes[2], classes[3]);
+  std::printf("  time       ");
+  double total = 0;
+  for (int s = 0; s < kNumStages; ++s) {
+    std::printf("%s%s %.3f s", s ? ", " : "", stage_name(s), shape.stage_seconds[s]);
+    total += shape.stage_seconds[s];
+  }
+  std::printf(" (total %.3f s)\n", total);
+}
+
+}  // namespace
+
+std::string joined_command_line(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    if (i) line += ' ';
+    line += argv[i];
+  }
+  return line;
+}
+
+int exit_code_for(ShapeStatus status) {
+  switch (status) {
+    case ShapeStatus::kDone: return kExitSuccess;
+    case ShapeStatus::kInvalidInput: return kExitInvalidInput;
+    case ShapeStatus::kOutputFailed: return kExitOutputFailed;
+    case ShapeStatus::kSolverFailed: return kExitSolverFailed;
+    case ShapeStatus::kCancelled: return kExitInterrupted;
+    case ShapeStatus::kRunning: break;
+  }
+  return kExitSolverFailed;
+}
+
+void add_detect_command(CLI::App& app, DetectCommand& detect) {
+  CLI::App* command = app.add_subcommand(
+      "detect", "Analyse one mesh (OFF, OBJ, PLY, STL, or builtin:NAME) into an HDF5 file");
+  command->add_option("mesh", detect.job.input, "Mesh file, or builtin:NAME (see `rsym shapes`)")
+      ->required();
+  command->add_option("-o,--output", detect.job.output_path,
+                      "Output HDF5 file (written as OUT.tmp, then renamed)")
+      ->required();
+  add_detect_parameter_options(*command, detect.job.parameters);
+  command->add_option("--threads", detect.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
+  command->add_flag("-q,--quiet", detect.quiet, "no progress line and no summary");
+  detect.command = command;
+}
+
+int run_detect_command(DetectCommand& detect, const std::string& command_line) {
+  const std::atomic<bool>& interrupted = install_interrupt_handlers();
+  const int parallelism = detect.threads > 0 ? detect.threads : tbb::info::default_concurrency();
+  tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, parallelism);
+
+  ShapeJob& job = detect.job;
+  job.name = job.input;
+  job.command_line = command_line;
+  if (!detect.quiet) {
+    std::printf("rsym %s: detect %s -o %s, threads %d, parameters %s\n", RSYM_VERSION,
+                job.input.c_str(), job.output_path.c_str(), parallelism,
+                job.parameters.to_json().c_str());
+    std::fflush(stdout);
+  }
+  ProgressLine progress(!detect.quiet);
+  DetectGraphOptions options;
+  options.max_shapes_in_flight = 1;
+  options.progress = &progress;
+  options.interrupted = &interrupted;
+  const std::vector<ShapePtr> results = run_detect_graph({job}, options);
+  const ShapeState& shape = *results.front();
+  if (shape.status() != ShapeStatus::kDone) {
+    std::fprintf(stderr, "rsym: error: %s\n", shape.error().c_str());
+    return exit_code_for(shape.status());
+  }
+  if (!detect.quiet) print_summary(shape);
+  return kExitSuccess;
+}
+
+}  // namespace rsym
