@@ -81,6 +81,7 @@ void run_stage(ShapeState& shape, int stage, const std::atomic<bool>* interrupte
     shape.fail(ShapeStatus::kCancelled, "interrupted");
     return;
   }
+  shape.current_stage = stage;
   const auto start = Clock::now();
   try {
     body();
@@ -246,6 +247,10 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
                                        const DetectGraphOptions& options) {
   std::vector<ShapePtr> shapes;
   for (const ShapeJob& job : jobs) shapes.push_back(std::make_shared<ShapeState>(job));
+  return run_detect_graph(std::move(shapes), options);
+}
+
+std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const DetectGraphOptions& options) {
   const std::atomic<bool>* interrupted = options.interrupted;
   ResultWriterState writer_state;
 
@@ -397,6 +402,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         auto& slot = writer_state.open[&shape];
         const auto start = Clock::now();
         const bool finishing = message.block == WriterMessage::kShapeFinished;
+        if (finishing) shape.current_stage = kStageWrite;
         if (!shape.failed()) {
           try {
             ResultFileWriter& file = ensure_open(slot, shape);
@@ -434,6 +440,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         shape.rows = std::vector<GeodesicRow>();  // later stages have what they need
         shape.mark_done();
         if (options.on_shape_closed) options.on_shape_closed(shape);
+        if (options.release_closed_shapes) shape.release_arrays();
         std::get<0>(out).try_put(flow::continue_msg());
       });
 

@@ -20,6 +20,9 @@ struct DetectGraphOptions {
   // kDone) or abandoned (any failure), in the order shapes close. A batch appends its summary
   // record here, so a finished shape is on record before the next one closes. Must not throw.
   std::function<void(const ShapeState&)> on_shape_closed;
+  // After on_shape_closed, free the shape's arrays (ShapeState::release_arrays), so memory
+  // stays bounded by the shapes in flight however long the job list (rsym batch).
+  bool release_closed_shapes = false;
 };
 
 // Runs every job through read -> prepare -> sample -> geodesic tables -> write and returns
@@ -27,5 +30,9 @@ struct DetectGraphOptions {
 // A failing shape never stops the others; its output file is never left behind.
 std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
                                        const DetectGraphOptions& options);
+
+// The same on states made by the caller (one per job, status kRunning), who can then watch
+// them while the graph runs (progress); returns `shapes`.
+std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const DetectGraphOptions& options);
 
 }  // namespace rsym

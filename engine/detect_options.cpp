@@ -64,7 +64,9 @@ void add_detect_parameter_options(CLI::App& command, DetectParameters& parameter
     if (field.integer) option = command.add_option(field.flag, parameters.*field.integer, field.help);
     if (field.unsigned_integer)
       option = command.add_option(field.flag, parameters.*field.unsigned_integer, field.help);
-    if (!field.unsigned_integer) option->check(CLI::Range(field.min, field.max));
+    if (field.real) option->check(CLI::Range(field.min, field.max));
+    if (field.integer)
+      option->check(CLI::Range(static_cast<int>(field.min), static_cast<int>(field.max)));
     if (field.show_default) option->capture_default_str();
   }
 }

@@ -5,8 +5,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/batch_command.h"
 #include "engine/detect_command.h"
 #include "engine/exit_codes.h"
+#include "engine/merge_command.h"
 #include "engine/results_commands.h"
 #include "kernels/shape_generators.h"
 
@@ -17,6 +19,10 @@ int main(int argc, char** argv) {
 
   rsym::DetectCommand detect;
   rsym::add_detect_command(app, detect);
+  rsym::BatchCommand batch;
+  rsym::add_batch_command(app, batch);
+  rsym::MergeCommand merge;
+  rsym::add_merge_command(app, merge);
 
   std::string results_path, field = "slippability", ply_path;
   double new_threshold = 0;
@@ -50,5 +56,7 @@ int main(int argc, char** argv) {
 
   const std::string command_line = rsym::joined_command_line(argc, argv);
   if (detect.command->parsed()) return rsym::run_detect_command(detect, command_line);
+  if (batch.command->parsed()) return rsym::run_batch_command(batch, command_line);
+  if (merge.command->parsed()) return rsym::run_merge_command(merge);
   return rsym::kExitUsage;
 }

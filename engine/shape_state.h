@@ -73,6 +73,7 @@ struct ShapeState {
   std::atomic<int> slippage_blocks_remaining{0};
 
   std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape
+  std::atomic<int> current_stage{-1};  // the stage last entered (-1: not started), for progress
   std::vector<std::string> warnings;
 
   // The first failure wins; later stages see failed() and pass the shape on untouched.
@@ -97,6 +98,21 @@ struct ShapeState {
   std::string error() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return error_;
+  }
+
+  // Frees the per-shape arrays (meshes, samples, tables, slippage) once the shape is closed and
+  // reported, so a long batch holds only the small state of finished shapes. Counts, times,
+  // status and warnings stay.
+  void release_arrays() {
+    input_mesh = TriangleMesh();
+    prepared = PreparedMesh();
+    halfedge.reset();
+    samples = PoissonSamplingResult();
+    rows = std::vector<GeodesicRow>();
+    solvers.reset();
+    slippage = SlippageResult();
+    slippability = std::vector<std::uint8_t>();
+    slippage_solvers.reset();
   }
 
  private:

@@ -634,6 +634,19 @@ void Hdf5Writer::remove(const std::string& path) {
     throw OutputException(path_ + ": cannot remove " + p + hdf5_reason());
 }
 
+void Hdf5Writer::write_external_link(const std::string& link_path, const std::string& target_file,
+                                     const std::string& target_object) {
+  const std::string p = normalize(link_path);
+  require_open(state_, p, "link " + p);
+  if (p == "/") throw OutputException(path_ + ": the root group cannot be a link");
+  if (link_exists(state_->file, p) && H5Ldelete(state_->file, p.c_str(), H5P_DEFAULT) < 0)
+    throw OutputException(path_ + ": cannot replace link " + p + hdf5_reason());
+  Handle lcpl = link_create_plist();
+  if (H5Lcreate_external(target_file.c_str(), normalize(target_object).c_str(), state_->file, p.c_str(),
+                         lcpl.get(), H5P_DEFAULT) < 0)
+    throw OutputException(path_ + ": cannot create link " + p + " -> " + target_file + hdf5_reason());
+}
+
 // ---- Hdf5Reader -----------------------------------------------------------------------------
 
 Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {

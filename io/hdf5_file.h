@@ -177,6 +177,12 @@ class Hdf5Writer {
   bool has(const std::string& path) const;  // a group or dataset exists at path
   void remove(const std::string& path);     // unlinks a group or dataset; no-op if absent
 
+  // An external link at link_path (parent groups created) to target_object in target_file;
+  // replaces an existing link. A relative target_file is resolved by HDF5 when the link is
+  // followed (see io/index_file.h for the rule rsym relies on). The target need not exist yet.
+  void write_external_link(const std::string& link_path, const std::string& target_file,
+                           const std::string& target_object = "/");
+
  private:
   void write_dataset_raw(const std::string& path, hdf5_detail::ElementType type, const void* data,
                          std::size_t rows, std::size_t cols);

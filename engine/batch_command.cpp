@@ -1,0 +1,374 @@
+#include "engine/batch_command.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include <fnmatch.h>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include "engine/batch_results.h"
+#include "engine/batch_summary.h"
+#include "engine/dataset_manifest.h"
+#include "engine/detect_graph.h"
+#include "engine/detect_options.h"
+#include "engine/exit_codes.h"
+#include "engine/interrupt.h"
+#include "io/hdf5_file.h"
+#include "io/sha256.h"
+
+namespace rsym {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// "K/N" with 0 <= K < N; false when malformed.
+bool parse_shard(const std::string& text, int& shard, int& num_shards) {
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &shard, &num_shards, &rest) != 2) return false;
+  return num_shards >= 1 && shard >= 0 && shard < num_shards;
+}
+
+// Why the results file at `output` cannot be reused for this input and these parameters;
+// empty when it can (docs/BATCH.md, "Resume").
+std::string stale_reason(const std::string& output, const std::string& input, const std::string& parameters_json) {
+  std::error_code error;
+  if (!fs::exists(output, error)) return "no results file";
+  try {
+    Hdf5Reader file(output);
+    const std::string version = file.read_string_attribute("/", "rsym_version");
+    if (version != RSYM_VERSION) return "written by rsym " + version;
+    if (file.read_string_attribute("/", "parameters") != parameters_json) return "parameters changed";
+    if (file.read_string_attribute("/", "input_sha256") != sha256_file_hex(input)) return "input changed";
+  } catch (const InvalidInputException& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// One selected manifest entry and what this run does with it.
+struct PlannedShape {
+  const ManifestEntry* entry = nullptr;
+  SummaryContext context;
+  std::string input;        // mesh path resolved against the data root
+  std::string output;       // RESULTS/set/shape.h5
+  DetectParameters parameters;
+  bool up_to_date = false;  // --resume and the results file matches: skipped
+};
+
+std::string format_duration(double seconds) {
+  char text[32];
+  const long s = std::lround(std::max(0.0, seconds));
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(text, sizeof text, "%lds", s);
+  return text;
+}
+
+// Shapes done / total, the stage of each shape in flight, and an ETA from the mean time per
+// closed shape; refreshed by a thread while the graph runs.
+class BatchProgress {
+ public:
+  BatchProgress(const std::vector<ShapePtr>& shapes, bool enabled)
+      : shapes_(shapes), closed_(shapes.size()), line_(enabled, 10.0), start_(Clock::now()) {}
+
+  void start() {
+    thread_ = std::thread([this] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      while (!stop_) {
+        line_.show(text());
+        wake_.wait_for(lock, line_.on_terminal() ? std::chrono::milliseconds(250) : std::chrono::seconds(1));
+      }
+    });
+  }
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    line_.clear();
+  }
+  ~BatchProgress() { stop(); }
+
+  void closed(std::size_t index, bool failed) {
+    closed_[index] = true;
+    ++num_closed_;
+    if (failed) ++num_failed_;
+  }
+  // Prints a message line without garbling the live line.
+  void message(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    line_.clear();
+    std::fprintf(stderr, "%s\n", text.c_str());
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string text() const {
+    const std::size_t total = shapes_.size(), done = num_closed_;
+    std::string text = "rsym batch: " + std::to_string(done) + "/" + std::to_string(total) + " shapes";
+    if (num_failed_) text += " (" + std::to_string(num_failed_.load()) + " failed)";
+    std::string in_flight;
+    int shown = 0, more = 0;
+    for (std::size_t i = 0; i < total; ++i) {
+      const int stage = shapes_[i]->current_stage;
+      if (stage < 0 || closed_[i]) continue;
+      if (shown++ < 3) in_flight += (in_flight.empty() ? "" : ", ") + shapes_[i]->job.name + " " + stage_name(stage);
+      else ++more;
+    }
+    if (!in_flight.empty()) text += ", in flight: " + in_flight;
+    if (more) text += " +" + std::to_string(more);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (done > 0 && done < total) text += ", ETA " + format_duration(elapsed / done * (total - done));
+    text += ", elapsed " + format_duration(elapsed);
+    return text;
+  }
+
+  const std::vector<ShapePtr>& shapes_;
+  std::vector<std::atomic<bool>> closed_;
+  std::atomic<std::size_t> num_closed_{0}, num_failed_{0};
+  ProgressLine line_;
+  Clock::time_point start_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+// The summary this run starts from: the latest record of every shape it does not run, a
+// record (kept, or re-created from the file) for every shape it skips, none for the shapes it
+// runs. May clear up_to_date of a shape whose file cannot be summarized.
+std::vector<SummaryLine> starting_summary(const std::string& summary_path, std::vector<PlannedShape>& plan) {
+  std::map<std::string, PlannedShape*> planned;
+  for (PlannedShape& shape : plan) planned[shape.entry->key()] = &shape;
+  std::vector<SummaryLine> records;
+  std::set<std::string> recorded;
+  for (const SummaryLine& record : latest_record_per_shape(read_summary_file(summary_path))) {
+    const auto it = planned.find(record.key.key());
+    const bool reusable = record.key.status == status_name(ShapeStatus::kDone) ||
+                          record.key.status == kStatusSkippedResume;
+    if (it != planned.end() && !(it->second->up_to_date && reusable)) continue;
+    records.push_back(record);
+    recorded.insert(record.key.key());
+  }
+  for (PlannedShape& shape : plan) {
+    if (!shape.up_to_date || recorded.count(shape.entry->key())) continue;
+    try {
+      const std::string json = summary_record_from_file(shape.output, shape.context);
+      records.push_back({*parse_summary_key(json), json});
+    } catch (const InvalidInputException&) {
+      shape.up_to_date = false;
+    }
+  }
+  return records;
+}
+
+}  // namespace
+
+void add_batch_command(CLI::App& app, BatchCommand& batch) {
+  CLI::App* command = app.add_subcommand(
+      "batch", "Analyse every shape of a dataset manifest into RESULTS/ (docs/BATCH.md)");
+  command->add_option("manifest", batch.manifest_path, "dataset manifest (datasets.txt)")->required();
+  command->add_option("-o,--output", batch.results_dir, "results directory")->required();
+  command->add_option("--data-root", batch.data_root,
+                      "directory the manifest's paths are relative to "
+                      "(default: ../shared/datasets next to the manifest if present, else its directory)");
+  command->add_option("--threads", batch.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
+  command->add_option("--shapes-in-flight", batch.shapes_in_flight,
+                      "shapes held in memory at once (their per-sample jobs share the cores)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  command->add_flag("--resume", batch.resume,
+                    "skip shapes whose results file matches the input hash, parameters and version");
+  command->add_option("--shard", batch.shard,
+                      "run only shapes i with i % N == K (K/N, 0 <= K < N; e.g. SLURM_ARRAY_TASK_ID/N); "
+                      "writes summary.shard-K-of-N.ndjson and no index (see rsym merge)")
+      ->check([](const std::string& text) {
+        int k = 0, n = 0;
+        return parse_shard(text, k, n) ? std::string() : "expected K/N with 0 <= K < N, got '" + text + "'";
+      });
+  command->add_option("--only", batch.only, "only shapes whose set/shape matches this glob, e.g. 'scape/*'");
+  command->add_flag("-q,--quiet", batch.quiet, "no header, progress or final line");
+  add_detect_parameter_options(*command, batch.parameters);
+  batch.command = command;
+}
+
+int run_batch_command(BatchCommand& batch, const std::string& command_line) {
+  int shard = 0, num_shards = 0;
+  if (!batch.shard.empty() && !parse_shard(batch.shard, shard, num_shards)) return kExitUsage;
+
+  DatasetManifest manifest;
+  try {
+    manifest = read_dataset_manifest(batch.manifest_path);
+  } catch (const ManifestException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitInvalidInput;
+  }
+  const std::string data_root = batch.data_root.empty() ? manifest.default_data_root : batch.data_root;
+
+  // Selection: --only first, then every N-th of what is left, so shards split the filtered list.
+  std::vector<const ManifestEntry*> selected;
+  for (const ManifestEntry& entry : manifest.entries)
+    if (batch.only.empty() || fnmatch(batch.only.c_str(), entry.key().c_str(), 0) == 0) selected.push_back(&entry);
+  if (num_shards > 0) {
+    std::vector<const ManifestEntry*> mine;
+    for (std::size_t i = 0; i < selected.size(); ++i)
+      if (static_cast<int>(i % num_shards) == shard) mine.push_back(selected[i]);
+    selected.swap(mine);
+  }
+
+  const fs::path results(batch.results_dir);
+  const std::string summary_path = (results / summary_file_name(shard, num_shards)).string();
+  std::vector<PlannedShape> plan;
+  std::vector<std::string> redo_reasons;
+  try {
+    fs::create_directories(results);
+    for (const ManifestEntry* entry : selected) {
+      PlannedShape shape;
+      shape.entry = entry;
+      shape.context = {entry->set, entry->shape, entry->mesh_path, shape_output_relative(entry->set, entry->shape)};
+      shape.input = resolve_data_path(data_root, entry->mesh_path);
+      shape.output = (results / shape.context.output).string();
+      shape.parameters = entry_parameters(*entry, batch.parameters);
+      fs::create_directories(results / entry->set);
+      fs::remove(shape.output + ".tmp");  // left by a killed run
+      if (batch.resume) {
+        const std::string reason = stale_reason(shape.output, shape.input, shape.parameters.to_json());
+        shape.up_to_date = reason.empty();
+        if (!shape.up_to_date && reason != "no results file") redo_reasons.push_back(entry->key() + ": " + reason);
+      }
+      plan.push_back(std::move(shape));
+    }
+  } catch (const fs::filesystem_error& e) {
+    std::fprintf(stderr, "rsym: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
+    return kExitOutputFailed;
+  }
+
+  std::unique_ptr<SummaryAppender> appender;
+  try {
+    write_summary_file(summary_path, starting_summary(summary_path, plan));
+    appender = std::make_unique<SummaryAppender>(summary_path);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitOutputFailed;
+  }
+
+  std::vector<ShapePtr> shapes;
+  std::vector<const PlannedShape*> planned_of_shape;
+  std::map<const ShapeState*, std::size_t> index_of;
+  for (const PlannedShape& planned : plan) {
+    if (planned.up_to_date) continue;
+    ShapeJob job;
+    job.name = planned.entry->key();
+    job.input = planned.input;
+    job.output_path = planned.output;
+    job.command_line = command_line;
+    job.parameters = planned.parameters;
+    index_of[shapes.emplace_back(std::make_shared<ShapeState>(job)).get()] = planned_of_shape.size();
+    planned_of_shape.push_back(&planned);
+  }
+  const std::size_t skipped = plan.size() - shapes.size();
+
+  const int parallelism = batch.threads > 0 ? batch.threads : tbb::info::default_concurrency();
+  if (!batch.quiet) {
+    std::printf("rsym %s: batch %s -> %s: %zu shapes selected", RSYM_VERSION, batch.manifest_path.c_str(),
+                batch.results_dir.c_str(), plan.size());
+    if (num_shards) std::printf(" (shard %d/%d)", shard, num_shards);
+    std::printf(", %zu up to date, %zu to run; data root %s, threads %d, %d shapes in flight\n", skipped,
+                shapes.size(), data_root.c_str(), parallelism, batch.shapes_in_flight);
+    for (const std::string& reason : redo_reasons) std::printf("  redo %s\n", reason.c_str());
+    std::fflush(stdout);
+  }
+
+  const std::atomic<bool>& interrupted = install_interrupt_handlers();
+  tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, parallelism);
+  BatchProgress progress(shapes, !batch.quiet);
+  std::map<std::string, int> status_counts;
+  std::string append_error;
+
+  DetectGraphOptions options;
+  options.max_shapes_in_flight = batch.shapes_in_flight;
+  options.interrupted = &interrupted;
+  options.print_warnings = false;  // printed below, between progress updates
+  options.release_closed_shapes = true;
+  options.on_shape_closed = [&](const ShapeState& shape) {
+    const std::size_t index = index_of.at(&shape);
+    const PlannedShape& planned = *planned_of_shape[index];
+    const ShapeStatus status = shape.status();
+    const bool failed = status != ShapeStatus::kDone;
+    // A failed shape leaves no results file, not even an older one, so files match done records.
+    if (failed) {
+      std::error_code error;
+      fs::remove(planned.output, error);
+    }
+    try {
+      appender->append(summary_record_json(shape, planned.context));
+    } catch (const OutputException& e) {
+      if (append_error.empty()) append_error = e.what();
+    }
+    ++status_counts[status_name(status)];
+    progress.closed(index, failed);
+    for (const std::string& warning : shape.warnings) progress.message("rsym: warning: " + warning);
+    if (failed && status != ShapeStatus::kCancelled)
+      progress.message("rsym: error: " + shape.job.name + " (" + status_name(status) + "): " + shape.error());
+  };
+
+  if (!shapes.empty()) {
+    progress.start();
+    run_detect_graph(shapes, options);
+  }
+  progress.stop();
+  appender.reset();
+
+  int links = -1;
+  std::string index_error;
+  if (num_shards == 0) {
+    try {
+      links = write_results_index(results.string(), read_summary_file(summary_path));
+    } catch (const std::runtime_error& e) {
+      index_error = e.what();
+    }
+  }
+
+  const int done = status_counts["done"];
+  const int failed = static_cast<int>(shapes.size()) - done;  // includes cancelled and never started
+  if (!batch.quiet) {
+    std::printf("rsym batch: %zu run: %d done", shapes.size(), done);
+    for (const auto& [status, count] : status_counts)
+      if (status != "done") std::printf(", %d %s", count, status.c_str());
+    const int not_started = static_cast<int>(shapes.size()) -
+                            std::accumulate(status_counts.begin(), status_counts.end(), 0,
+                                            [](int sum, const auto& kv) { return sum + kv.second; });
+    if (not_started) std::printf(", %d not started", not_started);
+    std::printf("; %zu up to date; summary %s", skipped, summary_path.c_str());
+    if (links >= 0) std::printf(", index %s (%d shapes)", (results / kIndexFileName).c_str(), links);
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  if (!append_error.empty()) std::fprintf(stderr, "rsym: error: %s\n", append_error.c_str());
+  if (!index_error.empty()) std::fprintf(stderr, "rsym: error: %s\n", index_error.c_str());
+  if (interrupted) {
+    std::fprintf(stderr, "rsym: interrupted: finished shapes kept, shapes in flight removed\n");
+    return kExitInterrupted;
+  }
+  if (!append_error.empty() || !index_error.empty()) return kExitOutputFailed;
+  return failed > 0 ? kExitSomeShapesFailed : kExitSuccess;
+}
+
+}  // namespace rsym
