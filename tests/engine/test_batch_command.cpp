@@ -149,6 +149,37 @@ void append_to_manifest_line(const fs::path& manifest, const std::string& prefix
   for (const std::string& line : lines) out << line << (line.rfind(prefix, 0) == 0 ? text : "") << '\n';
 }
 
+// Starts `rsym batch` on `data` (one thread, one shape at a time, so shapes remain when the
+// signal lands), waits until the summary holds a record, sends `signal` and waits for the
+// process. Returns its wait status; records_at_signal is how many records there were.
+int run_batch_until_first_record(const Dataset& data, const fs::path& results, int signal,
+                                 std::size_t& records_at_signal) {
+  const std::string command = "exec " + rsym_binary() + " " +
+                              batch_arguments(data, results, "-q --threads 1 --shapes-in-flight 1") +
+                              " >/dev/null 2>&1";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  bool exited = false;
+  records_at_signal = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline && !exited) {
+    records_at_signal = lines_of(results / "summary.ndjson").size();
+    if (records_at_signal >= 1) break;
+    exited = waitpid(pid, &status, WNOHANG) == pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!exited) {
+    kill(pid, signal);
+    waitpid(pid, &status, 0);
+  }
+  return status;
+}
+
 }  // namespace
 
 TEST_CASE("batch records a broken shape with its error and finishes the others", "[engine][batch]") {
@@ -220,34 +251,15 @@ TEST_CASE("batch --resume skips up-to-date shapes and redoes a shape whose param
 TEST_CASE("batch killed with SIGKILL and resumed has every shape once and valid files", "[engine][batch]") {
   const Dataset data = make_dataset("batch-kill", 6, false);
   const fs::path results = data.dir / "results", summary = results / "summary.ndjson";
-  // One thread and one shape at a time, so the kill lands while shapes remain.
-  const std::string command = "exec " + rsym_binary() + " " +
-                              batch_arguments(data, results, "-q --threads 1 --shapes-in-flight 1") +
-                              " >/dev/null 2>&1";
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   std::size_t records_at_kill = 0;
-  int status = 0;
-  bool exited = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline && !exited) {
-    records_at_kill = lines_of(summary).size();
-    if (records_at_kill >= 1) break;
-    exited = waitpid(pid, &status, WNOHANG) == pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (!exited) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-  }
+  const int status = run_batch_until_first_record(data, results, SIGKILL, records_at_kill);
   INFO("wait status " << status);
   REQUIRE(WIFSIGNALED(status));  // killed, not finished
   REQUIRE(records_at_kill >= 1);
   REQUIRE(records_at_kill < data.good.size());
+  // What a kill in the writer leaves besides: a temporary results file.
+  fs::create_directories(results / "tori");
+  std::ofstream(results / "tori" / "s5.h5.tmp") << "partial";
 
   const CommandResult r = run_rsym(batch_arguments(data, results, "--resume"), data.dir / "resume");
   INFO(r.out << r.err);
@@ -256,6 +268,28 @@ TEST_CASE("batch killed with SIGKILL and resumed has every shape once and valid 
   CHECK(keys_of(records) == std::set<std::string>(data.good.begin(), data.good.end()));
   CHECK(lines_of(summary).size() == data.good.size());
   for (const auto& [key, record] : records) CHECK(record.status == "done");
+  check_results_directory(results, records);
+}
+
+TEST_CASE("batch stopped by SIGINT keeps finished shapes, removes the ones in flight, exits 130",
+          "[engine][batch]") {
+  const Dataset data = make_dataset("batch-interrupt", 6, false);
+  const fs::path results = data.dir / "results";
+  std::size_t records_at_signal = 0;
+  const int status = run_batch_until_first_record(data, results, SIGINT, records_at_signal);
+  REQUIRE(records_at_signal >= 1);
+  REQUIRE(records_at_signal < data.good.size());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == kExitInterrupted);
+  const std::map<std::string, Record> records = read_summary(results / "summary.ndjson");
+  CHECK(records.size() < data.good.size());
+  int done = 0;
+  for (const auto& [key, record] : records) {
+    INFO(key);
+    CHECK((record.status == "done" || record.status == "cancelled"));
+    done += record.status == "done";
+  }
+  CHECK(done >= 1);
   check_results_directory(results, records);
 }
 
