@@ -2,9 +2,11 @@
 // external links to the root group of each shape's results file RESULTS/<set>/<shape>.h5, so
 // a reader opens one file and reaches every shape (h5py: index["tosca_isometric/cat0"]).
 //
-// Link targets are stored relative to the index ("<set>/<shape>.h5"). HDF5 resolves a relative
-// target against the directory of the file holding the link when it is not found relative to
-// the working directory, so the directory can be moved or copied as a whole.
+// Link targets are stored relative to the index ("<set>/<shape>.h5"). HDF5 looks for a relative
+// target (after HDF5_EXT_PREFIX and any H5Pset_elink_prefix) in the directory of the file
+// holding the link, then in the working directory, so RESULTS/ can be moved or copied whole.
+// HDF5 refuses to follow a link into a file the process already has open with another
+// close degree: close a shape file before reaching it through the index.
 #pragma once
 
 #include <string>
