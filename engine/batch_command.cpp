@@ -124,6 +124,10 @@ class BatchProgress {
     const std::size_t total = shapes_.size(), done = num_closed_;
     std::string text = "rsym batch: " + std::to_string(done) + "/" + std::to_string(total) + " shapes";
     if (num_failed_) text += " (" + std::to_string(num_failed_.load()) + " failed)";
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (done > 0 && done < total) text += ", ETA " + format_duration(elapsed / done * (total - done));
+    text += ", elapsed " + format_duration(elapsed);
+    // Last, as a terminal line is cut at the terminal's width.
     std::string in_flight;
     int shown = 0, more = 0;
     for (std::size_t i = 0; i < total; ++i) {
@@ -132,11 +136,8 @@ class BatchProgress {
       if (shown++ < 3) in_flight += (in_flight.empty() ? "" : ", ") + shapes_[i]->job.name + " " + stage_name(stage);
       else ++more;
     }
-    if (!in_flight.empty()) text += ", in flight: " + in_flight;
+    if (!in_flight.empty()) text += "; in flight: " + in_flight;
     if (more) text += " +" + std::to_string(more);
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (done > 0 && done < total) text += ", ETA " + format_duration(elapsed / done * (total - done));
-    text += ", elapsed " + format_duration(elapsed);
     return text;
   }
 

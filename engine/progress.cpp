@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 namespace rsym {
@@ -20,8 +21,15 @@ void ProgressLine::show(const std::string& text, bool force) {
   if (!force && shown_ && now - last_ < interval) return;
   last_ = now;
   shown_ = true;
-  if (active_) std::fprintf(stderr, "\r\033[K%s", text.c_str());
-  else std::fprintf(stderr, "%s\n", text.c_str());
+  if (active_) {
+    // A line wider than the terminal would wrap, and \r would no longer return to its start.
+    winsize size{};
+    const bool known = ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1;
+    const std::string shown = known && text.size() >= size.ws_col ? text.substr(0, size.ws_col - 1) : text;
+    std::fprintf(stderr, "\r\033[K%s", shown.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
   std::fflush(stderr);
 }
 
