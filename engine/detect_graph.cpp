@@ -99,6 +99,7 @@ void run_stage(ShapeState& shape, int stage, const std::atomic<bool>* interrupte
     shape.fail(ShapeStatus::kCancelled, "interrupted");
     return;
   }
+  shape.current_stage = stage;
   const auto start = Clock::now();
   try {
     body();
@@ -261,12 +262,21 @@ void find_candidates_stage(ShapeState& shape) {
   for (int s = 0; s < num_samples; ++s)
     if (shape.slippability[s] == 0) non_slippable.push_back(s);
   shape.non_slippable_samples = static_cast<int>(non_slippable.size());
+  // Most rigid first: the larger the third eigenvalue mu3 of Eq. 9, the farther the disk is
+  // from any continuous isometry (Section 3.2), and the more distinctive its descriptor. On the
+  // arms body the tips have median mu3 1.5e-3 to 2.2e-3, the body 2.8e-4 (measured).
   const double thinning = p.candidate_spacing_fraction * p.radius();
+  const int third = std::min<int>(2, static_cast<int>(shape.slippage.eigenvalues.cols()) - 1);
+  auto rigidity = [&](int s) {
+    const double mu3 = third >= 0 ? shape.slippage.eigenvalues(s, third) : 0.0;
+    return std::isfinite(mu3) ? mu3 : 0.0;
+  };
+  std::stable_sort(non_slippable.begin(), non_slippable.end(),
+                   [&](int a, int b) { return rigidity(a) > rigidity(b); });
   std::vector<char> taken(num_samples, 0);
   std::vector<int> chosen;
-  for (int index : seeded_permutation(static_cast<int>(non_slippable.size()), p.seed)) {
+  for (int s : non_slippable) {
     if (static_cast<int>(chosen.size()) >= p.max_candidates) break;
-    const int s = non_slippable[index];
     const GeodesicRow& row = shape.rows[s];
     bool near_taken = false;
     for (std::size_t j = 0; j < row.neighbor.size() && !near_taken; ++j)
@@ -275,9 +285,12 @@ void find_candidates_stage(ShapeState& shape) {
     taken[s] = 1;
     chosen.push_back(s);
   }
+  std::vector<int> rank(num_samples, num_samples);  // position in the rigidity order
+  for (std::size_t i = 0; i < chosen.size(); ++i) rank[chosen[i]] = static_cast<int>(i);
   std::sort(chosen.begin(), chosen.end());
   DiscreteCandidatesOptions candidates;
   candidates.radius = p.radius();
+  candidates.max_directions_per_pair = p.alignments_per_pair;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
                                               chosen, candidates);
   const double spacing = effective_sample_spacing(shape.rows);
@@ -288,18 +301,23 @@ void find_candidates_stage(ShapeState& shape) {
   growing.epsilon = shape.epsilon;
   growing.spacing = spacing;
   growing.max_region = p.max_region;
+  growing.max_growth_distance = p.growth_radius_factor * p.radius();
   const std::vector<GeodesicRow>* rows = &shape.rows;
   shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
       [rows, growing] { return RegionGrowingSolver(*rows, growing); });
   SeedCoverageOptions coverage;
   coverage.position_tolerance = p.coverage_spacings * spacing;
   shape.coverage = std::make_unique<SeedCoverage>(shape.rows, coverage);
-  // Best seeds first (smallest disk-wide WKM mismatch): the map a good seed grows explains
-  // the worse seeds of the same symmetry, which are then never grown.
+  // Best seeds first: the most rigid source, then the closest descriptors, then the smallest
+  // disk-wide WKM mismatch. The map a good seed grows explains the worse seeds of the same
+  // symmetry, which are never grown.
   const std::vector<RegionGrowingSeed>& seeds = shape.candidates.seeds;
   shape.seed_order.resize(seeds.size());
   std::iota(shape.seed_order.begin(), shape.seed_order.end(), 0);
   std::stable_sort(shape.seed_order.begin(), shape.seed_order.end(), [&](int a, int b) {
+    if (rank[seeds[a].source] != rank[seeds[b].source]) return rank[seeds[a].source] < rank[seeds[b].source];
+    if (seeds[a].descriptor_distance != seeds[b].descriptor_distance)
+      return seeds[a].descriptor_distance < seeds[b].descriptor_distance;
     return seeds[a].direction_distance < seeds[b].direction_distance;
   });
   shape.next_seed = 0;
@@ -362,6 +380,13 @@ void embed_symmetries_stage(ShapeState& shape) {
   embedding.sigma = p.sfe_sigma;
   embedding.diameter = 2 * p.intrinsic_radius();
   embedding.num_eigenpairs = std::min<int>(p.sfe_dimensions, static_cast<int>(shape.rows.size()));
+  // Without pairs C~ is the identity: every sample is its own class and any basis is an
+  // embedding, so /sfe/embedding stays S x 0 rather than an arbitrary basis.
+  if (pairs.empty()) {
+    shape.embedding.coordinates.resize(static_cast<Eigen::Index>(shape.rows.size()), 0);
+    shape.embedding.eigenvalues.resize(0);
+    return;
+  }
   if (embedding.num_eigenpairs > 0) shape.embedding = compute_symmetry_factored_embedding(shape.rows, pairs, embedding);
 }
 
@@ -382,7 +407,6 @@ void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
 void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
   DiscreteRecord record;
   record.candidates = &shape.candidates;
-  record.non_slippable_samples = shape.non_slippable_samples;
   record.epsilon = shape.epsilon;
   file.begin_discrete(record);
 }
@@ -395,6 +419,7 @@ void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vect
 
 void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
   file.end_discrete();
+  file.write_counts("/discrete", discrete_counts(shape));
   file.write_embedding(shape.embedding.coordinates, shape.embedding.eigenvalues,
                        shape.job.parameters.sfe_sigma);
 }
@@ -414,6 +439,10 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
                                        const DetectGraphOptions& options) {
   std::vector<ShapePtr> shapes;
   for (const ShapeJob& job : jobs) shapes.push_back(std::make_shared<ShapeState>(job));
+  return run_detect_graph(std::move(shapes), options);
+}
+
+std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const DetectGraphOptions& options) {
   const std::atomic<bool>* interrupted = options.interrupted;
   ResultWriterState writer_state;
 
@@ -490,7 +519,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         } else if (!shape.failed()) {
           shape.fail(ShapeStatus::kCancelled, "interrupted");
         }
-        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block});
+        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block, nullptr});
         if (--shape.blocks_remaining == 0) {  // the shape's last block: tables complete
           shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
           shape.solvers.reset();
@@ -613,7 +642,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
   });
 
   FinishStage finish_shape(graph, flow::unlimited, [](ShapePtr shape) {
-    return WriterMessage{shape, WriterMessage::kShapeFinished, -1};
+    return WriterMessage{shape, WriterMessage::kShapeFinished, -1, nullptr};
   });
 
   ResultWriter write_results(
@@ -623,6 +652,7 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         auto& slot = writer_state.open[&shape];
         const auto start = Clock::now();
         const bool finishing = message.kind == WriterMessage::kShapeFinished;
+        if (finishing) shape.current_stage = kStageWrite;
         if (!shape.failed()) {
           try {
             ResultFileWriter& file = ensure_open(slot, shape);
@@ -675,6 +705,8 @@ std::vector<ShapePtr> run_detect_graph(const std::vector<ShapeJob>& jobs,
         writer_state.closed.insert(&shape);
         shape.rows = std::vector<GeodesicRow>();  // everything is in the file now
         shape.mark_done();
+        if (options.on_shape_closed) options.on_shape_closed(shape);
+        if (options.release_closed_shapes) shape.release_arrays();
         std::get<0>(out).try_put(flow::continue_msg());
       });
 

@@ -19,14 +19,17 @@ struct DetectParameters {
   double slippage_threshold = -1;  // < 0: default_slippage_threshold(radius_fraction)
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
   double epsilon_factor = 1.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing
-  double candidate_spacing_fraction = 0.5;  // non-slippable samples are thinned to r/2 apart ...
+  double candidate_spacing_fraction = 1.0;  // non-slippable samples are thinned to r apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
-  int max_region = 2000;           // a grown region stops at this many samples (cost bound)
+  int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
+  double growth_radius_factor = 2.5;  // a region grows at most 2.5 r from its seed (cost bound;
+                                   // pairs need their whole r-disk inside, so >= 2 r)
+  int max_region = 4000;           // a grown region stops at this many samples (cost bound)
   int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
                                    // sample spacings of its image (kernels/seed_coverage.h)
-  int max_seeds_grown = 4000;      // cost bound per shape: seeds grown at most (0: no bound)
+  int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most (0: no bound)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

@@ -2,20 +2,34 @@
 
 #include <cstdio>
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 namespace rsym {
 
-ProgressLine::ProgressLine(bool enabled) : active_(enabled && isatty(STDERR_FILENO)) {}
+ProgressLine::ProgressLine(bool enabled, double plain_interval_seconds)
+    : active_(enabled && isatty(STDERR_FILENO)),
+      plain_(enabled && !active_ && plain_interval_seconds > 0),
+      plain_interval_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(plain_interval_seconds))) {}
 
 void ProgressLine::show(const std::string& text, bool force) {
-  if (!active_) return;
+  if (!active_ && !plain_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  if (!force && shown_ && now - last_ < std::chrono::milliseconds(200)) return;
+  const auto interval = active_ ? std::chrono::milliseconds(200) : plain_interval_;
+  if (!force && shown_ && now - last_ < interval) return;
   last_ = now;
   shown_ = true;
-  std::fprintf(stderr, "\r\033[K%s", text.c_str());
+  if (active_) {
+    // A line wider than the terminal would wrap, and \r would no longer return to its start.
+    winsize size{};
+    const bool known = ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1;
+    const std::string shown = known && text.size() >= size.ws_col ? text.substr(0, size.ws_col - 1) : text;
+    std::fprintf(stderr, "\r\033[K%s", shown.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
   std::fflush(stderr);
 }
 

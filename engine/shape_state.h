@@ -109,6 +109,7 @@ struct ShapeState {
   SymmetryFactoredEmbedding embedding;
 
   std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape
+  std::atomic<int> current_stage{-1};  // the stage last entered (-1: not started), for progress
   std::vector<std::string> warnings;
 
   // The first failure wins; later stages see failed() and pass the shape on untouched.
@@ -135,6 +136,28 @@ struct ShapeState {
     return error_;
   }
 
+  // Frees the per-shape arrays (meshes, samples, tables, slippage) once the shape is closed and
+  // reported, so a long batch holds only the small state of finished shapes. Counts, times,
+  // status and warnings stay.
+  void release_arrays() {
+    input_mesh = TriangleMesh();
+    prepared = PreparedMesh();
+    halfedge.reset();
+    samples = PoissonSamplingResult();
+    rows = std::vector<GeodesicRow>();
+    solvers.reset();
+    slippage = SlippageResult();
+    slippability = std::vector<std::uint8_t>();
+    slippage_solvers.reset();
+    candidates = DiscreteCandidates();
+    growers.reset();
+    coverage.reset();
+    seed_order = std::vector<int>();
+    wave = std::vector<WaveSlot>();
+    symmetric_pairs = std::vector<SymmetricPair>();
+    embedding = SymmetryFactoredEmbedding();
+  }
+
  private:
   mutable std::mutex mutex_;
   ShapeStatus status_ = ShapeStatus::kRunning;
@@ -142,5 +165,25 @@ struct ShapeState {
 };
 
 using ShapePtr = std::shared_ptr<ShapeState>;
+
+// The discrete stages' counts by name, from candidates to pairs (Section 4.1): the attributes of
+// /discrete and counts.discrete of a batch summary record use these names (docs/FORMAT.md).
+inline std::vector<std::pair<std::string, long long>> discrete_counts(const ShapeState& shape) {
+  const DiscreteCandidates& c = shape.candidates;
+  return {{"non_slippable_samples", shape.non_slippable_samples},
+          {"candidate_samples", static_cast<long long>(c.candidate_samples.size())},
+          {"pairs_considered", c.pairs_considered},
+          {"pairs_within_tau", c.pairs_within_tau},
+          {"pairs_best_k", c.pairs_best_k},
+          {"pairs_after_pruning", static_cast<long long>(c.pairs_after_descriptor.size())},
+          {"direction_pairs", c.direction_pairs},
+          {"seeds", static_cast<long long>(c.seeds.size())},
+          {"seeds_grown", shape.seeds_grown},
+          {"seeds_explained", shape.seeds_explained},
+          {"seeds_over_cap", shape.seeds_over_cap},
+          {"maps_redundant", shape.maps_redundant},
+          {"maps", shape.maps_found},
+          {"pairs", shape.pairs_found}};
+}
 
 }  // namespace rsym

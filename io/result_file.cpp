@@ -133,14 +133,6 @@ void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
   file_->write_dataset("/discrete/candidate_samples", candidate_samples);
   file_->write_attribute("/discrete", "epsilon", record.epsilon);
-  file_->write_attribute("/discrete", "non_slippable_samples", static_cast<std::int64_t>(record.non_slippable_samples));
-  file_->write_attribute("/discrete", "candidate_samples", static_cast<std::int64_t>(c.candidate_samples.size()));
-  file_->write_attribute("/discrete", "pairs_considered", static_cast<std::int64_t>(c.pairs_considered));
-  file_->write_attribute("/discrete", "pairs_within_tau", static_cast<std::int64_t>(c.pairs_within_tau));
-  file_->write_attribute("/discrete", "pairs_best_k", static_cast<std::int64_t>(c.pairs_best_k));
-  file_->write_attribute("/discrete", "pairs_after_pruning", static_cast<std::int64_t>(c.pairs_after_descriptor.size()));
-  file_->write_attribute("/discrete", "direction_pairs", static_cast<std::int64_t>(c.direction_pairs));
-  file_->write_attribute("/discrete", "seeds", static_cast<std::int64_t>(c.seeds.size()));
   discrete_.reset(new DiscreteStreams{file_->create_appendable<double>("/discrete/maps", 6),
                                       file_->create_appendable<double>("/discrete/pairs", 4), {}});
 }
@@ -167,8 +159,11 @@ void ResultFileWriter::end_discrete() {
   if (!discrete_) return;
   discrete_->maps.close();
   discrete_->pairs.close();
-  file_->write_attribute("/discrete", "maps", static_cast<std::int64_t>(maps_written_));
-  file_->write_attribute("/discrete", "pairs", static_cast<std::int64_t>(pairs_written_));
+}
+
+void ResultFileWriter::write_counts(const std::string& group,
+                                    const std::vector<std::pair<std::string, long long>>& counts) {
+  for (const auto& [name, value] : counts) file_->write_attribute(group, name, static_cast<std::int64_t>(value));
 }
 
 void ResultFileWriter::write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,

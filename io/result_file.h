@@ -50,7 +50,6 @@ struct SlippageRecord {
 // What /discrete starts with (paper Section 4.1).
 struct DiscreteRecord {
   const DiscreteCandidates* candidates = nullptr;
-  int non_slippable_samples = 0;
   double epsilon = 0;
 };
 
@@ -88,6 +87,8 @@ class ResultFileWriter {
   void append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
                         const std::vector<SymmetricSamplePair>& pairs);
   void end_discrete();
+  // int64 attributes `name` = value on `group` (the /discrete counts).
+  void write_counts(const std::string& group, const std::vector<std::pair<std::string, long long>>& counts);
   long long maps_written() const { return maps_written_; }
   long long pairs_written() const { return pairs_written_; }
   // The /sfe group (Section 4.2): S x K coordinates, K eigenvalues.

@@ -116,6 +116,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     std::pop_heap(queue_.begin(), queue_.end());
     const QueueEntry top = queue_.back();
     queue_.pop_back();
+    if (options_.max_growth_distance > 0 && top.key > options_.max_growth_distance) break;  // nearest first
     const int x = top.sample;
     // Once the front has passed the seed's own r-disk, that disk must be mapped whole: a seed
     // whose disk fails is a wrong alignment, and growing on from its fragments only costs time.

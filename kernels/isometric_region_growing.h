@@ -33,6 +33,9 @@ struct RegionGrowingOptions {
                                  // evenly over their distances (near and far)
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
   int max_region = 0;            // stop after this many mapped samples (0: unlimited)
+  double max_growth_distance = 0;  // grow only to this distance from the seed along the front
+                                   // (mesh units; 0: unlimited). A cost bound: the pairs are the
+                                   // samples whose r-disk lies in V, so V must reach >= 2 r.
 };
 
 // One grown map: region[i] is mapped to image[i].
