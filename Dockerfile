@@ -8,7 +8,7 @@ FROM debian:bookworm AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build ccache pkg-config \
-      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev catch2 \
+      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev libpng-dev catch2 \
       hdf5-tools python3 python3-h5py python3-numpy \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -20,7 +20,7 @@ RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 FROM debian:bookworm-slim AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libtbb12 libhdf5-103-1 libgmp10 tini \
+      libtbb12 libhdf5-103-1 libgmp10 libpng16-16 tini \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 1000 rsym
 COPY --from=build /src/build/rsym /usr/local/bin/rsym
