@@ -1,4 +1,5 @@
-// The rsym command line: `rsym detect MESH -o OUT.h5`, `rsym shapes`, `rsym --version`.
+// The rsym command line: `rsym detect MESH -o OUT.h5`, `rsym reclassify`, `rsym export`,
+// `rsym render`, `rsym shapes`, `rsym --version`.
 // Exit codes are in engine/exit_codes.h and the README.
 #include <array>
 #include <csignal>
@@ -12,6 +13,7 @@
 
 #include "engine/detect_graph.h"
 #include "engine/exit_codes.h"
+#include "engine/render_command.h"
 #include "engine/results_commands.h"
 #include "kernels/shape_generators.h"
 
@@ -119,6 +121,9 @@ int main(int argc, char** argv) {
   export_ply->add_option("--field", field, "field to colour: slippability")->capture_default_str();
   export_ply->add_option("-o,--output", ply_path, "output PLY")->required();
 
+  rsym::RenderCommandLine render_line;
+  CLI::App* render = rsym::add_render_subcommand(app, render_line);
+
   CLI::App* shapes = app.add_subcommand("shapes", "List the built-in example shapes");
 
   try {
@@ -130,6 +135,7 @@ int main(int argc, char** argv) {
 
   if (reclassify->parsed()) return rsym::run_reclassify(results_path, new_threshold);
   if (export_ply->parsed()) return rsym::run_export(results_path, field, ply_path);
+  if (render->parsed()) return rsym::run_render(render_line);
   if (shapes->parsed()) {
     for (const rsym::ShapeInfo& info : rsym::builtin_shapes())
       std::printf("builtin:%-22s %s\n", info.name.c_str(), info.description.c_str());

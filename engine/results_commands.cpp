@@ -3,20 +3,17 @@
 #include <array>
 #include <cstdio>
 
+#include "engine/command_errors.h"
 #include "engine/exit_codes.h"
+#include "engine/vertex_fields.h"
 #include "io/hdf5_file.h"
 #include "io/ply_writer.h"
 #include "io/result_file.h"
 #include "kernels/errors.h"
-#include "kernels/nearest_sample.h"
 #include "kernels/slippage_analysis.h"
 
 namespace rsym {
 namespace {
-
-// The paper's slippability colours (Section 5.2): white 0, red 1, green 2, blue 3.
-constexpr std::array<std::array<std::uint8_t, 3>, 4> kSlippabilityColours = {
-    {{255, 255, 255}, {220, 30, 30}, {30, 170, 40}, {30, 70, 220}}};
 
 Eigen::MatrixXd read_eigenvalues(const Hdf5Reader& file) {
   const std::vector<std::size_t> shape = file.shape("/slippage/eigenvalues");
@@ -27,15 +24,6 @@ Eigen::MatrixXd read_eigenvalues(const Hdf5Reader& file) {
       values.data(), rows, cols);
 }
 
-TriangleMesh read_mesh_of(const Hdf5Reader& file) {
-  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
-  TriangleMesh mesh;
-  mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-  mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
-  return mesh;
-}
-
 void print_histogram(const std::vector<std::uint8_t>& classes, double threshold) {
   std::array<long, 4> count{};
   for (std::uint8_t t : classes) ++count[std::min<int>(t, 3)];
@@ -43,26 +31,10 @@ void print_histogram(const std::vector<std::uint8_t>& classes, double threshold)
               threshold, count[0], count[1], count[2], count[3], classes.size());
 }
 
-template <class Body>
-int guarded(Body&& body) {
-  try {
-    return body();
-  } catch (const InvalidInputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitInvalidInput;
-  } catch (const OutputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitOutputFailed;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitSolverFailed;
-  }
-}
-
 }  // namespace
 
 int run_reclassify(const std::string& results_path, double threshold) {
-  return guarded([&] {
+  return run_reporting_errors([&] {
     std::vector<std::uint8_t> classes;
     {
       const Hdf5Reader file(results_path);
@@ -81,25 +53,17 @@ int run_reclassify(const std::string& results_path, double threshold) {
 }
 
 int run_export(const std::string& results_path, const std::string& field, const std::string& ply_path) {
-  return guarded([&] {
+  return run_reporting_errors([&] {
     const Hdf5Reader file(results_path);
     if (field != "slippability")
       throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability)");
     if (!file.has("/slippage/slippability"))
       throw InvalidInputException(results_path + ": no /slippage/slippability to export");
-    const TriangleMesh mesh = read_mesh_of(file);
-    const std::vector<std::int32_t> samples = file.read<std::int32_t>("/samples/vertex");
-    const std::vector<std::uint8_t> classes = file.read<std::uint8_t>("/slippage/slippability");
-    const HalfedgeMesh halfedge(mesh);
-    const std::vector<int> owner =
-        nearest_sample_of_vertex(halfedge, std::vector<int>(samples.begin(), samples.end()));
-    std::vector<std::uint8_t> rgb(3 * mesh.num_vertices(), 128);  // grey: no sample reached
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      if (owner[v] < 0) continue;
-      const auto& colour = kSlippabilityColours[std::min<int>(classes[owner[v]], 3)];
-      for (int c = 0; c < 3; ++c) rgb[3 * v + c] = colour[c];
-    }
-    write_colored_ply(ply_path, mesh, rgb);
+    const ResultsMesh results = read_results_mesh(file);
+    const std::vector<Rgb> colours =
+        spread_to_vertices(results, slippability_colours(read_slippability(file, results.sample_vertex.size())));
+    const TriangleMesh& mesh = results.mesh;
+    write_colored_ply(ply_path, mesh, rgb_bytes(colours));
     std::printf("wrote %s: %d vertices coloured by %s\n", ply_path.c_str(), mesh.num_vertices(), field.c_str());
     return static_cast<int>(kExitSuccess);
   });

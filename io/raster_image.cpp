@@ -222,6 +222,12 @@ void draw_disc(RasterImage& image, double cx, double cy, double radius, Rgb colo
     }
 }
 
+void draw_image(RasterImage& image, const RasterImage& source, int x, int y) {
+  for (int sy = 0; sy < source.height(); ++sy)
+    for (int sx = 0; sx < source.width(); ++sx)
+      if (image.contains(x + sx, y + sy)) image.set_pixel(x + sx, y + sy, source.pixel(sx, sy));
+}
+
 int text_width(const std::string& text, int scale) {
   if (text.empty()) return 0;
   // The spacing column after the last glyph is not part of the text.

@@ -9,6 +9,7 @@
 //   fill_rectangle, draw_rectangle_outline   axis-aligned boxes in whole pixels;
 //   draw_line, draw_polyline                 anti-aliased strokes of any width (plots, axes);
 //   draw_disc                                anti-aliased filled circles (markers);
+//   draw_image                               pastes one image into another (panels);
 //   draw_text, text_width                    a built-in 5x7 bitmap font (digits, upper- and
 //                                            lower-case letters, common punctuation), scaled
 //                                            by an integer factor;
@@ -81,6 +82,9 @@ void draw_polyline(RasterImage& image, const std::vector<double>& xs, const std:
 
 // An anti-aliased filled disc of `radius` pixels centred at (cx, cy).
 void draw_disc(RasterImage& image, double cx, double cy, double radius, Rgb colour);
+
+// Copies `source` with its top-left pixel at (x, y) of `image` (clipped).
+void draw_image(RasterImage& image, const RasterImage& source, int x, int y);
 
 // ---- text -------------------------------------------------------------------------------------
 

@@ -1,0 +1,306 @@
+#include "engine/render_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/command_errors.h"
+#include "engine/vertex_fields.h"
+#include "kernels/errors.h"
+#include "kernels/symmetry_factored_embedding.h"
+
+namespace rsym {
+namespace {
+
+constexpr Rgb kInk = {30, 30, 30};
+constexpr Rgb kSwatchFrame = {90, 90, 90};
+constexpr Rgb kHasImageColour = {240, 150, 30};
+constexpr Rgb kNoImageColour = {175, 175, 175};
+constexpr Rgb kMarkerColour = {0, 0, 0};
+constexpr Rgb kImageMarkerColour = {200, 0, 200};
+constexpr Rgb kMarkerHalo = {255, 255, 255};
+
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+// A point to mark on the mesh (the --from vertex, its images).
+struct Marker {
+  Eigen::Vector3d position;
+  Rgb colour;
+};
+
+// What the strip under the mesh shows.
+struct Legend {
+  std::string title;
+  struct Entry {
+    Rgb colour;
+    std::string label;
+    bool disc = false;  // a marker (disc) rather than a surface swatch
+  };
+  std::vector<Entry> entries;  // laid out in two columns
+  bool colour_bar = false;     // distance_colour from 0 to bar_maximum
+  double bar_maximum = 1;
+};
+
+// The picture's text size: font pixels of 2 at 600 and 800 px, 1 below 525 px.
+int text_scale(int width) { return std::clamp(static_cast<int>(std::lround(width / 350.0)), 1, 4); }
+
+int legend_height(const Legend& legend, int scale) {
+  const int row = 10 * scale;
+  int height = 3 * scale + row;  // margin + title row
+  if (legend.colour_bar) height += 6 * scale + 3 * scale + row;
+  height += row * static_cast<int>((legend.entries.size() + 1) / 2);
+  return height + 2 * scale;
+}
+
+void draw_legend(RasterImage& image, int top, const Legend& legend, int scale) {
+  const int margin = 4 * scale, row = 10 * scale;
+  int y = top + 3 * scale;
+  const int max_chars = std::max(1, (image.width() - 2 * margin) / (kGlyphAdvance * scale));
+  std::string title = legend.title;
+  if (static_cast<int>(title.size()) > max_chars) title = title.substr(0, std::max(0, max_chars - 3)) + "...";
+  draw_text(image, margin, y, title, kInk, scale);
+  y += row;
+  if (legend.colour_bar) {
+    const int x0 = margin, x1 = image.width() - margin, bar = 6 * scale;
+    for (int x = x0; x < x1; ++x)
+      fill_rectangle(image, x, y, x + 1, y + bar, distance_colour(double(x - x0) / std::max(1, x1 - x0 - 1)));
+    draw_rectangle_outline(image, x0 - 1, y - 1, x1 + 1, y + bar + 1, kSwatchFrame);  // around the bar
+    y += bar + 3 * scale;
+    const std::string low = "0", mid = format_number(legend.bar_maximum / 2), high = format_number(legend.bar_maximum);
+    draw_text(image, x0, y, low, kInk, scale);
+    draw_text(image, (x0 + x1 - text_width(mid, scale)) / 2, y, mid, kInk, scale);
+    draw_text(image, x1 - text_width(high, scale), y, high, kInk, scale);
+    y += row;
+  }
+  const int column_width = (image.width() - 2 * margin) / 2, swatch = 7 * scale;
+  for (std::size_t i = 0; i < legend.entries.size(); ++i) {
+    const Legend::Entry& entry = legend.entries[i];
+    const int x = margin + static_cast<int>(i % 2) * column_width;
+    const int ey = y + static_cast<int>(i / 2) * row;
+    if (entry.disc) {
+      draw_disc(image, x + swatch / 2.0, ey + swatch / 2.0, swatch / 2.0, kMarkerHalo);
+      draw_disc(image, x + swatch / 2.0, ey + swatch / 2.0, swatch / 2.0 - 1.5, entry.colour);
+    } else {
+      fill_rectangle(image, x, ey, x + swatch, ey + swatch, entry.colour);
+      draw_rectangle_outline(image, x, ey, x + swatch, ey + swatch, kSwatchFrame);
+    }
+    draw_text(image, x + swatch + 2 * scale, ey, entry.label, kInk, scale);
+  }
+}
+
+void draw_marker(RasterImage& image, const MeshRendering& rendering, const Marker& marker, int scale) {
+  const Eigen::Vector3d p = rendering.projection.project(marker.position);
+  const double radius = 2.5 * scale;
+  draw_disc(image, p.x(), p.y(), radius + 1.5, kMarkerHalo);
+  draw_disc(image, p.x(), p.y(), radius, marker.colour);
+  // Hidden behind the mesh: a ring (the halo colour punched into the middle).
+  if (!rendering.is_visible(marker.position)) draw_disc(image, p.x(), p.y(), radius - 1.5, kMarkerHalo);
+}
+
+std::string shape_name(const Hdf5Reader& file) {
+  const std::string input = file.has_attribute("/", "input_path") ? file.read_string_attribute("/", "input_path") : "";
+  return std::filesystem::path(input.empty() ? file.path() : input).filename().string();
+}
+
+int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex) {
+  if (vertex < 0 || vertex >= results.mesh.num_vertices())
+    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) + " is outside the " +
+                                std::to_string(results.mesh.num_vertices()) + " processed-mesh vertices");
+  const int sample = results.vertex_sample[vertex];
+  if (sample < 0)
+    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) +
+                                " lies in a component without samples");
+  return sample;
+}
+
+// A float64 dataset of `rows` x `columns` (columns 0: any number, a 1-D dataset being one).
+Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
+                            std::size_t columns) {
+  std::vector<std::size_t> shape = file.shape(dataset);
+  if (shape.size() == 1 && columns == 0) shape.push_back(1);  // Hdf5Writer stores k = 1 as 1-D
+  if (shape.size() != 2 || shape[0] != rows || (columns > 0 && shape[1] != columns))
+    throw InvalidInputException(file.path() + ": " + dataset + " is not " + std::to_string(rows) + " x " +
+                                (columns > 0 ? std::to_string(columns) : std::string("k")));
+  const std::vector<double> values = file.read<double>(dataset);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), static_cast<Eigen::Index>(shape[0]), static_cast<Eigen::Index>(shape[1]));
+}
+
+// The colours, legend and markers of one field.
+struct FieldPicture {
+  std::vector<Rgb> sample_colours;
+  Legend legend;
+  std::vector<Marker> markers;
+};
+
+FieldPicture slippability_picture(const Hdf5Reader& file, const ResultsMesh& results) {
+  FieldPicture picture;
+  const std::vector<std::uint8_t> classes = read_slippability(file, results.sample_vertex.size());
+  picture.sample_colours = slippability_colours(classes);
+  std::string title = shape_name(file) + ": slippability";
+  if (file.has_attribute("/slippage", "threshold"))
+    title += ", threshold " + format_number(file.read_double_attribute("/slippage", "threshold"));
+  picture.legend.title = title;
+  std::array<int, 4> count{};
+  for (std::uint8_t t : classes) ++count[t];
+  for (int t = 0; t < 4; ++t)
+    picture.legend.entries.push_back(
+        {kSlippabilityColours[t], std::to_string(t) + "-slippable (" + std::to_string(count[t]) + ")"});
+  return picture;
+}
+
+FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex) {
+  FieldPicture picture;
+  const int from_sample = checked_from_vertex(file, results, from_vertex);
+  SymmetryFactoredEmbedding embedding;
+  embedding.coordinates = read_matrix(file, "/sfe/embedding", results.sample_vertex.size(), 0);
+  const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
+  double maximum = 0;
+  for (Eigen::Index i = 0; i < distance.size(); ++i)
+    if (std::isfinite(distance[i])) maximum = std::max(maximum, distance[i]);
+  if (!(maximum > 0)) maximum = 1;  // every sample at distance 0: all blue
+  picture.sample_colours.resize(distance.size());
+  for (Eigen::Index i = 0; i < distance.size(); ++i) picture.sample_colours[i] = distance_colour(distance[i] / maximum);
+  picture.legend.title = shape_name(file) + ": SFE distance from vertex " + std::to_string(from_vertex);
+  picture.legend.colour_bar = true;
+  picture.legend.bar_maximum = maximum;
+  picture.legend.entries.push_back({kMarkerColour, "vertex " + std::to_string(from_vertex), true});
+  picture.markers.push_back({results.mesh.vertices.row(from_vertex).transpose(), kMarkerColour});
+  return picture;
+}
+
+FieldPicture pairs_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex) {
+  FieldPicture picture;
+  const std::size_t num_samples = results.sample_vertex.size();
+  const std::vector<std::size_t> shape = file.shape("/discrete/pairs");
+  if (shape.size() != 2 || shape[1] != 4)
+    throw InvalidInputException(file.path() + ": /discrete/pairs is not an N x 4 dataset");
+  const Eigen::MatrixXd pairs = read_matrix(file, "/discrete/pairs", shape[0], 4);
+  const int from_sample = from_vertex >= 0 ? checked_from_vertex(file, results, from_vertex) : -1;
+  std::vector<bool> has_image(num_samples, false);
+  std::set<int> images_of_from;
+  std::set<double> maps;
+  for (Eigen::Index p = 0; p < pairs.rows(); ++p) {
+    const double sample = pairs(p, 0), image = pairs(p, 1);
+    if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples) ||
+        sample != std::floor(sample) || image != std::floor(image))
+      throw InvalidInputException(file.path() + ": /discrete/pairs row " + std::to_string(p) +
+                                  " has a sample index outside [0, " + std::to_string(num_samples) + ")");
+    maps.insert(pairs(p, 2));
+    if (sample == image) continue;  // the identity is no symmetric image
+    has_image[static_cast<std::size_t>(sample)] = true;
+    if (static_cast<int>(sample) == from_sample) images_of_from.insert(static_cast<int>(image));
+  }
+  picture.sample_colours.resize(num_samples);
+  std::size_t with_image = 0;
+  for (std::size_t i = 0; i < num_samples; ++i) {
+    picture.sample_colours[i] = has_image[i] ? kHasImageColour : kNoImageColour;
+    with_image += has_image[i];
+  }
+  picture.legend.title = shape_name(file) + ": symmetric pairs (" + std::to_string(pairs.rows()) + " pairs, " +
+                         std::to_string(maps.size()) + " maps)";
+  picture.legend.entries.push_back({kHasImageColour, "has an image (" + std::to_string(with_image) + ")"});
+  picture.legend.entries.push_back({kNoImageColour, "no image (" + std::to_string(num_samples - with_image) + ")"});
+  if (from_sample >= 0) {
+    picture.legend.entries.push_back({kMarkerColour, "vertex " + std::to_string(from_vertex), true});
+    picture.legend.entries.push_back(
+        {kImageMarkerColour, "its images (" + std::to_string(images_of_from.size()) + ")", true});
+    picture.markers.push_back({results.mesh.vertices.row(from_vertex).transpose(), kMarkerColour});
+    for (int image : images_of_from)
+      picture.markers.push_back(
+          {results.mesh.vertices.row(results.sample_vertex[image]).transpose(), kImageMarkerColour});
+  }
+  return picture;
+}
+
+}  // namespace
+
+RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options) {
+  if (options.field != "slippability" && options.field != "sfe" && options.field != "pairs")
+    throw InvalidInputException(file.path() + ": unknown field '" + options.field +
+                                "' (available: slippability, sfe, pairs)");
+  const ResultsMesh results = read_results_mesh(file);
+  FieldPicture picture;
+  if (options.field == "slippability") picture = slippability_picture(file, results);
+  else if (options.field == "sfe") picture = sfe_picture(file, results, options.from_vertex);
+  else picture = pairs_picture(file, results, options.from_vertex);
+
+  const int scale = text_scale(options.view.width);
+  const int strip = options.legend ? legend_height(picture.legend, scale) : 0;
+  MeshViewOptions view = options.view;
+  view.height = std::max(1, options.view.height - strip);
+  const MeshRendering rendering = render_mesh(results.mesh, spread_to_vertices(results, picture.sample_colours), view);
+  RasterImage figure(options.view.width, options.view.height, options.view.background);
+  draw_image(figure, rendering.image, 0, 0);
+  for (const Marker& marker : picture.markers) draw_marker(figure, rendering, marker, scale);
+  if (options.legend) draw_legend(figure, view.height, picture.legend, scale);
+  return figure;
+}
+
+int run_render(const std::string& results_path, const RenderOptions& options, const std::string& png_path) {
+  if (options.field == "sfe" && options.from_vertex < 0) {
+    std::fprintf(stderr, "rsym: error: render --field sfe needs --from VERTEX (a processed-mesh vertex index)\n");
+    return kExitUsage;
+  }
+  return run_reporting_errors([&] {
+    const Hdf5Reader file(results_path);
+    const RasterImage figure = render_results(file, options);
+    write_png(png_path, figure);
+    std::printf("wrote %s: %d x %d, field %s\n", png_path.c_str(), figure.width(), figure.height(),
+                options.field.c_str());
+    return static_cast<int>(kExitSuccess);
+  });
+}
+
+CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
+  CLI::App* render = app.add_subcommand("render", "Draw a results file's mesh in a field's colours as a PNG");
+  render->add_option("results", line.results_path, "rsym results file (.h5)")->required();
+  render->add_option("--field", line.options.field, "slippability, sfe (needs --from) or pairs")
+      ->check(CLI::IsMember({"slippability", "sfe", "pairs"}))
+      ->capture_default_str();
+  render->add_option("--from", line.options.from_vertex,
+                     "processed-mesh vertex (row of /mesh/vertices) the sfe distance is measured from; "
+                     "for pairs, whose images are marked")
+      ->check(CLI::NonNegativeNumber);
+  render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp, then renamed)")->required();
+  render->add_option("--view", line.view, "camera azimuth,elevation in degrees")
+      ->expected(2)
+      ->delimiter(',')
+      ->check(CLI::Range(-360.0, 360.0))
+      ->capture_default_str();
+  render->add_option("--up", line.up, "axis pointing up in the picture: x, y or z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  render->add_option("--width", line.options.view.width, "picture width in pixels")
+      ->check(CLI::Range(64, 8192))
+      ->capture_default_str();
+  render->add_option("--height", line.options.view.height, "picture height in pixels")
+      ->check(CLI::Range(64, 8192))
+      ->capture_default_str();
+  render->add_flag("--perspective", line.options.view.perspective, "perspective instead of orthographic");
+  render->add_option("--background", line.background, "white or grey")
+      ->check(CLI::IsMember({"white", "grey"}))
+      ->capture_default_str();
+  render->add_flag("--no-legend", line.no_legend, "mesh only: no title, legend or colour bar");
+  return render;
+}
+
+int run_render(const RenderCommandLine& line) {
+  RenderOptions options = line.options;
+  options.view.azimuth_degrees = line.view.at(0);
+  options.view.elevation_degrees = line.view.at(1);
+  options.view.up_axis = line.up == "x" ? 0 : line.up == "y" ? 1 : 2;
+  options.view.background = line.background == "grey" ? Rgb{235, 235, 235} : Rgb{255, 255, 255};
+  options.legend = !line.no_legend;
+  return run_render(line.results_path, options, line.png_path);
+}
+
+}  // namespace rsym

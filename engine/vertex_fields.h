@@ -1,0 +1,53 @@
+// The per-vertex fields rsym shows on the processed mesh of a results file (docs/FORMAT.md):
+// `rsym export` writes them as PLY vertex colours, `rsym render` as pictures. Every field is
+// a sample field spread to the vertices by nearest sample (kernels/nearest_sample.h), so both
+// commands colour a vertex the same way.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/hdf5_file.h"
+#include "io/raster_image.h"
+#include "kernels/triangle_mesh.h"
+
+namespace rsym {
+
+// The paper's slippability colours (Section 5.2): white 0, red 1, green 2, blue 3.
+constexpr std::array<Rgb, 4> kSlippabilityColours = {
+    {{255, 255, 255}, {220, 30, 30}, {30, 170, 40}, {30, 70, 220}}};
+// Vertices no sample reaches (a component without samples).
+constexpr Rgb kNoSampleColour = {128, 128, 128};
+
+// The processed mesh of a results file and which sample owns each vertex.
+struct ResultsMesh {
+  TriangleMesh mesh;               // /mesh/vertices (V x 3), /mesh/faces (F x 3)
+  std::vector<int> sample_vertex;  // S: /samples/vertex
+  std::vector<int> vertex_sample;  // V: nearest sample of each vertex along edges, -1 if none
+};
+
+// Reads and checks /mesh and /samples/vertex (shapes, index ranges). Throws
+// InvalidInputException "FILE: problem" (missing dataset, bad shape or index).
+ResultsMesh read_results_mesh(const Hdf5Reader& file);
+
+// /slippage/slippability, checked to hold one class (0..3) per sample. Throws
+// InvalidInputException naming the file.
+std::vector<std::uint8_t> read_slippability(const Hdf5Reader& file, std::size_t num_samples);
+
+// Per-vertex colours: vertex v takes sample_colours[vertex_sample[v]], kNoSampleColour if no
+// sample owns it. sample_colours has one colour per sample.
+std::vector<Rgb> spread_to_vertices(const ResultsMesh& results, const std::vector<Rgb>& sample_colours);
+
+// One colour per sample from its slippability class (kSlippabilityColours).
+std::vector<Rgb> slippability_colours(const std::vector<std::uint8_t>& classes);
+
+// The colour map of distance fields, t in [0, 1] (clamped): blue (0) - cyan - green - yellow -
+// red (1), piecewise linear between those five.
+Rgb distance_colour(double t);
+
+// 3 bytes (r, g, b) per colour, as write_colored_ply takes them.
+std::vector<std::uint8_t> rgb_bytes(const std::vector<Rgb>& colours);
+
+}  // namespace rsym
