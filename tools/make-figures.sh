@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Regenerates every figure under docs/figures/ with `rsym detect`, `rsym reclassify` and
+# `rsym render` (docs/RENDER.md says which threshold and view each one uses).
+#   tools/make-figures.sh [RSYM_BINARY]       (default: build/rsym)
+# Needs the benchmark data under /work/shared/datasets (or DATASETS=...), and /usr/bin/python3
+# with h5py to pick the marked vertices of the SFE / pairs figures. Figures of fields a results
+# file does not hold yet (/sfe/embedding, /discrete/pairs: written by the discrete stages of
+# `rsym detect`) are reported as pending, not faked.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+RSYM=${1:-build/rsym}
+DATASETS=${DATASETS:-/work/shared/datasets}
+OUT=docs/figures
+SCRATCH=$(mktemp -d)
+trap 'rm -rf "$SCRATCH"' EXIT
+mkdir -p "$OUT"
+SIZE=(--width 600 --height 600)
+pending=()
+
+# detect NAME INPUT THRESHOLD: $SCRATCH/NAME.h5, relabelled at THRESHOLD (or kept at the
+# default rule when THRESHOLD is "default").
+detect() {
+  local name=$1 input=$2 threshold=$3
+  "$RSYM" detect -q "$input" -o "$SCRATCH/$name.h5"
+  if [ "$threshold" != default ]; then "$RSYM" reclassify "$SCRATCH/$name.h5" --threshold "$threshold"; fi
+}
+
+# The processed vertex extreme in a direction, among vertices passing a filter (Python
+# expressions on the V x 3 array v, e.g. "v[:,0]" and "v[:,1] < v[:,1].mean()").
+pick_vertex() {
+  /usr/bin/python3 - "$1" "$2" "$3" <<'PY'
+import sys, h5py, numpy as np
+path, score, keep = sys.argv[1:]
+v = h5py.File(path, "r")["/mesh/vertices"][...]
+s = np.where(eval(keep), eval(score), -np.inf)
+print(int(np.argmax(s)))
+PY
+}
+
+# render NAME FIELD OUTPUT [ARGS...]: a figure, or a pending note when the field is missing.
+render() {
+  local name=$1 field=$2 output=$3
+  shift 3
+  local dataset
+  case $field in
+    sfe) dataset=/sfe/embedding ;;
+    pairs) dataset=/discrete/pairs ;;
+    *) dataset=/slippage/slippability ;;
+  esac
+  if ! /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if '$dataset' in h5py.File('$SCRATCH/$name.h5','r') else 1)"; then
+    pending+=("$OUT/$output ($name.h5 has no $dataset yet)")
+    return
+  fi
+  "$RSYM" render "$SCRATCH/$name.h5" --field "$field" "${SIZE[@]}" -o "$OUT/$output" "$@"
+}
+
+# Fig. 1: the cube. At the default threshold (2.2e-6) almost all of it is 3-slippable; 3e-3
+# shows the 0/1/2-slippable corners. (Edges are intrinsically flat, so they are 3-slippable.)
+detect cube builtin:cube 3e-3
+render cube slippability cube-slippability.png --view 35,30
+
+# Fig. 4: slippability per model, at threshold 1e-2 (at the default threshold nearly every
+# sample of these benchmark shapes is 0-slippable, i.e. white).
+detect octopus "$DATASETS/watertight/Meshes/121.off" 1e-2
+render octopus slippability octopus-121-slippability.png --view 35,60
+detect cat0 "$DATASETS/tosca_isometric/vtx_5k/cat0.off" 1e-2
+render cat0 slippability cat0-slippability.png --view -60,20
+
+# Fig. 5: SFE distance from a marked point (an arm tip of the octopus, the cat's right front
+# paw), and the detected symmetric images of that point.
+octopus_tip=$(pick_vertex "$SCRATCH/octopus.h5" "v[:,0]" "v[:,0] == v[:,0]")
+cat_paw=$(pick_vertex "$SCRATCH/cat0.h5" "-v[:,2]" "(v[:,1] < v[:,1].mean()) & (v[:,0] > v[:,0].mean())")
+render octopus sfe octopus-121-sfe.png --from "$octopus_tip" --view 35,60
+render cat0 sfe cat0-sfe.png --from "$cat_paw" --view -60,20
+render octopus pairs octopus-121-pairs.png --from "$octopus_tip" --view 35,60
+render cat0 pairs cat0-pairs.png --from "$cat_paw" --view -60,20
+
+ls -l "$OUT"/*.png
+if [ ${#pending[@]} -gt 0 ]; then
+  echo "pending (field not in the results file):"
+  printf '  %s\n' "${pending[@]}"
+fi
