@@ -121,6 +121,14 @@ int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int 
   return sample;
 }
 
+int processed_vertex_of_input(const Hdf5Reader& file, int input_vertex) {
+  const std::vector<std::int32_t> map = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
+  if (input_vertex < 0 || input_vertex >= static_cast<int>(map.size()))
+    throw InvalidInputException(file.path() + ": --from-input vertex " + std::to_string(input_vertex) +
+                                " is outside the input mesh's " + std::to_string(map.size()) + " vertices");
+  return map[input_vertex];
+}
+
 // A float64 dataset of `rows` x `columns` (columns 0: any number, a 1-D dataset being one).
 Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
                             std::size_t columns) {
@@ -228,10 +236,12 @@ RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options)
     throw InvalidInputException(file.path() + ": unknown field '" + options.field +
                                 "' (available: slippability, sfe, pairs)");
   const ResultsMesh results = read_results_mesh(file);
+  const int from_vertex = options.from_input_vertex >= 0 ? processed_vertex_of_input(file, options.from_input_vertex)
+                                                         : options.from_vertex;
   FieldPicture picture;
   if (options.field == "slippability") picture = slippability_picture(file, results);
-  else if (options.field == "sfe") picture = sfe_picture(file, results, options.from_vertex);
-  else picture = pairs_picture(file, results, options.from_vertex);
+  else if (options.field == "sfe") picture = sfe_picture(file, results, from_vertex);
+  else picture = pairs_picture(file, results, from_vertex);
 
   const int scale = text_scale(options.view.width);
   const int strip = options.legend ? legend_height(picture.legend, scale) : 0;
@@ -246,8 +256,9 @@ RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options)
 }
 
 int run_render(const std::string& results_path, const RenderOptions& options, const std::string& png_path) {
-  if (options.field == "sfe" && options.from_vertex < 0) {
-    std::fprintf(stderr, "rsym: error: render --field sfe needs --from VERTEX (a processed-mesh vertex index)\n");
+  if (options.field == "sfe" && options.from_vertex < 0 && options.from_input_vertex < 0) {
+    std::fprintf(stderr, "rsym: error: render --field sfe needs --from VERTEX (a processed-mesh vertex index) "
+                         "or --from-input VERTEX (an input-file vertex index)\n");
     return kExitUsage;
   }
   return run_reporting_errors([&] {
@@ -270,6 +281,10 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
                      "processed-mesh vertex (row of /mesh/vertices) the sfe distance is measured from; "
                      "for pairs, whose images are marked")
       ->check(CLI::NonNegativeNumber);
+  render->add_option("--from-input", line.options.from_input_vertex,
+                     "like --from, but a vertex index of the input mesh file (mapped to the nearest processed vertex)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes("--from");
   render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp, then renamed)")->required();
   render->add_option("--view", line.view, "camera azimuth,elevation in degrees")
       ->expected(2)

@@ -31,13 +31,15 @@ struct RenderOptions {
   std::string field = "slippability";  // slippability | sfe | pairs
   int from_vertex = -1;                 // a processed-mesh vertex (/mesh/vertices row); -1: none.
                                         // Required by sfe, optional for pairs, ignored otherwise
+  int from_input_vertex = -1;           // instead of from_vertex: a vertex of the INPUT mesh file,
+                                        // mapped by /mesh/nearest_processed_vertex
   MeshViewOptions view;                 // picture size (whole figure), camera, background
   bool legend = true;                   // false: the mesh fills the whole picture, no text
 };
 
 // The figure for `file` (whole picture, view.width x view.height). Throws
 // InvalidInputException "FILE: problem" for a missing or malformed dataset, an unknown
-// field, a missing or out-of-range --from.
+// field, a missing or out-of-range --from / --from-input.
 RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options);
 
 // Renders `results_path` and writes the PNG (tmp + rename). Prints one summary line. Returns

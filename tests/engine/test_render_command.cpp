@@ -217,6 +217,21 @@ TEST_CASE("render sfe: distance from --from in blue to red, with a colour bar an
   CHECK(found_bar);
   // The marker (black) at the --from vertex is drawn with or without the legend.
   CHECK(contains_colour(bare, 0, kSize, Rgb{0, 0, 0}));
+
+  // --from-input names the same point by its input-file index: an identical picture.
+  int input_vertex = -1;
+  {
+    const std::vector<std::int32_t> map =
+        Hdf5Reader(results.string()).read<std::int32_t>("/mesh/nearest_processed_vertex");
+    for (std::size_t i = 0; i < map.size() && input_vertex < 0; ++i)
+      if (map[i] == bottom_vertex) input_vertex = static_cast<int>(i);
+  }
+  REQUIRE(input_vertex >= 0);  // the cube is not remeshed: every processed vertex has an input vertex
+  const fs::path by_input = dir / "by-input.png";
+  REQUIRE(render(results, "--field sfe --from-input " + std::to_string(input_vertex), by_input).exit_code ==
+          kExitSuccess);
+  // The title names the processed vertex, so the whole picture is identical.
+  CHECK(read_png(by_input.string()).bytes() == image.bytes());
 }
 
 TEST_CASE("render pairs: samples with an image in orange, the rest grey", "[engine][render]") {
@@ -304,6 +319,8 @@ TEST_CASE("render errors: one line, documented exit codes, no PNG", "[engine][re
       edit.close();
     }
     expect_failure(copy.string(), "--field sfe --from 99999999", kExitInvalidInput, "99999999");
+    expect_failure(copy.string(), "--field sfe --from-input 99999999", kExitInvalidInput, "99999999");
+    expect_failure(copy.string(), "--field sfe --from 0 --from-input 0", kExitUsage, "excludes");
   }
   // An unwritable destination: exit 4, nothing left.
   const fs::path unwritable = dir / "no-such-dir" / "x.png";
