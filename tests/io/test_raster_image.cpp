@@ -148,6 +148,16 @@ TEST_CASE("the bitmap font draws known glyph shapes at integer scales", "[io][ra
   CHECK(count_pixels(question, kBlack) > 0);
 }
 
+TEST_CASE("draw_image pastes a panel, clipped at the border", "[io][raster]") {
+  RasterImage image(10, 10, kWhite), panel(4, 3, kRed);
+  draw_image(image, panel, 8, 1);  // only 2 x 3 of it fits
+  CHECK(count_pixels(image, kRed) == 6);
+  CHECK(image.pixel(8, 1) == kRed);
+  CHECK(image.pixel(9, 3) == kRed);
+  CHECK(image.pixel(9, 4) == kWhite);
+  CHECK(image.pixel(7, 1) == kWhite);
+}
+
 TEST_CASE("downsampling averages blocks", "[io][raster]") {
   RasterImage image(4, 2, kWhite);
   image.set_pixel(0, 0, kBlack);
