@@ -176,7 +176,8 @@ FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int
     if (std::isfinite(distance[i])) maximum = std::max(maximum, distance[i]);
   if (!(maximum > 0)) maximum = 1;  // every sample at distance 0: all blue
   picture.sample_colours.resize(distance.size());
-  for (Eigen::Index i = 0; i < distance.size(); ++i) picture.sample_colours[i] = distance_colour(distance[i] / maximum);
+  for (Eigen::Index i = 0; i < distance.size(); ++i)
+    picture.sample_colours[i] = std::isfinite(distance[i]) ? distance_colour(distance[i] / maximum) : kNoSampleColour;
   picture.legend.title = shape_name(file) + ": SFE distance from vertex " + std::to_string(from_vertex);
   picture.legend.colour_bar = true;
   picture.legend.bar_maximum = maximum;
@@ -295,10 +296,10 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
       ->check(CLI::IsMember({"x", "y", "z"}))
       ->capture_default_str();
   render->add_option("--width", line.options.view.width, "picture width in pixels")
-      ->check(CLI::Range(64, 8192))
+      ->check(CLI::Range(64, 4096))
       ->capture_default_str();
   render->add_option("--height", line.options.view.height, "picture height in pixels")
-      ->check(CLI::Range(64, 8192))
+      ->check(CLI::Range(64, 4096))
       ->capture_default_str();
   render->add_flag("--perspective", line.options.view.perspective, "perspective instead of orthographic");
   render->add_option("--background", line.background, "white or grey")

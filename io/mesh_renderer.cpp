@@ -81,7 +81,9 @@ MeshRendering render_mesh(const TriangleMesh& mesh, const std::vector<Rgb>& vert
       if (mesh.faces(f, k) < 0 || mesh.faces(f, k) >= mesh.num_vertices())
         throw InvalidInputException("face " + std::to_string(f) + " has vertex index " +
                                     std::to_string(mesh.faces(f, k)) + " out of range");
-  const int ss = std::max(1, options.supersampling);
+  int ss = std::max(1, options.supersampling);
+  constexpr double kMaxCanvasPixels = 4096.0 * 4096.0;
+  while (ss > 1 && double(options.width) * ss * double(options.height) * ss > kMaxCanvasPixels) --ss;
 
   MeshRendering out;
   out.supersampling = ss;

@@ -34,7 +34,9 @@ struct MeshViewOptions {
   int up_axis = 2;                 // 0 = x, 1 = y, 2 = z (TOSCA and most scans are z-up)
   bool perspective = false;        // false: orthographic
   double margin_fraction = 0.04;   // empty border on each side, fraction of the picture size
-  int supersampling = 2;           // rendering scale before the box filter (1 = none)
+  int supersampling = 2;           // rendering scale before the box filter (1 = none); lowered
+                                   // so the rendered canvas stays within 4096 x 4096 pixels
+                                   // (memory: 7 bytes per canvas pixel)
   double ambient = 0.25;           // shade of a surface seen edge-on (1 = no shading)
   double crease_angle_degrees = 40;  // faces meeting at a larger angle shade separately
   Rgb background = {255, 255, 255};
