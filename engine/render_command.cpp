@@ -47,6 +47,7 @@ struct Legend {
   std::vector<Entry> entries;  // laid out in two columns
   bool colour_bar = false;     // distance_colour from 0 to bar_maximum
   double bar_maximum = 1;
+  bool bar_clipped = false;    // values above bar_maximum exist (shown red): label ">= max"
 };
 
 // The picture's text size: font pixels of 2 at 600 and 800 px, 1 below 525 px.
@@ -74,7 +75,8 @@ void draw_legend(RasterImage& image, int top, const Legend& legend, int scale) {
       fill_rectangle(image, x, y, x + 1, y + bar, distance_colour(double(x - x0) / std::max(1, x1 - x0 - 1)));
     draw_rectangle_outline(image, x0 - 1, y - 1, x1 + 1, y + bar + 1, kSwatchFrame);  // around the bar
     y += bar + 3 * scale;
-    const std::string low = "0", mid = format_number(legend.bar_maximum / 2), high = format_number(legend.bar_maximum);
+    const std::string low = "0", mid = format_number(legend.bar_maximum / 2),
+                      high = (legend.bar_clipped ? ">= " : "") + format_number(legend.bar_maximum);
     draw_text(image, x0, y, low, kInk, scale);
     draw_text(image, (x0 + x1 - text_width(mid, scale)) / 2, y, mid, kInk, scale);
     draw_text(image, x1 - text_width(high, scale), y, high, kInk, scale);
@@ -165,16 +167,28 @@ FieldPicture slippability_picture(const Hdf5Reader& file, const ResultsMesh& res
   return picture;
 }
 
-FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex) {
+// The q-quantile (0 < q <= 1) of the finite values (lower order statistic); 0 if none.
+double quantile_of_finite(const Eigen::VectorXd& values, double q) {
+  std::vector<double> finite;
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    if (std::isfinite(values[i])) finite.push_back(values[i]);
+  if (finite.empty()) return 0;
+  const std::size_t k = static_cast<std::size_t>(std::floor(std::clamp(q, 0.0, 1.0) * (finite.size() - 1)));
+  std::nth_element(finite.begin(), finite.begin() + k, finite.end());
+  return finite[k];
+}
+
+FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex, double clip_quantile) {
   FieldPicture picture;
   const int from_sample = checked_from_vertex(file, results, from_vertex);
   SymmetryFactoredEmbedding embedding;
   embedding.coordinates = read_matrix(file, "/sfe/embedding", results.sample_vertex.size(), 0);
   const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
-  double maximum = 0;
-  for (Eigen::Index i = 0; i < distance.size(); ++i)
-    if (std::isfinite(distance[i])) maximum = std::max(maximum, distance[i]);
-  if (!(maximum > 0)) maximum = 1;  // every sample at distance 0: all blue
+  const double largest = quantile_of_finite(distance, 1.0);
+  double maximum = quantile_of_finite(distance, clip_quantile);
+  if (!(maximum > 0)) maximum = largest;  // most samples at distance 0
+  if (!(maximum > 0)) maximum = 1;        // every sample at distance 0: all blue
+  picture.legend.bar_clipped = largest > maximum;
   picture.sample_colours.resize(distance.size());
   for (Eigen::Index i = 0; i < distance.size(); ++i)
     picture.sample_colours[i] = std::isfinite(distance[i]) ? distance_colour(distance[i] / maximum) : kNoSampleColour;
@@ -241,7 +255,7 @@ RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options)
                                                          : options.from_vertex;
   FieldPicture picture;
   if (options.field == "slippability") picture = slippability_picture(file, results);
-  else if (options.field == "sfe") picture = sfe_picture(file, results, from_vertex);
+  else if (options.field == "sfe") picture = sfe_picture(file, results, from_vertex, options.clip_quantile);
   else picture = pairs_picture(file, results, from_vertex);
 
   const int scale = text_scale(options.view.width);
@@ -286,6 +300,10 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
                      "like --from, but a vertex index of the input mesh file (mapped to the nearest processed vertex)")
       ->check(CLI::NonNegativeNumber)
       ->excludes("--from");
+  render->add_option("--clip-quantile", line.options.clip_quantile,
+                     "sfe: the colour bar's red end is this quantile of the distances (1 = the largest)")
+      ->check(CLI::Range(0.5, 1.0))
+      ->capture_default_str();
   render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp, then renamed)")->required();
   render->add_option("--view", line.view, "camera azimuth,elevation in degrees")
       ->expected(2)

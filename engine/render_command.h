@@ -7,7 +7,8 @@
 //   slippability  /slippage/slippability: white 0-, red 1-, green 2-, blue 3-slippable.
 //   sfe           the SFE distance (Euclidean distance of /sfe/embedding rows, paper Section
 //                 4.2) from the sample owning vertex --from to every sample, blue (0) to red
-//                 (the largest distance), with a colour bar; --from is marked.
+//                 (the clip_quantile of the distances and beyond), with a colour bar; --from
+//                 is marked.
 //   pairs         /discrete/pairs: orange where a sample has at least one detected symmetric
 //                 image (another sample), grey where it has none; with --from, the marked
 //                 vertex's sample and its images are drawn as markers.
@@ -33,6 +34,10 @@ struct RenderOptions {
                                         // Required by sfe, optional for pairs, ignored otherwise
   int from_input_vertex = -1;           // instead of from_vertex: a vertex of the INPUT mesh file,
                                         // mapped by /mesh/nearest_processed_vertex
+  double clip_quantile = 0.95;          // sfe: the colour bar ends (red) at this quantile of the
+                                        // distances, larger ones saturate; 1 = the largest. A few
+                                        // far samples (a tail tip) would otherwise squeeze the rest
+                                        // into blue
   MeshViewOptions view;                 // picture size (whole figure), camera, background
   bool legend = true;                   // false: the mesh fills the whole picture, no text
 };

@@ -215,6 +215,27 @@ TEST_CASE("render sfe: distance from --from in blue to red, with a colour bar an
     }
   }
   CHECK(found_bar);
+  // Clipping at the median saturates the upper half of the cube: much more deep-red surface
+  // than with --clip-quantile 1 (only the top face, whose samples all share the largest
+  // distance). (The default 0.95 changes nothing here: the top face alone holds 1/6 of the
+  // samples, all at the largest distance.)
+  const auto deep_red_pixels = [](const RasterImage& picture) {
+    int n = 0;
+    for (int y = 0; y < picture.height(); ++y)
+      for (int x = 0; x < picture.width(); ++x) {
+        const Rgb p = picture.pixel(x, y);
+        n += p.r > 3 * p.g && p.r > 3 * p.b && p.r > 60;
+      }
+    return n;
+  };
+  const fs::path clipped_png = dir / "clipped.png", unclipped_png = dir / "unclipped.png";
+  REQUIRE(render(results, from + " --no-legend --clip-quantile 0.5", clipped_png).exit_code == kExitSuccess);
+  REQUIRE(render(results, from + " --no-legend --clip-quantile 1", unclipped_png).exit_code == kExitSuccess);
+  const int clipped_red = deep_red_pixels(read_png(clipped_png.string())),
+            unclipped_red = deep_red_pixels(read_png(unclipped_png.string()));
+  INFO("deep red pixels: clipped " << clipped_red << ", unclipped " << unclipped_red);
+  CHECK(clipped_red > unclipped_red + 1000);
+
   // The marker (black) at the --from vertex is drawn with or without the legend.
   CHECK(contains_colour(bare, 0, kSize, Rgb{0, 0, 0}));
 
