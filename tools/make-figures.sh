@@ -37,6 +37,23 @@ print(int(np.argmax(s)))
 PY
 }
 
+# The processed vertex of the sample with the most distinct symmetric images (/discrete/pairs),
+# or of sample 0 when there are no pairs.
+most_paired_vertex() {
+  /usr/bin/python3 - "$1" <<'PY'
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+samples = f["/samples/vertex"][...]
+if "/discrete/pairs" not in f or f["/discrete/pairs"].shape[0] == 0:
+    print(int(samples[0])); sys.exit()
+p = f["/discrete/pairs"][...]
+p = p[p[:, 0] != p[:, 1]]
+pairs = np.unique(p[:, :2].astype(np.int64), axis=0)
+counts = np.bincount(pairs[:, 0], minlength=len(samples))
+print(int(samples[int(np.argmax(counts))]))
+PY
+}
+
 # render NAME FIELD OUTPUT [ARGS...]: a figure, or a pending note when the field is missing.
 render() {
   local name=$1 field=$2 output=$3
@@ -67,13 +84,13 @@ detect cat0 "$DATASETS/tosca_isometric/vtx_5k/cat0.off" 1e-2
 render cat0 slippability cat0-slippability.png --view -60,20
 
 # Fig. 5: SFE distance from a marked point (an arm tip of the octopus, the cat's right front
-# paw), and the detected symmetric images of that point.
+# paw); the pairs figures mark the sample with the most detected images, and those images.
 octopus_tip=$(pick_vertex "$SCRATCH/octopus.h5" "v[:,0]" "v[:,0] == v[:,0]")
 cat_paw=$(pick_vertex "$SCRATCH/cat0.h5" "-v[:,2]" "(v[:,1] < v[:,1].mean()) & (v[:,0] > v[:,0].mean())")
 render octopus sfe octopus-121-sfe.png --from "$octopus_tip" --view 35,60
 render cat0 sfe cat0-sfe.png --from "$cat_paw" --view -60,20
-render octopus pairs octopus-121-pairs.png --from "$octopus_tip" --view 35,60
-render cat0 pairs cat0-pairs.png --from "$cat_paw" --view -60,20
+render octopus pairs octopus-121-pairs.png --from "$(most_paired_vertex "$SCRATCH/octopus.h5")" --view 35,60
+render cat0 pairs cat0-pairs.png --from "$(most_paired_vertex "$SCRATCH/cat0.h5")" --view -60,20
 
 ls -l "$OUT"/*.png
 if [ ${#pending[@]} -gt 0 ]; then
