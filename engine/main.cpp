@@ -7,6 +7,7 @@
 
 #include "engine/batch_command.h"
 #include "engine/detect_command.h"
+#include "engine/eval_command.h"
 #include "engine/exit_codes.h"
 #include "engine/merge_command.h"
 #include "engine/results_commands.h"
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   rsym::add_batch_command(app, batch);
   rsym::MergeCommand merge;
   rsym::add_merge_command(app, merge);
+  rsym::EvalCommand eval;
+  rsym::add_eval_command(app, eval);
 
   std::string results_path, field = "slippability", ply_path;
   double new_threshold = 0;
@@ -58,5 +61,6 @@ int main(int argc, char** argv) {
   if (detect.command->parsed()) return rsym::run_detect_command(detect, command_line);
   if (batch.command->parsed()) return rsym::run_batch_command(batch, command_line);
   if (merge.command->parsed()) return rsym::run_merge_command(merge);
+  if (eval.command->parsed()) return rsym::run_eval_command(eval);
   return rsym::kExitUsage;
 }

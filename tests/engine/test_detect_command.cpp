@@ -16,22 +16,13 @@
 #include "io/hdf5_file.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_meshes.h"
 
 using namespace rsym;
 using namespace rsym::testing;
 namespace fs = std::filesystem;
 
 namespace {
-
-void write_off(const fs::path& path, const TriangleMesh& mesh) {
-  std::ofstream out(path);
-  out << "OFF\n" << mesh.num_vertices() << ' ' << mesh.num_faces() << " 0\n";
-  out.precision(17);
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    out << mesh.vertices(v, 0) << ' ' << mesh.vertices(v, 1) << ' ' << mesh.vertices(v, 2) << '\n';
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    out << "3 " << mesh.faces(f, 0) << ' ' << mesh.faces(f, 1) << ' ' << mesh.faces(f, 2) << '\n';
-}
 
 bool has_python_h5py() { return std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") == 0; }
 

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "kernels/halfedge_mesh.h"
 #include "kernels/mesh_validation.h"
@@ -15,6 +17,17 @@ inline TriangleMesh scaled_to_area_100(const TriangleMesh& input) {
   TriangleMesh mesh = validate_and_orient(input).mesh;
   mesh.vertices *= std::sqrt(100.0 / mesh_area(mesh));
   return mesh;
+}
+
+// Writes `mesh` as an ASCII OFF file (full double precision), the input of command tests.
+inline void write_off(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  std::ofstream out(path);
+  out << "OFF\n" << mesh.num_vertices() << ' ' << mesh.num_faces() << " 0\n";
+  out.precision(17);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    out << mesh.vertices(v, 0) << ' ' << mesh.vertices(v, 1) << ' ' << mesh.vertices(v, 2) << '\n';
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    out << "3 " << mesh.faces(f, 0) << ' ' << mesh.faces(f, 1) << ' ' << mesh.faces(f, 2) << '\n';
 }
 
 }  // namespace rsym::testing

@@ -1,0 +1,226 @@
+#include "engine/eval_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <fnmatch.h>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/batch_results.h"
+#include "engine/dataset_manifest.h"
+#include "engine/eval_report.h"
+#include "engine/exit_codes.h"
+#include "io/hdf5_file.h"
+#include "io/symmetry_truth.h"
+#include "kernels/errors.h"
+#include "kernels/halfedge_mesh.h"
+
+namespace rsym {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What evaluate_symmetry needs from a results file (docs/FORMAT.md).
+struct LoadedResults {
+  TriangleMesh mesh;
+  std::vector<int> nearest_processed_vertex;  // input vertex -> processed vertex
+  std::vector<int> sample_vertex;
+  std::vector<std::uint8_t> slippability;
+  std::vector<std::vector<int>> sample_images;  // from /discrete/pairs
+  bool has_discrete = false;
+  long discrete_pairs = 0;
+  std::vector<std::optional<double>> stage_seconds;
+};
+
+std::vector<int> read_int32(const Hdf5Reader& file, const std::string& path) {
+  const std::vector<std::int32_t> values = file.read<std::int32_t>(path);
+  return std::vector<int>(values.begin(), values.end());
+}
+
+void require_index_range(const std::vector<int>& values, long count, const std::string& file, const std::string& what) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (values[i] < 0 || values[i] >= count)
+      throw InvalidInputException(file + ": " + what + " entry " + std::to_string(i) + " is " +
+                                  std::to_string(values[i]) + ", outside [0, " + std::to_string(count) + ")");
+}
+
+LoadedResults load_results(const std::string& path) {
+  const Hdf5Reader file(path);
+  LoadedResults loaded;
+  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
+  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
+  loaded.mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
+  loaded.mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+  const long num_vertices = loaded.mesh.num_vertices();
+  loaded.nearest_processed_vertex = read_int32(file, "/mesh/nearest_processed_vertex");
+  require_index_range(loaded.nearest_processed_vertex, num_vertices, path, "/mesh/nearest_processed_vertex");
+  loaded.sample_vertex = read_int32(file, "/samples/vertex");
+  require_index_range(loaded.sample_vertex, num_vertices, path, "/samples/vertex");
+  loaded.slippability = file.read<std::uint8_t>("/slippage/slippability");
+  const std::size_t num_samples = loaded.sample_vertex.size();
+  if (loaded.slippability.size() != num_samples)
+    throw InvalidInputException(path + ": /slippage/slippability has " + std::to_string(loaded.slippability.size()) +
+                                " entries for " + std::to_string(num_samples) + " samples");
+  for (std::size_t s = 0; s < num_samples; ++s)
+    if (loaded.slippability[s] > 3)
+      throw InvalidInputException(path + ": /slippage/slippability entry " + std::to_string(s) + " is not in 0..3");
+
+  loaded.sample_images.resize(num_samples);
+  loaded.has_discrete = file.has("/discrete/pairs");
+  if (loaded.has_discrete) {
+    const std::vector<std::size_t> shape = file.shape("/discrete/pairs");
+    if (shape.size() != 2 || shape[1] != 4)
+      throw InvalidInputException(path + ": /discrete/pairs is not a P x 4 table");
+    const std::vector<double> rows = file.read<double>("/discrete/pairs");
+    loaded.discrete_pairs = static_cast<long>(shape[0]);
+    for (std::size_t r = 0; r < shape[0]; ++r) {
+      const double sample = rows[4 * r], image = rows[4 * r + 1];
+      if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples))
+        throw InvalidInputException(path + ": /discrete/pairs row " + std::to_string(r) +
+                                    " names a sample outside [0, " + std::to_string(num_samples) + ")");
+      loaded.sample_images[static_cast<std::size_t>(sample)].push_back(static_cast<int>(image));
+    }
+  }
+  const bool has_timing = file.has("/timing");
+  for (const std::string& stage : timing_stage_names()) {
+    const std::string name = stage + "_seconds";
+    if (has_timing && file.has_attribute("/timing", name))
+      loaded.stage_seconds.push_back(file.read_double_attribute("/timing", name));
+    else
+      loaded.stage_seconds.push_back(std::nullopt);
+  }
+  return loaded;
+}
+
+// The status of each shape in RESULTS/summary.ndjson, to say why a results file is missing.
+std::map<std::string, std::string> batch_statuses(const std::string& results_dir) {
+  std::map<std::string, std::string> statuses;
+  const std::string path = (fs::path(results_dir) / summary_file_name(0, 0)).string();
+  for (const SummaryLine& line : latest_record_per_shape(read_summary_file(path)))
+    statuses[line.key.key()] = line.key.status;
+  return statuses;
+}
+
+ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& results_path, const std::string& data_root,
+                               const SymmetryEvaluationOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  ShapeEvaluation shape;
+  shape.set = entry.set;
+  shape.shape = entry.shape;
+  const LoadedResults loaded = load_results(results_path);
+  std::vector<std::string> truth_files;
+  for (const std::string& file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, file));
+  const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, truth_files,
+                                                  static_cast<long>(loaded.nearest_processed_vertex.size()));
+  std::vector<std::array<int, 2>> pairs;
+  pairs.reserve(truth.pairs.size());
+  for (const std::array<int, 2>& pair : truth.pairs)
+    pairs.push_back({loaded.nearest_processed_vertex[pair[0]], loaded.nearest_processed_vertex[pair[1]]});
+
+  const HalfedgeMesh mesh(loaded.mesh);
+  const SymmetryEvaluationResult result =
+      evaluate_symmetry(mesh, pairs, loaded.sample_vertex, loaded.slippability, loaded.sample_images, options);
+  shape.status = loaded.has_discrete ? "ok" : "no discrete output";
+  shape.vertices = loaded.mesh.num_vertices();
+  shape.samples = static_cast<long>(loaded.sample_vertex.size());
+  shape.discrete_pairs = loaded.discrete_pairs;
+  shape.fixed_points = truth.fixed_points;
+  for (std::uint8_t t : loaded.slippability) ++shape.sample_classes[t];
+  shape.error = result.error;
+  shape.slippability = result.slippability;
+  shape.recall = result.recall;
+  shape.stage_seconds = loaded.stage_seconds;
+  shape.eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return shape;
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, EvalCommand& eval) {
+  eval.command = app.add_subcommand(
+      "eval", "Ground-truth evaluation of a batch run (Kim et al. protocol): recall tables and plots");
+  eval.command->add_option("results", eval.results_dir, "RESULTS/ directory of rsym batch")->required();
+  eval.command->add_option("manifest", eval.manifest_path, "dataset manifest (datasets.txt)")->required();
+  eval.command->add_option("--data-root", eval.data_root,
+                           "directory the manifest's paths are relative to (default: ../shared/datasets next to "
+                           "the manifest)");
+  eval.command->add_option("-o,--output", eval.report_dir, "report directory (default: RESULTS/eval)");
+  eval.command->add_option("--only", eval.only, "evaluate only shapes whose set/shape matches this glob");
+  eval.command->add_flag("-q,--quiet", eval.quiet, "no per-shape lines");
+}
+
+int run_eval_command(const EvalCommand& eval) {
+  try {
+    const DatasetManifest manifest = read_dataset_manifest(eval.manifest_path);
+    const std::string data_root = eval.data_root.empty() ? manifest.default_data_root : eval.data_root;
+    if (!fs::is_directory(eval.results_dir))
+      throw InvalidInputException(eval.results_dir + ": no such results directory");
+    const std::string report_dir =
+        eval.report_dir.empty() ? (fs::path(eval.results_dir) / "eval").string() : eval.report_dir;
+    const std::map<std::string, std::string> statuses = batch_statuses(eval.results_dir);
+    EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, SymmetryEvaluationOptions{}};
+
+    std::vector<const ManifestEntry*> selected;
+    for (const ManifestEntry& entry : manifest.entries) {
+      if (!eval.only.empty() && fnmatch(eval.only.c_str(), entry.key().c_str(), 0) != 0) continue;
+      // Checked up front, so a typo in the manifest fails before any work.
+      const int file_count = symmetry_truth_file_count(entry.truth_format);
+      const std::string where = eval.manifest_path + ":" + std::to_string(entry.line) + ": ";
+      if (!entry.truth_format.empty() && file_count == 0)
+        throw InvalidInputException(where + "unknown truth format '" + entry.truth_format +
+                                    "' (tosca-sym, landmark-orbits, involution)");
+      if (!entry.truth_format.empty() && entry.truth_files.size() != static_cast<std::size_t>(file_count))
+        throw InvalidInputException(where + "truth format " + entry.truth_format + " takes " +
+                                    std::to_string(file_count) + " file(s), got " +
+                                    std::to_string(entry.truth_files.size()));
+      selected.push_back(&entry);
+    }
+
+    std::vector<ShapeEvaluation> shapes;
+    for (const ManifestEntry* entry_pointer : selected) {
+      const ManifestEntry& entry = *entry_pointer;
+      const std::string results_path = (fs::path(eval.results_dir) / shape_output_relative(entry.set, entry.shape)).string();
+      ShapeEvaluation shape;
+      if (entry.truth_format.empty()) {
+        shape.status = "no ground truth";
+      } else if (!fs::exists(results_path)) {
+        shape.status = "missing";
+        const auto it = statuses.find(entry.key());
+        shape.note = it == statuses.end() ? "no results file, no batch record"
+                                          : "no results file, batch status " + it->second;
+      } else {
+        shape = evaluate_shape(entry, results_path, data_root, context.options);
+      }
+      shape.set = entry.set;
+      shape.shape = entry.shape;
+      if (!eval.quiet) {
+        if (shape.evaluated())
+          std::printf("%s: %ld pairs, recall@0.2 %.3f, non-slippable %ld pairs, recall@0.2 %.3f%s (%.2f s)\n",
+                      entry.key().c_str(), shape.recall.overall.pairs, shape.recall.overall.fraction.back(),
+                      shape.recall.by_slippability[0].pairs, shape.recall.by_slippability[0].fraction.back(),
+                      shape.status == "ok" ? "" : " [no discrete output]", shape.eval_seconds);
+        else
+          std::printf("%s: %s\n", entry.key().c_str(), shape.status.c_str());
+        std::fflush(stdout);
+      }
+      shapes.push_back(std::move(shape));
+    }
+    write_eval_report(report_dir, shapes, context);
+    if (!eval.quiet) std::printf("rsym eval: report in %s (report.md, report.csv, *.png)\n", report_dir.c_str());
+    return kExitSuccess;
+  } catch (const InvalidInputException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitInvalidInput;
+  } catch (const OutputException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitOutputFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitSolverFailed;
+  }
+}
+
+}  // namespace rsym

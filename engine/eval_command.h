@@ -1,0 +1,36 @@
+// `rsym eval RESULTS/ datasets.txt`: ground-truth evaluation of a batch run with the protocol
+// of Kim et al. (kernels/symmetry_evaluation.h): per shape and per set, the fraction of
+// ground-truth symmetric pairs whose true image is among the reported images within 0.05,
+// 0.1 and 0.2 sqrt(area), split by the slippability of the source sample; slippability
+// histograms; time per stage. Report files, columns and exit codes: docs/EVAL.md.
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace rsym {
+
+struct EvalCommand {
+  std::string results_dir;    // RESULTS/ of rsym batch: RESULTS/<set>/<shape>.h5
+  std::string manifest_path;  // datasets.txt (truth formats and files)
+  std::string data_root;      // empty: default_data_root(manifest_path)
+  std::string report_dir;     // empty: RESULTS/eval
+  std::string only;           // glob (fnmatch) on "set/shape"; empty: every shape
+  bool quiet = false;         // no per-shape lines (errors still printed)
+  CLI::App* command = nullptr;
+};
+
+// Registers the `eval` subcommand on `app`, bound to `eval` (which must outlive parsing).
+void add_eval_command(CLI::App& app, EvalCommand& eval);
+
+// Runs a parsed eval command and writes REPORT_DIR/{report.md, report.csv, curves.png,
+// curves_nonslippable.png, slippability.png}. Returns an exit code (engine/exit_codes.h):
+// 0 report written (shapes without a results file are listed as missing, not an error),
+// 3 unusable manifest, truth file or results file, or RESULTS/ missing (one-line message
+// naming the file, nothing written), 4 report not writable.
+int run_eval_command(const EvalCommand& eval);
+
+}  // namespace rsym

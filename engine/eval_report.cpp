@@ -1,0 +1,283 @@
+#include "engine/eval_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "io/charts.h"
+#include "io/raster_image.h"
+#include "io/text_file.h"
+#include "kernels/errors.h"
+
+namespace rsym {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The shapes of one set and their pooled pairs.
+struct SetSummary {
+  std::string name;
+  std::vector<const ShapeEvaluation*> shapes;
+  long evaluated = 0, missing = 0, without_discrete = 0, without_truth = 0;
+  std::array<long, 4> sample_classes{};
+  SymmetryRecall recall;
+  std::vector<double> mean_stage_seconds;  // NaN when no shape has the stage
+  double mean_total_seconds = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::string fixed(double value, int decimals) {
+  if (std::isnan(value)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string threshold_name(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", t);
+  return text;
+}
+
+// Markdown cell: a dash for an undefined figure.
+std::string cell(double value, int decimals = 3) {
+  const std::string text = fixed(value, decimals);
+  return text.empty() ? "–" : text;
+}
+
+// "0.812 / 0.900 / 0.950" over the thresholds.
+std::string fractions_cell(const RecallSummary& summary) {
+  std::string text;
+  for (std::size_t k = 0; k < summary.fraction.size(); ++k) text += (k ? " / " : "") + cell(summary.fraction[k]);
+  return text;
+}
+
+double shape_total_seconds(const ShapeEvaluation& shape) {
+  double total = 0;
+  bool any = false;
+  for (const std::optional<double>& s : shape.stage_seconds)
+    if (s) total += *s, any = true;
+  return any ? total : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shapes, const SymmetryEvaluationOptions& options) {
+  std::vector<SetSummary> sets;
+  std::map<std::string, std::size_t> index;
+  for (const ShapeEvaluation& shape : shapes) {
+    auto [it, inserted] = index.emplace(shape.set, sets.size());
+    if (inserted) {
+      sets.emplace_back();
+      sets.back().name = shape.set;
+    }
+    sets[it->second].shapes.push_back(&shape);
+  }
+  const std::size_t num_stages = timing_stage_names().size();
+  for (SetSummary& set : sets) {
+    std::vector<double> error;
+    std::vector<std::uint8_t> slippability;
+    std::vector<double> stage_sum(num_stages, 0.0);
+    std::vector<long> stage_count(num_stages, 0);
+    double total_sum = 0;
+    long total_count = 0;
+    for (const ShapeEvaluation* shape : set.shapes) {
+      if (shape->status == "missing") ++set.missing;
+      if (shape->status == "no ground truth") ++set.without_truth;
+      if (!shape->evaluated()) continue;
+      ++set.evaluated;
+      if (shape->status == "no discrete output") ++set.without_discrete;
+      error.insert(error.end(), shape->error.begin(), shape->error.end());
+      slippability.insert(slippability.end(), shape->slippability.begin(), shape->slippability.end());
+      for (int t = 0; t < 4; ++t) set.sample_classes[t] += shape->sample_classes[t];
+      for (std::size_t s = 0; s < num_stages && s < shape->stage_seconds.size(); ++s)
+        if (shape->stage_seconds[s]) stage_sum[s] += *shape->stage_seconds[s], ++stage_count[s];
+      const double total = shape_total_seconds(*shape);
+      if (!std::isnan(total)) total_sum += total, ++total_count;
+    }
+    set.recall = summarize_recall(error, slippability, options);
+    for (std::size_t s = 0; s < num_stages; ++s)
+      set.mean_stage_seconds.push_back(stage_count[s] ? stage_sum[s] / stage_count[s]
+                                                      : std::numeric_limits<double>::quiet_NaN());
+    if (total_count) set.mean_total_seconds = total_sum / total_count;
+  }
+  return sets;
+}
+
+std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const std::vector<SetSummary>& sets,
+                            const EvalReportContext& context) {
+  const std::vector<double>& thresholds = context.options.thresholds;
+  std::string th;
+  for (std::size_t k = 0; k < thresholds.size(); ++k) th += (k ? " / " : "") + threshold_name(thresholds[k]);
+  std::ostringstream md;
+  long evaluated = 0, missing = 0, without_discrete = 0, without_truth = 0;
+  for (const SetSummary& set : sets)
+    evaluated += set.evaluated, missing += set.missing, without_discrete += set.without_discrete,
+        without_truth += set.without_truth;
+  md << "# rsym eval: recall of ground-truth symmetric pairs\n\n"
+     << "Results `" << context.results_dir << "`, manifest `" << context.manifest_path << "`, data root `"
+     << context.data_root << "`.\n\n"
+     << shapes.size() << " shapes selected: " << evaluated << " evaluated (" << without_discrete
+     << " of them without discrete output, counted as nothing recovered), " << missing << " missing, "
+     << without_truth << " without ground truth.\n\n"
+     << "Error of a ground-truth pair (x, T(x)): geodesic distance from T(x) to the nearest image reported for x's "
+        "sample, divided by sqrt(area) (Kim et al. 2011; docs/EVAL.md). Recall at t: the fraction of pairs with error "
+        "<= t, for t = " << th << ". Set figures pool the pairs of the set's shapes. \"Non-slippable\": the source "
+        "sample is 0-slippable.\n\n";
+
+  md << "## Recall per set\n\n| set | shapes | pairs | recall " << th << " | non-slippable pairs | non-slippable recall "
+     << th << " |\n|---|---:|---:|---|---:|---|\n";
+  for (const SetSummary& set : sets)
+    md << "| " << set.name << " | " << set.evaluated << " | " << set.recall.overall.pairs << " | "
+       << fractions_cell(set.recall.overall) << " | " << set.recall.by_slippability[0].pairs << " | "
+       << fractions_cell(set.recall.by_slippability[0]) << " |\n";
+
+  md << "\n## Recall by slippability of the source sample (" << th << ", pairs in parentheses)\n\n"
+     << "| set | 0-slippable | 1-slippable | 2-slippable | 3-slippable |\n|---|---|---|---|---|\n";
+  for (const SetSummary& set : sets) {
+    md << "| " << set.name;
+    for (int t = 0; t < 4; ++t)
+      md << " | " << fractions_cell(set.recall.by_slippability[t]) << " (" << set.recall.by_slippability[t].pairs << ")";
+    md << " |\n";
+  }
+
+  md << "\n## Slippability histogram of the samples (percent per class)\n\n"
+     << "| set | samples | 0 | 1 | 2 | 3 |\n|---|---:|---:|---:|---:|---:|\n";
+  for (const SetSummary& set : sets) {
+    const long n = set.sample_classes[0] + set.sample_classes[1] + set.sample_classes[2] + set.sample_classes[3];
+    md << "| " << set.name << " | " << n;
+    for (int t = 0; t < 4; ++t) md << " | " << cell(n ? 100.0 * set.sample_classes[t] / n : NAN, 1);
+    md << " |\n";
+  }
+
+  md << "\n## Time per stage (mean seconds per shape, from /timing)\n\n| set |";
+  for (const std::string& stage : timing_stage_names()) md << ' ' << stage << " |";
+  md << " total |\n|---|";
+  for (std::size_t s = 0; s <= timing_stage_names().size(); ++s) md << "---:|";
+  md << '\n';
+  for (const SetSummary& set : sets) {
+    md << "| " << set.name << " |";
+    for (double seconds : set.mean_stage_seconds) md << ' ' << cell(seconds, 2) << " |";
+    md << ' ' << cell(set.mean_total_seconds, 2) << " |\n";
+  }
+
+  for (const SetSummary& set : sets) {
+    md << "\n## Shapes of " << set.name << "\n\n| shape | status | pairs | recall " << th
+       << " | non-slippable pairs | non-slippable recall " << th << " | samples 0 / 1 / 2 / 3 | time (s) |\n"
+       << "|---|---|---:|---|---:|---|---|---:|\n";
+    for (const ShapeEvaluation* shape : set.shapes) {
+      if (!shape->evaluated()) continue;
+      md << "| " << shape->shape << " | " << shape->status << " | " << shape->recall.overall.pairs << " | "
+         << fractions_cell(shape->recall.overall) << " | " << shape->recall.by_slippability[0].pairs << " | "
+         << fractions_cell(shape->recall.by_slippability[0]) << " | " << shape->sample_classes[0] << " / "
+         << shape->sample_classes[1] << " / " << shape->sample_classes[2] << " / " << shape->sample_classes[3]
+         << " | " << cell(shape_total_seconds(*shape), 2) << " |\n";
+    }
+  }
+
+  bool any_skipped = false;
+  for (const ShapeEvaluation& shape : shapes) {
+    if (shape.evaluated()) continue;
+    if (!any_skipped) md << "\n## Not evaluated\n\n";
+    any_skipped = true;
+    md << "- " << shape.set << "/" << shape.shape << ": " << shape.status << (shape.note.empty() ? "" : " (" + shape.note + ")")
+       << "\n";
+  }
+  return md.str();
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const SymmetryEvaluationOptions& options) {
+  std::ostringstream csv;
+  csv << "set,shape,status,vertices,samples,discrete_pairs,truth_pairs,fixed_points";
+  for (double t : options.thresholds) csv << ",recall_" << threshold_name(t);
+  for (int c = 0; c < 4; ++c)
+    for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
+  for (int c = 0; c < 4; ++c) csv << ",pairs_slip" << c;
+  for (int c = 0; c < 4; ++c) csv << ",samples_slip" << c;
+  for (const std::string& stage : timing_stage_names()) csv << "," << stage << "_seconds";
+  csv << ",total_seconds,eval_seconds,note\n";
+  for (const ShapeEvaluation& s : shapes) {
+    csv << csv_field(s.set) << ',' << csv_field(s.shape) << ',' << csv_field(s.status);
+    const bool ok = s.evaluated();
+    const auto number = [&](double value, int decimals) { csv << ',' << (ok ? fixed(value, decimals) : ""); };
+    const auto count = [&](long value) { csv << ',' << (ok ? std::to_string(value) : ""); };
+    count(s.vertices);
+    count(s.samples);
+    count(s.discrete_pairs);
+    count(s.recall.overall.pairs);
+    count(s.fixed_points);
+    for (std::size_t k = 0; k < options.thresholds.size(); ++k)
+      number(ok ? s.recall.overall.fraction[k] : NAN, 6);
+    for (int c = 0; c < 4; ++c)
+      for (std::size_t k = 0; k < options.thresholds.size(); ++k)
+        number(ok ? s.recall.by_slippability[c].fraction[k] : NAN, 6);
+    for (int c = 0; c < 4; ++c) count(ok ? s.recall.by_slippability[c].pairs : 0);
+    for (int c = 0; c < 4; ++c) count(s.sample_classes[c]);
+    for (std::size_t k = 0; k < timing_stage_names().size(); ++k)
+      number(k < s.stage_seconds.size() && s.stage_seconds[k] ? *s.stage_seconds[k] : NAN, 4);
+    number(shape_total_seconds(s), 4);
+    number(s.eval_seconds, 4);
+    csv << ',' << csv_field(s.note) << '\n';
+  }
+  return csv.str();
+}
+
+void write_charts(const std::string& report_dir, const std::vector<SetSummary>& sets,
+                  const SymmetryEvaluationOptions& options) {
+  std::vector<ChartSeries> all, nonslippable, histogram;
+  std::vector<double> x;
+  for (const SetSummary& set : sets) {
+    if (set.evaluated == 0) continue;
+    x = set.recall.curve_thresholds;
+    all.push_back({set.name + " (" + std::to_string(set.recall.overall.pairs) + ")", set.recall.overall.curve_fraction});
+    nonslippable.push_back({set.name + " (" + std::to_string(set.recall.by_slippability[0].pairs) + ")",
+                            set.recall.by_slippability[0].curve_fraction});
+    const long n = set.sample_classes[0] + set.sample_classes[1] + set.sample_classes[2] + set.sample_classes[3];
+    ChartSeries bars{set.name, {}};
+    for (int t = 0; t < 4; ++t) bars.values.push_back(n ? double(set.sample_classes[t]) / n : NAN);
+    histogram.push_back(bars);
+  }
+  if (x.empty()) x = summarize_recall({}, {}, options).curve_thresholds;  // axes only
+  ChartOptions chart;
+  chart.x_label = "error threshold (geodesic distance / sqrt(area))";
+  chart.y_label = "fraction of ground-truth pairs recovered";
+  chart.x_tick_step = 0.05;
+  chart.title = "Recall of ground-truth symmetric pairs, all sources";
+  write_png((fs::path(report_dir) / "curves.png").string(), line_chart(x, all, chart));
+  chart.title = "Recall of ground-truth symmetric pairs, 0-slippable sources";
+  write_png((fs::path(report_dir) / "curves_nonslippable.png").string(), line_chart(x, nonslippable, chart));
+  ChartOptions bars;
+  bars.title = "Slippability of the samples";
+  bars.x_label = "slippability class";
+  bars.y_label = "fraction of samples";
+  write_png((fs::path(report_dir) / "slippability.png").string(),
+            bar_chart({"0-slippable", "1-slippable", "2-slippable", "3-slippable"}, histogram, bars));
+}
+
+}  // namespace
+
+const std::vector<std::string>& timing_stage_names() {
+  static const std::vector<std::string> names = {"read",       "prepare",    "sample",         "geodesics", "slippage",
+                                                 "candidates", "region_growing", "embedding", "write"};
+  return names;
+}
+
+void write_eval_report(const std::string& report_dir, const std::vector<ShapeEvaluation>& shapes,
+                       const EvalReportContext& context) {
+  std::error_code error;
+  fs::create_directories(report_dir, error);
+  if (error) throw OutputException(report_dir + ": cannot create the report directory (" + error.message() + ")");
+  const std::vector<SetSummary> sets = summarize_sets(shapes, context.options);
+  write_text_file_atomic((fs::path(report_dir) / "report.csv").string(), csv_report(shapes, context.options));
+  write_charts(report_dir, sets, context.options);
+  // Last, so a report.md next to the rest means the whole report is there.
+  write_text_file_atomic((fs::path(report_dir) / "report.md").string(), markdown_report(shapes, sets, context));
+}
+
+}  // namespace rsym

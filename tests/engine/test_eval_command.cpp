@@ -1,0 +1,264 @@
+// `rsym eval` end to end: a mirror-symmetric ellipsoid run through `rsym detect`, its ground
+// truth written in two formats (involution, tosca-sym), a manifest, then the report. Checks
+// that report.csv agrees with the kernel run on the same file, that a missing shape and a file
+// without /discrete are reported (not fatal), and that a bad truth file stops with a one-line
+// error naming the file and line, exit code 3 and no report.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "engine/exit_codes.h"
+#include "io/hdf5_file.h"
+#include "io/raster_image.h"
+#include "kernels/halfedge_mesh.h"
+#include "kernels/nearest_sample.h"
+#include "kernels/shape_generators.h"
+#include "kernels/symmetry_evaluation.h"
+#include "tests/support/run_command.h"
+#include "tests/support/test_meshes.h"
+
+using namespace rsym;
+using namespace rsym::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Index of the vertex nearest `point` (brute force; the meshes are small).
+int nearest_vertex(const VertexMatrix& vertices, const Eigen::RowVector3d& point) {
+  Eigen::Index best = 0;
+  (vertices.rowwise() - point).rowwise().squaredNorm().minCoeff(&best);
+  return static_cast<int>(best);
+}
+
+// report.csv as maps from column name to value, one per row.
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream split(line);
+    for (std::string field; std::getline(split, field, ',');) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k) row[header[k]] = fields[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const std::map<std::string, std::string>& row_of(const std::vector<std::map<std::string, std::string>>& rows,
+                                                 const std::string& shape) {
+  for (const auto& row : rows)
+    if (row.at("shape") == shape) return row;
+  FAIL("no report.csv row for " << shape);
+  return rows.front();
+}
+
+// The shape's evaluation recomputed from its results file with the kernel, as rsym eval
+// should do it: truth (input vertices) -> processed vertices -> evaluate_symmetry.
+SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
+  const Hdf5Reader file(results.string());
+  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
+  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
+  TriangleMesh mesh;
+  mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
+  mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+  const std::vector<std::int32_t> to_processed = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
+  const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
+  const std::vector<int> samples(samples32.begin(), samples32.end());
+  const std::vector<std::uint8_t> slippability = file.read<std::uint8_t>("/slippage/slippability");
+  std::vector<std::vector<int>> images(samples.size());
+  if (file.has("/discrete/pairs")) {
+    const std::vector<double> rows = file.read<double>("/discrete/pairs");
+    for (std::size_t r = 0; r + 3 < rows.size(); r += 4)
+      images[static_cast<int>(rows[r])].push_back(static_cast<int>(rows[r + 1]));
+  }
+  std::vector<std::array<int, 2>> pairs;
+  for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
+  return evaluate_symmetry(HalfedgeMesh(mesh), pairs, samples, slippability, images);
+}
+
+// Adds /discrete/pairs to a results file: each sample paired with the sample nearest its
+// mirror image (x -> -x), both directions, as rsym detect's discrete stage would.
+void add_mirror_pairs(const fs::path& results) {
+  std::vector<double> rows;
+  {
+    const Hdf5Reader file(results.string());
+    const std::vector<double> vertices = file.read<double>("/mesh/vertices");
+    const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
+    TriangleMesh mesh;
+    mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
+    mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+    const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
+    const std::vector<int> samples(samples32.begin(), samples32.end());
+    const std::vector<int> nearest = nearest_sample_of_vertex(HalfedgeMesh(mesh), samples);
+    for (std::size_t s = 0; s < samples.size(); ++s) {
+      Eigen::RowVector3d mirror = mesh.vertices.row(samples[s]);
+      mirror.x() = -mirror.x();
+      const int image = nearest[nearest_vertex(mesh.vertices, mirror)];
+      if (image == static_cast<int>(s)) continue;
+      rows.insert(rows.end(), {double(s), double(image), 0.0, 0.0});
+    }
+  }
+  Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
+  edit.write_dataset("/discrete/pairs", rows, 4);
+  edit.close();
+}
+
+}  // namespace
+
+TEST_CASE("eval reports recall consistent with the kernel, missing shapes and bad truth", "[engine][eval]") {
+  const fs::path dir = fresh_directory("eval");
+  const fs::path data = dir / "data", results = dir / "RESULTS";
+  fs::create_directories(data);
+  // Triaxial ellipsoid: mirror symmetric about x = 0 (also y, z; the truth uses x).
+  const TriangleMesh mesh = ellipsoid(1.2, 0.9, 0.6, 2000);
+  write_off(data / "egg.off", mesh);
+
+  // Truth: T(v) = vertex nearest the mirror image of v.
+  std::vector<int> mirror(mesh.num_vertices());
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    Eigen::RowVector3d p = mesh.vertices.row(v);
+    p.x() = -p.x();
+    mirror[v] = nearest_vertex(mesh.vertices, p);
+  }
+  std::vector<std::array<int, 2>> involution_pairs, tosca_pairs;
+  {
+    std::ofstream out(data / "sym.txt");
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "   %.7e", double(mirror[v] + 1));
+      out << text;
+      if (mirror[v] != v) involution_pairs.push_back({v, mirror[v]});
+    }
+    out << '\n';
+  }
+  {
+    // tosca-sym: every 7th vertex with x > 0.1.
+    std::ofstream vts(data / "egg.vts"), sym(data / "egg.sym.vts");
+    for (int v = 0; v < mesh.num_vertices(); v += 7)
+      if (mesh.vertices(v, 0) > 0.1) {
+        vts << v + 1 << '\n';
+        sym << mirror[v] + 1 << '\n';
+        tosca_pairs.push_back({v, mirror[v]});
+      }
+  }
+  {
+    std::ofstream manifest(dir / "datasets.txt");
+    manifest << "# test manifest\n"
+             << "mirror egg egg.off involution sym.txt\n"
+             << "lists egg egg.off tosca-sym egg.vts,egg.sym.vts\n"
+             << "lists absent egg.off tosca-sym egg.vts,egg.sym.vts\n"
+             << "lists untruthed egg.off - -\n";
+  }
+  fs::create_directories(results / "mirror");
+  fs::create_directories(results / "lists");
+  for (const char* set : {"mirror", "lists"}) {
+    const CommandResult detect = run_command(rsym_binary() + " detect -q " + (data / "egg.off").string() + " -o " +
+                                                 (results / set / "egg.h5").string(),
+                                             dir / "run");
+    INFO("detect stderr: " << detect.err);
+    REQUIRE(detect.exit_code == 0);
+  }
+  const std::string eval = rsym_binary() + " eval " + results.string() + " " + (dir / "datasets.txt").string() +
+                           " --data-root " + data.string();
+
+  SECTION("without /discrete every pair counts as not recovered") {
+    Hdf5Writer edit((results / "mirror" / "egg.h5").string(), Hdf5Writer::Mode::Edit);
+    edit.remove("/discrete");
+    edit.close();
+    const CommandResult r = run_command(eval + " --only 'mirror/*'", dir / "run");
+    INFO("stderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    const auto rows = read_csv(results / "eval" / "report.csv");
+    REQUIRE(rows.size() == 1);
+    const auto& row = row_of(rows, "egg");
+    CHECK(row.at("status") == "no discrete output");
+    CHECK(std::stol(row.at("truth_pairs")) == static_cast<long>(involution_pairs.size()));
+    CHECK(std::stod(row.at("recall_0.2")) == 0.0);
+  }
+
+  SECTION("with mirror pairs the report matches the kernel") {
+    add_mirror_pairs(results / "mirror" / "egg.h5");
+    add_mirror_pairs(results / "lists" / "egg.h5");
+    const CommandResult r = run_command(eval + " -o " + (dir / "report").string(), dir / "run");
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    for (const char* name : {"report.md", "report.csv", "curves.png", "curves_nonslippable.png", "slippability.png"})
+      CHECK(fs::exists(dir / "report" / name));
+    const RasterImage curves = read_png((dir / "report" / "curves.png").string());
+    CHECK(curves.width() > 100);
+
+    const auto rows = read_csv(dir / "report" / "report.csv");
+    REQUIRE(rows.size() == 4);
+    const struct {
+      const char* set;
+      const std::vector<std::array<int, 2>>* pairs;
+    } cases[] = {{"mirror", &involution_pairs}, {"lists", &tosca_pairs}};
+    for (const auto& c : cases) {
+      INFO("set " << c.set);
+      const auto& row = *std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
+        return row.at("set") == c.set && row.at("shape") == "egg";
+      });
+      CHECK(row.at("status") == "ok");
+      const SymmetryEvaluationResult expected = kernel_result(results / c.set / "egg.h5", *c.pairs);
+      CHECK(std::stol(row.at("truth_pairs")) == static_cast<long>(c.pairs->size()));
+      const char* thresholds[] = {"0.05", "0.1", "0.2"};
+      for (int k = 0; k < 3; ++k) {
+        CHECK(std::stod(row.at(std::string("recall_") + thresholds[k])) ==
+              Approx(expected.recall.overall.fraction[k]).margin(1e-6));
+        for (int t = 0; t < 4; ++t) {
+          const std::string column = "recall_slip" + std::to_string(t) + "_" + thresholds[k];
+          if (expected.recall.by_slippability[t].pairs == 0) CHECK(row.at(column).empty());
+          else CHECK(std::stod(row.at(column)) == Approx(expected.recall.by_slippability[t].fraction[k]).margin(1e-6));
+        }
+      }
+      // Mirror images of samples are within a sample spacing of the true image.
+      CHECK(expected.recall.overall.fraction[0] > 0.95);
+      long class_pairs = 0;
+      for (int t = 0; t < 4; ++t) class_pairs += std::stol(row.at("pairs_slip" + std::to_string(t)));
+      CHECK(class_pairs == static_cast<long>(c.pairs->size()));
+    }
+    CHECK(row_of(rows, "absent").at("status") == "missing");
+    CHECK(row_of(rows, "untruthed").at("status") == "no ground truth");
+    const std::string md = read_text(dir / "report" / "report.md");
+    CHECK(md.find("lists/absent: missing") != std::string::npos);
+    CHECK(md.find("## Shapes of mirror") != std::string::npos);
+  }
+
+  SECTION("a bad truth file: one-line error naming file and line, exit 3, no report") {
+    {
+      std::ofstream sym(data / "egg.sym.vts", std::ios::app);
+      sym << "99999999\n";
+      std::ofstream vts(data / "egg.vts", std::ios::app);
+      vts << "1\n";
+    }
+    const CommandResult r = run_command(eval + " -o " + (dir / "bad").string(), dir / "run");
+    CHECK(r.exit_code == kExitInvalidInput);
+    std::string message = r.err;
+    while (!message.empty() && message.back() == '\n') message.pop_back();
+    CHECK(message.find('\n') == std::string::npos);
+    CHECK(message.find("egg.sym.vts:" + std::to_string(tosca_pairs.size() + 1) + ":") != std::string::npos);
+    CHECK(message.find("out of range") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "bad" / "report.md"));
+  }
+
+  SECTION("an unknown truth format names the manifest line") {
+    std::ofstream(dir / "bad.txt") << "mirror egg egg.off mirror-sym sym.txt\n";
+    const CommandResult r = run_command(rsym_binary() + " eval " + results.string() + " " +
+                                            (dir / "bad.txt").string() + " --data-root " + data.string(),
+                                        dir / "run");
+    CHECK(r.exit_code == kExitInvalidInput);
+    CHECK(r.err.find("bad.txt:1: unknown truth format 'mirror-sym'") != std::string::npos);
+  }
+  fs::remove_all(dir);
+}
