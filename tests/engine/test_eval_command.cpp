@@ -114,35 +114,33 @@ void add_mirror_pairs(const fs::path& results) {
   edit.close();
 }
 
-}  // namespace
-
-TEST_CASE("eval reports recall consistent with the kernel, missing shapes and bad truth", "[engine][eval]") {
-  const fs::path dir = fresh_directory("eval");
-  const fs::path data = dir / "data", results = dir / "RESULTS";
-  fs::create_directories(data);
-  // Triaxial ellipsoid: mirror symmetric about x = 0 (also y, z; the truth uses x).
-  const TriangleMesh mesh = ellipsoid(1.2, 0.9, 0.6, 2000);
-  write_off(data / "egg.off", mesh);
-
-  // Truth: T(v) = vertex nearest the mirror image of v.
-  std::vector<int> mirror(mesh.num_vertices());
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
-    Eigen::RowVector3d p = mesh.vertices.row(v);
-    p.x() = -p.x();
-    mirror[v] = nearest_vertex(mesh.vertices, p);
-  }
+// The data, manifest and pristine results shared by the sections (detect runs once per
+// process): a triaxial ellipsoid, mirror symmetric about x = 0 (also y and z; the truth uses x),
+// its truth as an involution and as tosca-sym lists, and its results under two sets.
+struct EvalFixture {
+  fs::path dir = fresh_directory("eval");
+  fs::path data = dir / "data", pristine = dir / "pristine";
+  TriangleMesh mesh = ellipsoid(1.2, 0.9, 0.6, 2000);
   std::vector<std::array<int, 2>> involution_pairs, tosca_pairs;
-  {
-    std::ofstream out(data / "sym.txt");
+
+  EvalFixture() {
+    fs::create_directories(data);
+    write_off(data / "egg.off", mesh);
+    // Truth: T(v) = vertex nearest the mirror image of v.
+    std::vector<int> mirror(mesh.num_vertices());
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      Eigen::RowVector3d p = mesh.vertices.row(v);
+      p.x() = -p.x();
+      mirror[v] = nearest_vertex(mesh.vertices, p);
+    }
+    std::ofstream sym_txt(data / "sym.txt");
     for (int v = 0; v < mesh.num_vertices(); ++v) {
       char text[32];
       std::snprintf(text, sizeof text, "   %.7e", double(mirror[v] + 1));
-      out << text;
+      sym_txt << text;
       if (mirror[v] != v) involution_pairs.push_back({v, mirror[v]});
     }
-    out << '\n';
-  }
-  {
+    sym_txt << '\n';
     // tosca-sym: every 7th vertex with x > 0.1.
     std::ofstream vts(data / "egg.vts"), sym(data / "egg.sym.vts");
     for (int v = 0; v < mesh.num_vertices(); v += 7)
@@ -151,24 +149,41 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
         sym << mirror[v] + 1 << '\n';
         tosca_pairs.push_back({v, mirror[v]});
       }
-  }
-  {
     std::ofstream manifest(dir / "datasets.txt");
     manifest << "# test manifest\n"
              << "mirror egg egg.off involution sym.txt\n"
              << "lists egg egg.off tosca-sym egg.vts,egg.sym.vts\n"
              << "lists absent egg.off tosca-sym egg.vts,egg.sym.vts\n"
              << "lists untruthed egg.off - -\n";
+    for (const char* set : {"mirror", "lists"}) {
+      fs::create_directories(pristine / set);
+      const CommandResult detect = run_command(rsym_binary() + " detect -q " + (data / "egg.off").string() + " -o " +
+                                                   (pristine / set / "egg.h5").string(),
+                                               dir / "run");
+      if (detect.exit_code != 0) throw std::runtime_error("rsym detect failed: " + detect.err);
+    }
   }
-  fs::create_directories(results / "mirror");
-  fs::create_directories(results / "lists");
-  for (const char* set : {"mirror", "lists"}) {
-    const CommandResult detect = run_command(rsym_binary() + " detect -q " + (data / "egg.off").string() + " -o " +
-                                                 (results / set / "egg.h5").string(),
-                                             dir / "run");
-    INFO("detect stderr: " << detect.err);
-    REQUIRE(detect.exit_code == 0);
-  }
+  ~EvalFixture() { fs::remove_all(dir); }
+};
+
+const EvalFixture& eval_fixture() {
+  static const EvalFixture fixture;
+  return fixture;
+}
+
+}  // namespace
+
+TEST_CASE("eval reports recall consistent with the kernel, missing shapes and bad truth", "[engine][eval]") {
+  const EvalFixture& f = eval_fixture();
+  const fs::path& dir = f.dir;
+  const fs::path& data = f.data;
+  const auto& involution_pairs = f.involution_pairs;
+  const auto& tosca_pairs = f.tosca_pairs;
+  // Each section works on its own copy of the results.
+  const fs::path results = dir / "RESULTS";
+  fs::remove_all(results);
+  fs::remove_all(dir / "report");
+  fs::copy(f.pristine, results, fs::copy_options::recursive);
   const std::string eval = rsym_binary() + " eval " + results.string() + " " + (dir / "datasets.txt").string() +
                            " --data-root " + data.string();
 
@@ -236,18 +251,22 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
   }
 
   SECTION("a bad truth file: one-line error naming file and line, exit 3, no report") {
-    {
-      std::ofstream sym(data / "egg.sym.vts", std::ios::app);
-      sym << "99999999\n";
-      std::ofstream vts(data / "egg.vts", std::ios::app);
-      vts << "1\n";
-    }
-    const CommandResult r = run_command(eval + " -o " + (dir / "bad").string(), dir / "run");
+    // A copy of the tosca lists with one more line whose image id is out of range.
+    fs::copy_file(data / "egg.vts", data / "bad.vts", fs::copy_options::overwrite_existing);
+    fs::copy_file(data / "egg.sym.vts", data / "bad.sym.vts", fs::copy_options::overwrite_existing);
+    std::ofstream(data / "bad.sym.vts", std::ios::app) << "99999999\n";
+    std::ofstream(data / "bad.vts", std::ios::app) << "1\n";
+    std::ofstream(dir / "bad-truth.txt") << "mirror egg egg.off involution sym.txt\n"
+                                         << "lists egg egg.off tosca-sym bad.vts,bad.sym.vts\n";
+    const CommandResult r = run_command(rsym_binary() + " eval " + results.string() + " " +
+                                            (dir / "bad-truth.txt").string() + " --data-root " + data.string() +
+                                            " -o " + (dir / "bad").string(),
+                                        dir / "run");
     CHECK(r.exit_code == kExitInvalidInput);
     std::string message = r.err;
     while (!message.empty() && message.back() == '\n') message.pop_back();
     CHECK(message.find('\n') == std::string::npos);
-    CHECK(message.find("egg.sym.vts:" + std::to_string(tosca_pairs.size() + 1) + ":") != std::string::npos);
+    CHECK(message.find("bad.sym.vts:" + std::to_string(tosca_pairs.size() + 1) + ":") != std::string::npos);
     CHECK(message.find("out of range") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "bad" / "report.md"));
   }
@@ -260,5 +279,4 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(r.exit_code == kExitInvalidInput);
     CHECK(r.err.find("bad.txt:1: unknown truth format 'mirror-sym'") != std::string::npos);
   }
-  fs::remove_all(dir);
 }
