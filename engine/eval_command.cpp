@@ -10,10 +10,12 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/batch_results.h"
+#include "engine/command_errors.h"
 #include "engine/dataset_manifest.h"
 #include "engine/eval_report.h"
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
@@ -50,10 +52,7 @@ void require_index_range(const std::vector<int>& values, long count, const std::
 LoadedResults load_results(const std::string& path) {
   const Hdf5Reader file(path);
   LoadedResults loaded;
-  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
-  loaded.mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-  loaded.mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+  loaded.mesh = read_result_mesh(file);
   const long num_vertices = loaded.mesh.num_vertices();
   loaded.nearest_processed_vertex = read_int32(file, "/mesh/nearest_processed_vertex");
   require_index_range(loaded.nearest_processed_vertex, num_vertices, path, "/mesh/nearest_processed_vertex");
@@ -153,7 +152,7 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
 }
 
 int run_eval_command(const EvalCommand& eval) {
-  try {
+  return run_reporting_errors([&] {
     const DatasetManifest manifest = read_dataset_manifest(eval.manifest_path);
     const std::string data_root = eval.data_root.empty() ? manifest.default_data_root : eval.data_root;
     if (!fs::is_directory(eval.results_dir))
@@ -210,17 +209,8 @@ int run_eval_command(const EvalCommand& eval) {
     }
     write_eval_report(report_dir, shapes, context);
     if (!eval.quiet) std::printf("rsym eval: report in %s (report.md, report.csv, *.png)\n", report_dir.c_str());
-    return kExitSuccess;
-  } catch (const InvalidInputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitInvalidInput;
-  } catch (const OutputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitOutputFailed;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitSolverFailed;
-  }
+    return static_cast<int>(kExitSuccess);
+  });
 }
 
 }  // namespace rsym

@@ -3,9 +3,11 @@
 #include <array>
 #include <cstdio>
 
+#include "engine/command_errors.h"
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
 #include "io/ply_writer.h"
+#include "io/result_reader.h"
 #include "io/result_file.h"
 #include "kernels/errors.h"
 #include "kernels/nearest_sample.h"
@@ -27,15 +29,6 @@ Eigen::MatrixXd read_eigenvalues(const Hdf5Reader& file) {
       values.data(), rows, cols);
 }
 
-TriangleMesh read_mesh_of(const Hdf5Reader& file) {
-  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
-  TriangleMesh mesh;
-  mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-  mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
-  return mesh;
-}
-
 void print_histogram(const std::vector<std::uint8_t>& classes, double threshold) {
   std::array<long, 4> count{};
   for (std::uint8_t t : classes) ++count[std::min<int>(t, 3)];
@@ -43,26 +36,10 @@ void print_histogram(const std::vector<std::uint8_t>& classes, double threshold)
               threshold, count[0], count[1], count[2], count[3], classes.size());
 }
 
-template <class Body>
-int guarded(Body&& body) {
-  try {
-    return body();
-  } catch (const InvalidInputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitInvalidInput;
-  } catch (const OutputException& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitOutputFailed;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rsym: error: %s\n", e.what());
-    return kExitSolverFailed;
-  }
-}
-
 }  // namespace
 
 int run_reclassify(const std::string& results_path, double threshold) {
-  return guarded([&] {
+  return run_reporting_errors([&] {
     std::vector<std::uint8_t> classes;
     {
       const Hdf5Reader file(results_path);
@@ -81,13 +58,13 @@ int run_reclassify(const std::string& results_path, double threshold) {
 }
 
 int run_export(const std::string& results_path, const std::string& field, const std::string& ply_path) {
-  return guarded([&] {
+  return run_reporting_errors([&] {
     const Hdf5Reader file(results_path);
     if (field != "slippability")
       throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability)");
     if (!file.has("/slippage/slippability"))
       throw InvalidInputException(results_path + ": no /slippage/slippability to export");
-    const TriangleMesh mesh = read_mesh_of(file);
+    const TriangleMesh mesh = read_result_mesh(file);
     const std::vector<std::int32_t> samples = file.read<std::int32_t>("/samples/vertex");
     const std::vector<std::uint8_t> classes = file.read<std::uint8_t>("/slippage/slippability");
     const HalfedgeMesh halfedge(mesh);

@@ -14,6 +14,7 @@
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
 #include "io/raster_image.h"
+#include "io/result_reader.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/shape_generators.h"
@@ -67,11 +68,7 @@ const std::map<std::string, std::string>& row_of(const std::vector<std::map<std:
 // should do it: truth (input vertices) -> processed vertices -> evaluate_symmetry.
 SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
   const Hdf5Reader file(results.string());
-  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
-  TriangleMesh mesh;
-  mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-  mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+  const TriangleMesh mesh = read_result_mesh(file);
   const std::vector<std::int32_t> to_processed = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
   const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
   const std::vector<int> samples(samples32.begin(), samples32.end());
@@ -93,11 +90,7 @@ void add_mirror_pairs(const fs::path& results) {
   std::vector<double> rows;
   {
     const Hdf5Reader file(results.string());
-    const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-    const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
-    TriangleMesh mesh;
-    mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-    mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+    const TriangleMesh mesh = read_result_mesh(file);
     const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
     const std::vector<int> samples(samples32.begin(), samples32.end());
     const std::vector<int> nearest = nearest_sample_of_vertex(HalfedgeMesh(mesh), samples);
