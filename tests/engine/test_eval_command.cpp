@@ -11,10 +11,12 @@
 #include <map>
 #include <sstream>
 
+#include "engine/dataset_manifest.h"
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
 #include "io/raster_image.h"
 #include "io/result_reader.h"
+#include "io/symmetry_truth.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/shape_generators.h"
@@ -272,4 +274,34 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(r.exit_code == kExitInvalidInput);
     CHECK(r.err.find("bad.txt:1: unknown truth format 'mirror-sym'") != std::string::npos);
   }
+}
+
+// The real benchmark truth (when the data is on this machine; skipped otherwise): every shape
+// of datasets.txt has truth files that parse against its mesh and give pairs.
+TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine][eval][datasets]") {
+  const std::string manifest_path = std::string(RSYM_SOURCE_DIR) + "/datasets.txt";
+  const DatasetManifest manifest = read_dataset_manifest(manifest_path);
+  if (!fs::is_directory(manifest.default_data_root)) {
+    WARN("no benchmark data at " << manifest.default_data_root << ": skipped");
+    return;
+  }
+  std::map<std::string, long> pairs_per_set;
+  for (const ManifestEntry& entry : manifest.entries) {
+    INFO(entry.key());
+    // Vertex count from the OFF header ("OFF" then V F E).
+    std::ifstream off(resolve_data_path(manifest.default_data_root, entry.mesh_path));
+    std::string magic;
+    long vertices = 0;
+    off >> magic >> vertices;
+    REQUIRE(magic == "OFF");
+    std::vector<std::string> files;
+    for (const std::string& file : entry.truth_files) files.push_back(resolve_data_path(manifest.default_data_root, file));
+    const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, files, vertices);
+    CHECK(!truth.pairs.empty());
+    pairs_per_set[entry.set] += static_cast<long>(truth.pairs.size());
+  }
+  // Known totals: KIDS' involution has 465 fixed points (two meshes), SCAPE's 14 bilateral
+  // landmark pairs give 28 ordered pairs (12 poses).
+  CHECK(pairs_per_set["kids"] == 2 * (59727 - 465));
+  CHECK(pairs_per_set["scape"] == 12 * 28);
 }
