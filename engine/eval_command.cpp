@@ -1,5 +1,6 @@
 #include "engine/eval_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -104,7 +105,7 @@ std::map<std::string, std::string> batch_statuses(const std::string& results_dir
 }
 
 ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& results_path, const std::string& data_root,
-                               const SymmetryEvaluationOptions& options) {
+                               long max_pairs, const SymmetryEvaluationOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   ShapeEvaluation shape;
   shape.set = entry.set;
@@ -114,10 +115,16 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   for (const std::string& file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, file));
   const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, truth_files,
                                                   static_cast<long>(loaded.nearest_processed_vertex.size()));
+  // Pair k of the evaluated ones is truth pair floor(k n / max_pairs): deterministic, spread
+  // over the whole file.
+  const std::size_t n = truth.pairs.size();
+  const std::size_t evaluated = max_pairs > 0 ? std::min<std::size_t>(n, static_cast<std::size_t>(max_pairs)) : n;
   std::vector<std::array<int, 2>> pairs;
-  pairs.reserve(truth.pairs.size());
-  for (const std::array<int, 2>& pair : truth.pairs)
+  pairs.reserve(evaluated);
+  for (std::size_t k = 0; k < evaluated; ++k) {
+    const std::array<int, 2>& pair = truth.pairs[evaluated == n ? k : k * n / evaluated];
     pairs.push_back({loaded.nearest_processed_vertex[pair[0]], loaded.nearest_processed_vertex[pair[1]]});
+  }
 
   const HalfedgeMesh mesh(loaded.mesh);
   const SymmetryEvaluationResult result =
@@ -127,6 +134,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.samples = static_cast<long>(loaded.sample_vertex.size());
   shape.discrete_pairs = loaded.discrete_pairs;
   shape.fixed_points = truth.fixed_points;
+  shape.truth_pairs_total = static_cast<long>(n);
   for (std::uint8_t t : loaded.slippability) ++shape.sample_classes[t];
   shape.error = result.error;
   shape.slippability = result.slippability;
@@ -148,6 +156,10 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
                            "the manifest)");
   eval.command->add_option("-o,--output", eval.report_dir, "report directory (default: RESULTS/eval)");
   eval.command->add_option("--only", eval.only, "evaluate only shapes whose set/shape matches this glob");
+  eval.command->add_option("--max-pairs", eval.max_pairs,
+                           "evaluate at most N ground-truth pairs per shape, evenly spread (0 = all)")
+      ->check(CLI::Range(0L, 1000000000L))
+      ->capture_default_str();
   eval.command->add_flag("-q,--quiet", eval.quiet, "no per-shape lines");
 }
 
@@ -160,7 +172,8 @@ int run_eval_command(const EvalCommand& eval) {
     const std::string report_dir =
         eval.report_dir.empty() ? (fs::path(eval.results_dir) / "eval").string() : eval.report_dir;
     const std::map<std::string, std::string> statuses = batch_statuses(eval.results_dir);
-    EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, SymmetryEvaluationOptions{}};
+    EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, eval.max_pairs,
+                              SymmetryEvaluationOptions{}};
 
     std::vector<const ManifestEntry*> selected;
     for (const ManifestEntry& entry : manifest.entries) {
@@ -191,7 +204,7 @@ int run_eval_command(const EvalCommand& eval) {
         shape.note = it == statuses.end() ? "no results file, no batch record"
                                           : "no results file, batch status " + it->second;
       } else {
-        shape = evaluate_shape(entry, results_path, data_root, context.options);
+        shape = evaluate_shape(entry, results_path, data_root, eval.max_pairs, context.options);
       }
       shape.set = entry.set;
       shape.shape = entry.shape;

@@ -19,6 +19,10 @@ struct EvalCommand {
   std::string data_root;      // empty: default_data_root(manifest_path)
   std::string report_dir;     // empty: RESULTS/eval
   std::string only;           // glob (fnmatch) on "set/shape"; empty: every shape
+  // At most this many ground-truth pairs per shape, evenly spread over the truth file's order
+  // (0 = all). KIDS has 59,262 pairs on a 60k-vertex mesh, several minutes of geodesics;
+  // 10,000 pairs estimate its recall within about 0.5 %.
+  long max_pairs = 10000;
   bool quiet = false;         // no per-shape lines (errors still printed)
   CLI::App* command = nullptr;
 };

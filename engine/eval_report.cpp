@@ -123,6 +123,9 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
         "sample, divided by sqrt(area) (Kim et al. 2011; docs/EVAL.md). Recall at t: the fraction of pairs with error "
         "<= t, for t = " << th << ". Set figures pool the pairs of the set's shapes. \"Non-slippable\": the source "
         "sample is 0-slippable.\n\n";
+  if (context.max_pairs > 0)
+    md << "Shapes with more than " << context.max_pairs << " ground-truth pairs are evaluated on " << context.max_pairs
+       << " of them, evenly spread over the truth file (`--max-pairs`; CSV column `truth_pairs_total`).\n\n";
 
   md << "## Recall per set\n\n| set | shapes | pairs | recall " << th << " | non-slippable pairs | non-slippable recall "
      << th << " |\n|---|---:|---:|---|---:|---|\n";
@@ -194,7 +197,7 @@ std::string csv_field(const std::string& text) {
 
 std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const SymmetryEvaluationOptions& options) {
   std::ostringstream csv;
-  csv << "set,shape,status,vertices,samples,discrete_pairs,truth_pairs,fixed_points";
+  csv << "set,shape,status,vertices,samples,discrete_pairs,truth_pairs,truth_pairs_total,fixed_points";
   for (double t : options.thresholds) csv << ",recall_" << threshold_name(t);
   for (int c = 0; c < 4; ++c)
     for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
@@ -211,6 +214,7 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
     count(s.samples);
     count(s.discrete_pairs);
     count(s.recall.overall.pairs);
+    count(s.truth_pairs_total);
     count(s.fixed_points);
     for (std::size_t k = 0; k < options.thresholds.size(); ++k)
       number(ok ? s.recall.overall.fraction[k] : NAN, 6);

@@ -27,6 +27,7 @@ struct ShapeEvaluation {
   long samples = 0;
   long discrete_pairs = 0;  // rows of /discrete/pairs
   long fixed_points = 0;    // truth entries with T(x) = x, left out
+  long truth_pairs_total = 0;  // pairs in the truth files; recall.overall.pairs of them evaluated
   std::array<long, 4> sample_classes{};  // samples per slippability class
   std::vector<double> error;             // per truth pair (SymmetryEvaluationResult::error)
   std::vector<std::uint8_t> slippability;  // per truth pair, of its source sample
@@ -40,6 +41,7 @@ struct ShapeEvaluation {
 
 struct EvalReportContext {
   std::string results_dir, manifest_path, data_root;
+  long max_pairs = 0;  // --max-pairs (0: every pair)
   SymmetryEvaluationOptions options;
 };
 

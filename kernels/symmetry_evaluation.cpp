@@ -36,8 +36,11 @@ double distance_to_nearest(LocalGeodesicSolver& solver, int from, const std::vec
   double lower_bound = kInfinity;
   for (int v : targets) lower_bound = std::min(lower_bound, (mesh.position(v) - p).norm());
   if (lower_bound > max_distance) return kInfinity;
-  // Two edge lengths of slack: the geodesic to a close prediction bends along mesh edges.
-  const double first_radius = std::min(max_distance, 2 * lower_bound + 2 * mesh.mean_edge_length());
+  // Near a correct prediction the surface is nearly flat and the geodesic barely longer than
+  // the chord: 1.5 times the chord plus two edge lengths finds it in the first solve, whose
+  // cost grows with the square of its radius; a geodesic longer than that (around a fold,
+  // across a gap between limbs) takes the second solve.
+  const double first_radius = std::min(max_distance, 1.5 * lower_bound + 2 * mesh.mean_edge_length());
   solver.solve(from, first_radius);
   ++solves;
   const double found = nearest_reached(solver, targets, first_radius);

@@ -73,7 +73,7 @@ struct SymmetryEvaluationResult {
 // A key costs at most one or two single-source geodesic solves from T(x): the Euclidean
 // distance to the nearest prediction bounds the geodesic one from below, so a key whose
 // nearest prediction is farther than max_error in space is +inf without a solve, and the
-// first solve only reaches twice that bound (a correct prediction is found cheaply); the
+// first solve only reaches 1.5 times that bound (a correct prediction is found cheaply); the
 // second, if needed, reaches max_error. Keys run in parallel (oneTBB), each independently,
 // so the result is identical for any thread count.
 // Throws std::invalid_argument on sizes or indices out of range.

@@ -245,6 +245,21 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(md.find("## Shapes of mirror") != std::string::npos);
   }
 
+  SECTION("--max-pairs evaluates an evenly spread subset") {
+    add_mirror_pairs(results / "mirror" / "egg.h5");
+    const CommandResult r = run_command(eval + " --only 'mirror/*' --max-pairs 50", dir / "run");
+    INFO("stderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    const auto row = read_csv(results / "eval" / "report.csv").at(0);
+    CHECK(std::stol(row.at("truth_pairs")) == 50);
+    CHECK(std::stol(row.at("truth_pairs_total")) == static_cast<long>(involution_pairs.size()));
+    std::vector<std::array<int, 2>> subset;
+    for (std::size_t k = 0; k < 50; ++k) subset.push_back(involution_pairs[k * involution_pairs.size() / 50]);
+    const SymmetryEvaluationResult expected = kernel_result(results / "mirror" / "egg.h5", subset);
+    CHECK(std::stod(row.at("recall_0.05")) == Approx(expected.recall.overall.fraction[0]).margin(1e-6));
+    CHECK(std::stol(row.at("pairs_slip0")) == expected.recall.by_slippability[0].pairs);
+  }
+
   SECTION("a bad truth file: one-line error naming file and line, exit 3, no report") {
     // A copy of the tosca lists with one more line whose image id is out of range.
     fs::copy_file(data / "egg.vts", data / "bad.vts", fs::copy_options::overwrite_existing);
