@@ -9,6 +9,8 @@
 #include <fnmatch.h>
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include "engine/batch_results.h"
 #include "engine/command_errors.h"
@@ -160,11 +162,16 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
                            "evaluate at most N ground-truth pairs per shape, evenly spread (0 = all)")
       ->check(CLI::Range(0L, 1000000000L))
       ->capture_default_str();
+  eval.command->add_option("--threads", eval.threads, "worker threads (0 = all cores); the report does not depend on it")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   eval.command->add_flag("-q,--quiet", eval.quiet, "no per-shape lines");
 }
 
 int run_eval_command(const EvalCommand& eval) {
   return run_reporting_errors([&] {
+    const int parallelism = eval.threads > 0 ? eval.threads : tbb::info::default_concurrency();
+    tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, parallelism);
     const DatasetManifest manifest = read_dataset_manifest(eval.manifest_path);
     const std::string data_root = eval.data_root.empty() ? manifest.default_data_root : eval.data_root;
     if (!fs::is_directory(eval.results_dir))

@@ -23,6 +23,7 @@ struct EvalCommand {
   // (0 = all). KIDS has 59,262 pairs on a 60k-vertex mesh, several minutes of geodesics;
   // 10,000 pairs estimate its recall within about 0.5 %.
   long max_pairs = 10000;
+  int threads = 0;            // worker threads for the geodesics (0 = all cores)
   bool quiet = false;         // no per-shape lines (errors still printed)
   CLI::App* command = nullptr;
 };
