@@ -15,6 +15,7 @@
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
 #include "kernels/shape_generators.h"
+#include "tests/support/mesh_files.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_meshes.h"
 
