@@ -1,4 +1,5 @@
-// How the sub-commands turn rsym's typed exceptions into one stderr line and an exit code.
+// How the results-file sub-commands (reclassify, export, render) turn typed exceptions into
+// the documented exit codes (engine/exit_codes.h): one line "rsym: error: MESSAGE" on stderr.
 #pragma once
 
 #include <cstdio>
@@ -9,8 +10,8 @@
 
 namespace rsym {
 
-// Runs body() (returning an exit code); an exception is printed as "rsym: error: MESSAGE" and
-// mapped: InvalidInputException -> 3, OutputException -> 4, anything else -> 5.
+// Runs body() (which returns an exit code) and maps InvalidInputException to 3,
+// OutputException to 4 and any other exception to 5, printing the message.
 template <class Body>
 int run_reporting_errors(Body&& body) {
   try {

@@ -17,8 +17,8 @@
 #include "engine/dataset_manifest.h"
 #include "engine/eval_report.h"
 #include "engine/exit_codes.h"
+#include "engine/vertex_fields.h"
 #include "io/hdf5_file.h"
-#include "io/result_reader.h"
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
@@ -55,20 +55,14 @@ void require_index_range(const std::vector<int>& values, long count, const std::
 LoadedResults load_results(const std::string& path) {
   const Hdf5Reader file(path);
   LoadedResults loaded;
-  loaded.mesh = read_result_mesh(file);
+  ResultsMesh results = read_results_mesh(file);
+  loaded.mesh = std::move(results.mesh);
+  loaded.sample_vertex = std::move(results.sample_vertex);
   const long num_vertices = loaded.mesh.num_vertices();
   loaded.nearest_processed_vertex = read_int32(file, "/mesh/nearest_processed_vertex");
   require_index_range(loaded.nearest_processed_vertex, num_vertices, path, "/mesh/nearest_processed_vertex");
-  loaded.sample_vertex = read_int32(file, "/samples/vertex");
-  require_index_range(loaded.sample_vertex, num_vertices, path, "/samples/vertex");
-  loaded.slippability = file.read<std::uint8_t>("/slippage/slippability");
   const std::size_t num_samples = loaded.sample_vertex.size();
-  if (loaded.slippability.size() != num_samples)
-    throw InvalidInputException(path + ": /slippage/slippability has " + std::to_string(loaded.slippability.size()) +
-                                " entries for " + std::to_string(num_samples) + " samples");
-  for (std::size_t s = 0; s < num_samples; ++s)
-    if (loaded.slippability[s] > 3)
-      throw InvalidInputException(path + ": /slippage/slippability entry " + std::to_string(s) + " is not in 0..3");
+  loaded.slippability = read_slippability(file, num_samples);
 
   loaded.sample_images.resize(num_samples);
   loaded.has_discrete = file.has("/discrete/pairs");

@@ -17,7 +17,6 @@
 #include "kernels/shape_generators.h"
 #include "tests/support/mesh_files.h"
 #include "tests/support/run_command.h"
-#include "tests/support/test_meshes.h"
 
 using namespace rsym;
 using namespace rsym::testing;

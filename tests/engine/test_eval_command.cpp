@@ -13,16 +13,16 @@
 
 #include "engine/dataset_manifest.h"
 #include "engine/exit_codes.h"
+#include "engine/vertex_fields.h"
 #include "io/hdf5_file.h"
 #include "io/raster_image.h"
-#include "io/result_reader.h"
 #include "io/symmetry_truth.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/shape_generators.h"
 #include "kernels/symmetry_evaluation.h"
 #include "tests/support/run_command.h"
-#include "tests/support/test_meshes.h"
+#include "tests/support/mesh_files.h"
 
 using namespace rsym;
 using namespace rsym::testing;
@@ -70,7 +70,7 @@ const std::map<std::string, std::string>& row_of(const std::vector<std::map<std:
 // should do it: truth (input vertices) -> processed vertices -> evaluate_symmetry.
 SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
   const Hdf5Reader file(results.string());
-  const TriangleMesh mesh = read_result_mesh(file);
+  const TriangleMesh mesh = read_results_mesh(file).mesh;
   const std::vector<std::int32_t> to_processed = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
   const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
   const std::vector<int> samples(samples32.begin(), samples32.end());
@@ -92,7 +92,7 @@ void add_mirror_pairs(const fs::path& results) {
   std::vector<double> rows;
   {
     const Hdf5Reader file(results.string());
-    const TriangleMesh mesh = read_result_mesh(file);
+    const TriangleMesh mesh = read_results_mesh(file).mesh;
     const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
     const std::vector<int> samples(samples32.begin(), samples32.end());
     const std::vector<int> nearest = nearest_sample_of_vertex(HalfedgeMesh(mesh), samples);
