@@ -1,29 +1,49 @@
-# rsym image: a build stage that compiles and runs the whole test suite, and a slim runtime
-# stage with only the shared libraries rsym links against.
+# rsym image: a build stage that compiles rsym and runs its test suite (a failing test fails the
+# build), and a slim runtime stage with only the shared libraries the rsym binary links.
 #   docker build -t rsym .
-#   docker run --rm -v "$PWD:/data" rsym detect /data/mesh.off -o /data/mesh.h5
+#   docker run --rm --user "$(id -u):$(id -g)" -v "$PWD:/data" rsym \
+#     batch /data/datasets.txt -o /data/results --data-root /data/sets
+# docs/DOCKER.md explains both stages; tools/check-dockerfile-packages.py (a CTest test) keeps
+# the package lists below in step with .ci/install-deps, CMake's find_package() calls and the
+# binary's shared libraries, and tools/lint-dockerfile.sh lints this file.
 
 FROM debian:bookworm AS build
-# Same package list as .ci/install-deps.
+# Exactly `.ci/install-deps --list build`.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build ccache pkg-config \
-      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev catch2 \
+      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev catch2 libpng-dev \
       hdf5-tools python3 python3-h5py python3-numpy \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-COPY . .
-RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+# Only what the build and the tests read: no build trees, results, .git or CI files.
+COPY CMakeLists.txt ./
+COPY kernels/ kernels/
+COPY io/ io/
+COPY engine/ engine/
+COPY tests/ tests/
+# The tests run as an unprivileged user, as the image does; as root the unreadable-file test
+# of the mesh reader would only skip. The benchmarks are not part of the image.
+# Labels excluded from CTest: "delivery" checks the CI host (Dockerfile lint, package lists,
+# the local Slurm cluster) and needs files and tools deliberately left out of this stage.
+RUN useradd --create-home --uid 1000 builder && chown -R builder /src
+USER builder
+RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRSYM_BUILD_BENCH=OFF \
  && cmake --build build -j"$(nproc)" \
- && ctest --test-dir build --output-on-failure
+ && ctest --test-dir build --output-on-failure --label-exclude delivery \
+ && strip build/rsym
 
 FROM debian:bookworm-slim AS runtime
+# The runtime library package of each shared library build/rsym links (see docs/DOCKER.md),
+# plus tini as PID 1 so that Ctrl-C and `docker stop` reach rsym (exit code 130, no partial files).
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libtbb12 libhdf5-103-1 libgmp10 tini \
+      libtbb12 libhdf5-103-1 libgmp10 libpng16-16 tini \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 1000 rsym
 COPY --from=build /src/build/rsym /usr/local/bin/rsym
+# Fails the image build when a runtime library is missing.
+RUN /usr/local/bin/rsym --version
 USER rsym
 WORKDIR /data
 ENTRYPOINT ["/usr/bin/tini", "--", "/usr/local/bin/rsym"]
