@@ -20,3 +20,19 @@ foreach(area kernels io engine)
     add_test(NAME ${area} COMMAND test_${area})
   endif()
 endforeach()
+
+# Delivery checks (tests/tools mirrors tools/): they check the CI host's view of the Dockerfile
+# and the Slurm scripts, not the engine, so the Docker build stage excludes the label.
+# Exit code 77 means "cannot run here" and shows as Skipped; under CI=true they fail instead.
+find_program(RSYM_BASH bash REQUIRED)
+set(RSYM_TOOL_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+add_test(NAME dockerfile_packages
+         COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_dockerfile_checks.sh packages $<TARGET_FILE:rsym>)
+add_test(NAME dockerfile_lint COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_dockerfile_checks.sh lint)
+add_test(NAME slurm_scripts COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_slurm_scripts.sh)
+add_test(NAME slurm_array COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_slurm_array.sh $<TARGET_FILE:rsym>)
+set_tests_properties(dockerfile_packages dockerfile_lint slurm_scripts slurm_array PROPERTIES
+                     LABELS delivery SKIP_RETURN_CODE 77)
+set_tests_properties(dockerfile_packages dockerfile_lint slurm_scripts PROPERTIES TIMEOUT 120)
+# The array test has its own 240 s wait for the jobs; this is the backstop.
+set_tests_properties(slurm_array PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
