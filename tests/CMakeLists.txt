@@ -36,3 +36,5 @@ set_tests_properties(dockerfile_packages dockerfile_lint slurm_scripts slurm_arr
 set_tests_properties(dockerfile_packages dockerfile_lint slurm_scripts PROPERTIES TIMEOUT 120)
 # The array test has its own 240 s wait for the jobs; this is the backstop.
 set_tests_properties(slurm_array PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+add_test(NAME docker_runtime COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_docker_runtime.sh $<TARGET_FILE:rsym>)
+set_tests_properties(docker_runtime PROPERTIES LABELS delivery SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End to end through a real Slurm: starts a private single-node cluster on localhost
 # (tools/slurm/local-cluster.sh), submits a 2-task rsym batch array over a 3-shape manifest of
-# built-in shapes with tools/slurm/submit.sh, waits for the dependent merge job, and checks:
+# generated tori with tools/slurm/submit.sh, waits for the dependent merge job, and checks:
 #   - every array task and the merge job COMPLETED with exit code 0;
 #   - each task ran its own shard (0/2 and 1/2) and wrote its own summary shard;
 #   - every shape has its results file, and is in exactly one shard summary;
@@ -58,14 +58,9 @@ if ! timeout 60 "$repo/tools/slurm/local-cluster.sh" start "$cluster"; then
 fi
 export SLURM_CONF=$cluster/slurm.conf
 
-# Three small shapes; radius_fraction=0.05 keeps each detect run near a second.
-cat > "$work/datasets.txt" <<'EOF'
-# set shape mesh truth_format truth_files [key=value ...]
-builtin cube builtin:cube - - radius_fraction=0.05
-builtin torus builtin:torus - - radius_fraction=0.05
-builtin ellipsoid builtin:ellipsoid-triaxial - - radius_fraction=0.05
-EOF
-shapes=(builtin/cube builtin/torus builtin/ellipsoid)
+# Three small tori (768 vertices each, well under a second of rsym each).
+/usr/bin/python3 "$repo/tests/tools/write_torus_manifest.py" "$work" 3
+shapes=(tori/torus0 tori/torus1 tori/torus2)
 
 ids=$("$repo/tools/slurm/submit.sh" --tasks 2 --cpus-per-task 1 --rsym "$rsym" \
   "$work/datasets.txt" "$work/results")
