@@ -20,7 +20,6 @@ prefix=$cache/dockerfile-lint-$lock_hash
 linter=$prefix/node_modules/.bin/dockerfile-utils
 
 install_linter() {
-  [ -x "$linter" ] && return 0
   if ! command -v npm >/dev/null || ! command -v node >/dev/null; then
     if [ "${CI:-}" = true ]; then
       echo "lint-dockerfile: npm/node not found, but CI must lint (.ci/install-deps installs them)" >&2
@@ -29,6 +28,7 @@ install_linter() {
     echo "lint-dockerfile: SKIPPED: npm/node not found (apt-get install nodejs npm)" >&2
     exit 77
   fi
+  [ -x "$linter" ] && return 0
   mkdir -p "$prefix"
   cp "$pin_dir/package.json" "$pin_dir/package-lock.json" "$prefix/"
   (cd "$prefix" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) || {

@@ -54,7 +54,8 @@ chown -R 4321:4321 "$data"
 for shape in torus0 torus1; do
   [ -f "$data/results/tori/$shape.h5" ] || fail "no results/tori/$shape.h5"
 done
-[ "$(grep -c '"status":"done"' "$data/results/summary.ndjson")" -eq 2 ] || fail "summary.ndjson does not say done twice"
+statuses=$(/usr/bin/python3 -c 'import json, sys; print(" ".join(sorted(json.loads(l)["shape"] + ":" + json.loads(l)["status"] for l in open(sys.argv[1]) if l.strip())))' "$data/results/summary.ndjson")
+[ "$statuses" = "torus0:done torus1:done" ] || fail "summary.ndjson says '$statuses', expected both tori done"
 [ "$(stat -c %u "$data/results/index.h5")" -eq 4321 ] || fail "results are not owned by the --user"
 echo "ok: docker run --user 4321:4321 -v DATA:/data rsym batch /data/datasets.txt -o /data/results"
 
