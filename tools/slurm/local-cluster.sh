@@ -62,10 +62,17 @@ start() {
   fi
   mkdir -p "$dir"
   dir=$(cd "$dir" && pwd)
-  # munged refuses keys and sockets in directories that others can write to.
-  chmod 0700 "$dir"
+  for pidfile in "$dir"/munged.pid "$dir"/slurmctld.pid "$dir"/slurmd.pid; do
+    if [ -s "$pidfile" ] && kill -0 "$(cat "$pidfile")" 2>/dev/null; then
+      echo "local-cluster: $pidfile: already running (stop it first: $0 stop $dir)" >&2
+      exit 1
+    fi
+  done
+  # munged refuses keys and sockets in directories that others can write to; every job user
+  # must reach the socket, and the key itself is 0600 (mungekey).
+  chmod 0755 "$dir"
   mkdir -p "$dir/munge" "$dir/state" "$dir/spool"
-  chmod 0700 "$dir/munge"
+  chmod 0755 "$dir/munge"
 
   [ -s "$dir/munge/munge.key" ] || mungekey --create --keyfile="$dir/munge/munge.key" --force
   munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
@@ -100,6 +107,7 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 MpiDefault=none
+MailProg=/bin/true
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/backfill
