@@ -147,8 +147,14 @@ def build(args):
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     stage_roots = dict(overrides)
+    lines = instructions(args.dockerfile)
+    names = [re.split(r"\s+AS\s+", rest, flags=re.I)[-1] for _, word, rest in lines if word == "FROM"]
+    if args.stage is None:
+        args.stage = names[-1]
+    elif args.stage not in names:
+        sys.exit(f"docker-emulate: no stage named {args.stage} (stages: {', '.join(names)})")
     stage, root, image, skipping = None, None, None, False
-    for number, word, rest in instructions(args.dockerfile):
+    for number, word, rest in lines:
         where = f"{args.dockerfile}:{number}"
         if word == "FROM":
             if stage == args.stage:
@@ -202,8 +208,6 @@ def build(args):
             image[word.lower()] = json.loads(rest) if rest.startswith("[") else ["/bin/sh", "-c", rest]
         elif word != "LABEL":
             sys.exit(f"{where}: {word} is not supported by docker-emulate")
-    if stage != args.stage and args.stage is not None:
-        sys.exit(f"docker-emulate: no stage named {args.stage}")
     with open(os.path.join(out, "image.json"), "w") as f:
         json.dump(image, f, indent=1)
     for name, path in stage_roots.items():  # intermediate stages are not kept
