@@ -16,8 +16,9 @@ RUN apt-get update \
       hdf5-tools python3 python3-h5py python3-numpy \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-# Only what the build and the tests read: no build trees, results, .git or CI files.
-COPY CMakeLists.txt ./
+# Only what the build and the tests read (the manifest tests parse datasets.txt): no build
+# trees, results, .git or CI files.
+COPY CMakeLists.txt datasets.txt ./
 COPY kernels/ kernels/
 COPY io/ io/
 COPY engine/ engine/

@@ -13,6 +13,10 @@
     `dpkg -S` names the package that owns it; without it, FIND_PACKAGE_RUNTIME gives the
     packages. Libraries of the base image (BASE_IMAGE_PACKAGES) need no entry. Libraries
     those libraries pull in come with apt's dependencies and are not listed.
+(d) The build stage COPYs every top-level path the build and the tests read: CMakeLists.txt,
+    each ${CMAKE_SOURCE_DIR}/DIR that a CMakeLists.txt globs or adds as a subdirectory (except
+    OPTIONAL_SUBDIRS that the Dockerfile turns off), and each RSYM_SOURCE_DIR "/NAME" a test
+    opens.
 Runtime packages that the binary does not link are reported as warnings (image bloat).
 Prints one line per problem and exits 1 if there is any error, 0 otherwise.
 """
@@ -48,6 +52,8 @@ FIND_PACKAGE_RUNTIME = {
 }
 # In every debian:bookworm-slim image: the C and C++ runtimes that apt itself needs.
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1", "libstdc++6"}
+# add_subdirectory() folders the image may leave out, with the -D setting that turns them off.
+OPTIONAL_SUBDIRS = {"bench": "-DRSYM_BUILD_BENCH=OFF"}
 # Runtime-stage packages that are programs, not libraries of rsym, and why they are there.
 RUNTIME_TOOLS = {"tini": "PID 1 of the ENTRYPOINT, forwards signals to rsym"}
 
@@ -88,6 +94,46 @@ def apt_packages_by_stage(text):
                 if words[:2] in (["apt-get", "install"], ["apt", "install"]):
                     stages[stage].update(w for w in words[2:] if not w.startswith("-"))
     return stages
+
+
+def build_stage_copies(text):
+    """(set of top-level context paths that the build stage COPYs, the stage's RUN text)."""
+    copied, runs, stage = set(), "", None
+    for instruction, arguments in dockerfile_instructions(text):
+        if instruction == "FROM":
+            words = arguments.split()
+            stage = words[2] if len(words) >= 3 else words[0]
+        elif stage == "build" and instruction == "COPY" and "--from=" not in arguments:
+            sources = [w for w in shlex.split(arguments) if not w.startswith("--")][:-1]
+            copied.update(os.path.normpath(source).split(os.sep)[0] for source in sources)
+        elif stage == "build" and instruction == "RUN":
+            runs += arguments + "\n"
+    return copied, runs
+
+
+def paths_the_build_reads(repo):
+    """{top-level path: why} for what CMake and the tests read from the source tree."""
+    needed = {"CMakeLists.txt": "the top-level CMakeLists.txt"}
+    for root, dirs, files in os.walk(repo):
+        dirs[:] = [d for d in dirs if not d.startswith((".", "build")) and d != "node_modules"]
+        for name in files:
+            path = os.path.join(root, name)
+            relative = os.path.relpath(path, repo)
+            if name == "CMakeLists.txt" and relative.split(os.sep)[0] not in OPTIONAL_SUBDIRS:
+                with open(path) as f:
+                    text = f.read()
+                for match in re.finditer(r"\$\{CMAKE_SOURCE_DIR\}/([\w.-]+)/", text):
+                    if match.group(1) != "..":  # ../shared/datasets: data, never in the image
+                        needed.setdefault(match.group(1), f"named in {relative}")
+                if os.path.dirname(relative) == "":
+                    for match in re.finditer(r"^\s*add_subdirectory\s*\(\s*([\w.-]+)", text, re.M):
+                        needed.setdefault(match.group(1), f"add_subdirectory in {relative}")
+            elif relative.startswith("tests" + os.sep) and name.endswith((".cpp", ".h")):
+                with open(path) as f:
+                    for match in re.finditer(r'RSYM_SOURCE_DIR\)?\s*\+\s*"/?([\w.-]+)', f.read()):
+                        if match.group(1) != "..":
+                            needed.setdefault(match.group(1), f"read by {relative}")
+    return needed
 
 
 def find_package_names(repo):
@@ -152,7 +198,8 @@ def main():
     problems = []
 
     with open(os.path.join(repo, "Dockerfile")) as f:
-        stages = apt_packages_by_stage(f.read())
+        dockerfile = f.read()
+    stages = apt_packages_by_stage(dockerfile)
     if "build" not in stages or "runtime" not in stages:
         print("Dockerfile: expected stages named 'build' and 'runtime', found: " + ", ".join(stages))
         return 1
@@ -200,6 +247,15 @@ def main():
     for package in sorted(runtime_stage):
         if package.endswith("-dev"):
             problems.append(("error", f"{package}: a -dev package in the slim runtime stage"))
+
+    # (d) the build stage copies everything the build and the tests read.
+    copied, runs = build_stage_copies(dockerfile)
+    for path, why in sorted(paths_the_build_reads(repo).items()):
+        if path in copied:
+            continue
+        if path in OPTIONAL_SUBDIRS and OPTIONAL_SUBDIRS[path] in runs:
+            continue
+        problems.append(("error", f"{path} ({why}) is not copied into the build stage"))
 
     for severity, message in problems:
         print(f"check-dockerfile-packages: {severity}: {message}")

@@ -80,6 +80,10 @@ packages)
   expect_failure "find_package(CGAL) without libcgal-dev anywhere" "find_package(CGAL) in CMakeLists.txt needs libcgal-dev, which the build stage lacks" "${checker[@]}"
 
   fresh_copy
+  sed -i '/^COPY engine\/ engine\//d' "$work/repo/Dockerfile"
+  expect_failure "the build stage without engine/" "engine (named in CMakeLists.txt) is not copied into the build stage" "${checker[@]}"
+
+  fresh_copy
   sed -i 's/ libgmp10 / libgmp10 libhdf5-dev /' "$work/repo/Dockerfile"
   expect_failure "a -dev package in the runtime stage" "libhdf5-dev: a -dev package in the slim runtime stage" "${checker[@]}"
   ;;
