@@ -68,7 +68,7 @@ array=$(sed -n 's/^array_job=//p' <<<"$ids")
 merge=$(sed -n 's/^merge_job=//p' <<<"$ids")
 [ -n "$array" ] && [ -n "$merge" ] || fail "submit.sh printed no job ids: $ids"
 
-# Field $2 of `scontrol show job -o` records, e.g. state_of 12 JobState.
+# field_of JOB NAME: the value of NAME= in `scontrol show job -o JOB` (one line per array task).
 field_of() { scontrol show job -o "$1" | grep -o "$2=[^ ]*" | cut -d= -f2; }
 deadline=$((SECONDS + 240))
 while :; do
