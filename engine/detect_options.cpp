@@ -54,7 +54,7 @@ const std::vector<ParameterField>& parameter_fields() {
       {"max_candidates", "--max-candidates", "cap on the candidate samples per shape", 0, 100000000,
        true, nullptr, &DetectParameters::max_candidates},
       {"alignments_per_pair", "--alignments-per-pair",
-       "seeds per candidate pair and orientation (the best distinct WKM alignments)", 1, 64, true,
+       "seeds per candidate pair and orientation (the best distinct WKM alignments)", 1, 1000, true,
        nullptr, &DetectParameters::alignments_per_pair},
       {"growth_radius_factor", "--growth-radius-factor",
        "a region grows at most this multiple of r from its seed (0 = unlimited)", 0.0, 1000.0, true,

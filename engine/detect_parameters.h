@@ -29,7 +29,7 @@ struct DetectParameters {
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
                                    // sample spacings of its image (kernels/seed_coverage.h)
-  int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most (0: no bound)
+  int max_seeds_grown = 1000;      // cost bound per shape: seeds grown at most, best first (0: no bound)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

@@ -24,7 +24,7 @@ print("""# rsym benchmark manifest: one shape per line, paths relative to the da
 # truth formats (see ../shared/datasets/README.md):
 #   tosca-sym      X.vts + X.sym.vts: line k of each is a 1-based vertex id; (vts[k], sym[k]) symmetric
 #   landmark-orbits  <id>.vts or 1.pid: 0-based landmark vertex ids (first column); <class>.sym.info:
-#                  one orbit of landmark line numbers (1-based) per line, then a blank line and axis landmarks
+#                  one orbit of 0-based landmark indices (lines of the .vts) per line, then a blank line and axis landmarks
 #   involution     sym.txt: entry i (1-based) is the vertex symmetric to vertex i
 # Optional per-shape parameters override the defaults of rsym detect (e.g. radius_fraction=0.1).
 # Regenerate with: tools/make_datasets_manifest.py DATA_ROOT > datasets.txt""")

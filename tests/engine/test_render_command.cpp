@@ -323,7 +323,15 @@ TEST_CASE("render errors: one line, documented exit codes, no PNG", "[engine][re
     CHECK_FALSE(fs::exists(png));
     CHECK_FALSE(fs::exists(png.string() + ".tmp"));
   };
-  const std::string cube = cube_results().string();
+  // A results file without the discrete stages' groups (as an older rsym wrote them).
+  const fs::path without_discrete = copy_of_cube(dir);
+  {
+    Hdf5Writer edit(without_discrete.string(), Hdf5Writer::Mode::Edit);
+    edit.remove("/discrete");
+    edit.remove("/sfe");
+    edit.close();
+  }
+  const std::string cube = without_discrete.string();
   expect_failure((dir / "missing.h5").string(), "", kExitInvalidInput, "missing.h5");
   expect_failure(cube, "--field pairs", kExitInvalidInput, "/discrete/pairs");
   expect_failure(cube, "--field sfe --from 0", kExitInvalidInput, "/sfe/embedding");
