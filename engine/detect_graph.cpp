@@ -171,6 +171,10 @@ void prepare_mesh_stage(ShapeState& shape, const DetectGraphOptions& options) {
                              std::to_string(shape.prepared.isolated_vertices_dropped) +
                              " isolated vertices");
   }
+  if (shape.prepared.non_manifold_vertices_split > 0) {
+    warn(shape, options, shape.job.input + ": split " + std::to_string(shape.prepared.non_manifold_vertices_split) +
+                             " non-manifold vertices (surfaces touching at a point) into one copy per fan");
+  }
   shape.input_mesh = TriangleMesh();  // the prepared mesh and the vertex maps replace it
 }
 

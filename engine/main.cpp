@@ -38,8 +38,16 @@ int main(int argc, char** argv) {
 
   CLI::App* export_ply = app.add_subcommand("export", "Write a PLY whose vertex colours show a field");
   export_ply->add_option("results", results_path, "rsym results file (.h5)")->required();
-  export_ply->add_option("--field", field, "field to colour: slippability")->capture_default_str();
+  int export_from = -1;
+  export_ply->add_option("--field", field, "field to colour: slippability, or sfe (needs --from)")
+      ->check(CLI::IsMember({"slippability", "sfe"}))
+      ->capture_default_str();
+  CLI::Option* from_option = export_ply->add_option(
+      "--from", export_from, "sfe: the processed-mesh vertex (row of /mesh/vertices) distances are measured from");
   export_ply->add_option("-o,--output", ply_path, "output PLY")->required();
+  export_ply->callback([&] {
+    if (field == "sfe" && from_option->count() == 0) throw CLI::ValidationError("--from", "--field sfe needs --from VERTEX");
+  });
 
   rsym::RenderCommandLine render_line;
   CLI::App* render = rsym::add_render_subcommand(app, render_line);
@@ -54,7 +62,7 @@ int main(int argc, char** argv) {
   }
 
   if (reclassify->parsed()) return rsym::run_reclassify(results_path, new_threshold);
-  if (export_ply->parsed()) return rsym::run_export(results_path, field, ply_path);
+  if (export_ply->parsed()) return rsym::run_export(results_path, field, export_from, ply_path);
   if (render->parsed()) return rsym::run_render(render_line);
   if (shapes->parsed()) {
     for (const rsym::ShapeInfo& info : rsym::builtin_shapes())

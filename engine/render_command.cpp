@@ -112,16 +112,6 @@ std::string shape_name(const Hdf5Reader& file) {
   return std::filesystem::path(input.empty() ? file.path() : input).filename().string();
 }
 
-int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex) {
-  if (vertex < 0 || vertex >= results.mesh.num_vertices())
-    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) + " is outside the " +
-                                std::to_string(results.mesh.num_vertices()) + " processed-mesh vertices");
-  const int sample = results.vertex_sample[vertex];
-  if (sample < 0)
-    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) +
-                                " lies in a component without samples");
-  return sample;
-}
 
 int processed_vertex_of_input(const Hdf5Reader& file, int input_vertex) {
   const std::vector<std::int32_t> map = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
@@ -132,17 +122,6 @@ int processed_vertex_of_input(const Hdf5Reader& file, int input_vertex) {
 }
 
 // A float64 dataset of `rows` x `columns` (columns 0: any number, a 1-D dataset being one).
-Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
-                            std::size_t columns) {
-  std::vector<std::size_t> shape = file.shape(dataset);
-  if (shape.size() == 1 && columns == 0) shape.push_back(1);  // Hdf5Writer stores k = 1 as 1-D
-  if (shape.size() != 2 || shape[0] != rows || (columns > 0 && shape[1] != columns))
-    throw InvalidInputException(file.path() + ": " + dataset + " is not " + std::to_string(rows) + " x " +
-                                (columns > 0 ? std::to_string(columns) : std::string("k")));
-  const std::vector<double> values = file.read<double>(dataset);
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      values.data(), static_cast<Eigen::Index>(shape[0]), static_cast<Eigen::Index>(shape[1]));
-}
 
 // The colours, legend and markers of one field.
 struct FieldPicture {
@@ -167,34 +146,15 @@ FieldPicture slippability_picture(const Hdf5Reader& file, const ResultsMesh& res
   return picture;
 }
 
-// The q-quantile (0 < q <= 1) of the finite values (lower order statistic); 0 if none.
-double quantile_of_finite(const Eigen::VectorXd& values, double q) {
-  std::vector<double> finite;
-  for (Eigen::Index i = 0; i < values.size(); ++i)
-    if (std::isfinite(values[i])) finite.push_back(values[i]);
-  if (finite.empty()) return 0;
-  const std::size_t k = static_cast<std::size_t>(std::floor(std::clamp(q, 0.0, 1.0) * (finite.size() - 1)));
-  std::nth_element(finite.begin(), finite.begin() + k, finite.end());
-  return finite[k];
-}
 
 FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex, double clip_quantile) {
   FieldPicture picture;
-  const int from_sample = checked_from_vertex(file, results, from_vertex);
-  SymmetryFactoredEmbedding embedding;
-  embedding.coordinates = read_matrix(file, "/sfe/embedding", results.sample_vertex.size(), 0);
-  const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
-  const double largest = quantile_of_finite(distance, 1.0);
-  double maximum = quantile_of_finite(distance, clip_quantile);
-  if (!(maximum > 0)) maximum = largest;  // most samples at distance 0
-  if (!(maximum > 0)) maximum = 1;        // every sample at distance 0: all blue
-  picture.legend.bar_clipped = largest > maximum;
-  picture.sample_colours.resize(distance.size());
-  for (Eigen::Index i = 0; i < distance.size(); ++i)
-    picture.sample_colours[i] = std::isfinite(distance[i]) ? distance_colour(distance[i] / maximum) : kNoSampleColour;
+  const SfeDistanceColours sfe = sfe_distance_colours(file, results, from_vertex, clip_quantile);
+  picture.sample_colours = sfe.sample_colours;
+  picture.legend.bar_clipped = sfe.clipped;
   picture.legend.title = shape_name(file) + ": SFE distance from vertex " + std::to_string(from_vertex);
   picture.legend.colour_bar = true;
-  picture.legend.bar_maximum = maximum;
+  picture.legend.bar_maximum = sfe.maximum;
   picture.legend.entries.push_back({kMarkerColour, "vertex " + std::to_string(from_vertex), true});
   picture.markers.push_back({results.mesh.vertices.row(from_vertex).transpose(), kMarkerColour});
   return picture;

@@ -52,16 +52,23 @@ int run_reclassify(const std::string& results_path, double threshold) {
   });
 }
 
-int run_export(const std::string& results_path, const std::string& field, const std::string& ply_path) {
+int run_export(const std::string& results_path, const std::string& field, int from_vertex,
+               const std::string& ply_path) {
   return run_reporting_errors([&] {
     const Hdf5Reader file(results_path);
-    if (field != "slippability")
-      throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability)");
-    if (!file.has("/slippage/slippability"))
-      throw InvalidInputException(results_path + ": no /slippage/slippability to export");
+    if (field != "slippability" && field != "sfe")
+      throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability, sfe)");
     const ResultsMesh results = read_results_mesh(file);
-    const std::vector<Rgb> colours =
-        spread_to_vertices(results, slippability_colours(read_slippability(file, results.sample_vertex.size())));
+    std::vector<Rgb> sample_colours;
+    if (field == "slippability") {
+      if (!file.has("/slippage/slippability"))
+        throw InvalidInputException(results_path + ": no /slippage/slippability to export");
+      sample_colours = slippability_colours(read_slippability(file, results.sample_vertex.size()));
+    } else {
+      // The same colour map as `rsym render --field sfe` (Fig. 5: blue small to red large).
+      sample_colours = sfe_distance_colours(file, results, from_vertex, 0.95).sample_colours;
+    }
+    const std::vector<Rgb> colours = spread_to_vertices(results, sample_colours);
     const TriangleMesh& mesh = results.mesh;
     write_colored_ply(ply_path, mesh, rgb_bytes(colours));
     std::printf("wrote %s: %d vertices coloured by %s\n", ply_path.c_str(), mesh.num_vertices(), field.c_str());

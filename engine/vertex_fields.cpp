@@ -6,6 +6,7 @@
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
+#include "kernels/symmetry_factored_embedding.h"
 
 namespace rsym {
 namespace {
@@ -15,6 +16,17 @@ void require_columns(const Hdf5Reader& file, const std::string& dataset, std::si
   if (shape.size() != 2 || shape[1] != columns)
     throw InvalidInputException(file.path() + ": " + dataset + " is not an N x " + std::to_string(columns) +
                                 " dataset");
+}
+
+// The q-quantile (0 < q <= 1) of the finite values (lower order statistic); 0 if none.
+double quantile_of_finite(const Eigen::VectorXd& values, double q) {
+  std::vector<double> finite;
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    if (std::isfinite(values[i])) finite.push_back(values[i]);
+  if (finite.empty()) return 0;
+  const std::size_t k = static_cast<std::size_t>(std::floor(std::clamp(q, 0.0, 1.0) * (finite.size() - 1)));
+  std::nth_element(finite.begin(), finite.begin() + k, finite.end());
+  return finite[k];
 }
 
 }  // namespace
@@ -81,6 +93,50 @@ std::vector<std::uint8_t> rgb_bytes(const std::vector<Rgb>& colours) {
   bytes.reserve(3 * colours.size());
   for (const Rgb& c : colours) bytes.insert(bytes.end(), {c.r, c.g, c.b});
   return bytes;
+}
+
+int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex) {
+  if (vertex < 0 || vertex >= results.mesh.num_vertices())
+    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) + " is outside the " +
+                                std::to_string(results.mesh.num_vertices()) + " processed-mesh vertices");
+  const int sample = results.vertex_sample[vertex];
+  if (sample < 0)
+    throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) +
+                                " lies in a component without samples");
+  return sample;
+}
+
+Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
+                            std::size_t columns) {
+  std::vector<std::size_t> shape = file.shape(dataset);
+  if (shape.size() == 1 && columns == 0) shape.push_back(1);  // Hdf5Writer stores k = 1 as 1-D
+  if (shape.size() != 2 || shape[0] != rows || (columns > 0 && shape[1] != columns))
+    throw InvalidInputException(file.path() + ": " + dataset + " is not " + std::to_string(rows) + " x " +
+                                (columns > 0 ? std::to_string(columns) : std::string("k")));
+  const std::vector<double> values = file.read<double>(dataset);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), static_cast<Eigen::Index>(shape[0]), static_cast<Eigen::Index>(shape[1]));
+}
+
+SfeDistanceColours sfe_distance_colours(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex,
+                                        double clip_quantile) {
+  if (!file.has("/sfe/embedding"))
+    throw InvalidInputException(file.path() + ": no /sfe/embedding (the shape has no symmetric pairs, or the file "
+                                "predates the discrete stages)");
+  const int from_sample = checked_from_vertex(file, results, from_vertex);
+  SymmetryFactoredEmbedding embedding;
+  embedding.coordinates = read_matrix(file, "/sfe/embedding", results.sample_vertex.size(), 0);
+  const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
+  const double largest = quantile_of_finite(distance, 1.0);
+  SfeDistanceColours out;
+  out.maximum = quantile_of_finite(distance, clip_quantile);
+  if (!(out.maximum > 0)) out.maximum = largest;  // most samples at distance 0
+  if (!(out.maximum > 0)) out.maximum = 1;        // every sample at distance 0: all blue
+  out.clipped = largest > out.maximum;
+  out.sample_colours.resize(distance.size());
+  for (Eigen::Index i = 0; i < distance.size(); ++i)
+    out.sample_colours[i] = std::isfinite(distance[i]) ? distance_colour(distance[i] / out.maximum) : kNoSampleColour;
+  return out;
 }
 
 }  // namespace rsym

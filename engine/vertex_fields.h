@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "io/hdf5_file.h"
 #include "io/raster_image.h"
 #include "kernels/triangle_mesh.h"
@@ -46,6 +48,26 @@ std::vector<Rgb> slippability_colours(const std::vector<std::uint8_t>& classes);
 // The colour map of distance fields, t in [0, 1] (clamped): blue (0) - cyan - green - yellow -
 // red (1), piecewise linear between those five.
 Rgb distance_colour(double t);
+
+// The sample owning processed-mesh vertex `vertex` (the --from of export and render). Throws
+// InvalidInputException naming the file when the vertex is out of range or has no sample.
+int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex);
+
+// A rows x columns float64 dataset (columns 0: any k; a 1-D dataset is rows x 1) as a matrix.
+// Throws InvalidInputException naming the file and dataset on a shape mismatch.
+Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
+                            std::size_t columns);
+
+// The SFE distance (paper Section 4.2; /sfe/embedding) from the sample owning `from_vertex`
+// to every sample, as colours: distance / maximum through distance_colour, where maximum is
+// the clip_quantile-quantile of the distances (in (0, 1]; larger distances are red too).
+struct SfeDistanceColours {
+  std::vector<Rgb> sample_colours;  // S
+  double maximum = 1;               // the distance shown as red
+  bool clipped = false;             // some distances exceed maximum
+};
+SfeDistanceColours sfe_distance_colours(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex,
+                                        double clip_quantile);
 
 // 3 bytes (r, g, b) per colour, as write_colored_ply takes them.
 std::vector<std::uint8_t> rgb_bytes(const std::vector<Rgb>& colours);

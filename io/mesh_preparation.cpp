@@ -203,6 +203,7 @@ PreparedMesh prepare_mesh(const TriangleMesh& input, const MeshPreparationOption
   PreparedMesh prepared;
   prepared.isolated_vertices_dropped = validated.isolated_vertices_dropped;
   prepared.faces_flipped = validated.faces_flipped;
+  prepared.non_manifold_vertices_split = validated.non_manifold_vertices_split;
   prepared.num_components = validated.num_components;
 
   // Section 5: every surface is normalised to total area 100 (options.target_area).
@@ -218,8 +219,9 @@ PreparedMesh prepare_mesh(const TriangleMesh& input, const MeshPreparationOption
     prepared.mesh = std::move(validated.mesh);
     prepared.input_vertex = validated.original_vertex;
     prepared.nearest_processed_vertex.assign(num_input_vertices, -1);
-    for (int v = 0; v < prepared.mesh.num_vertices(); ++v)
-      prepared.nearest_processed_vertex[prepared.input_vertex[v]] = v;
+    for (int v = 0; v < prepared.mesh.num_vertices(); ++v)  // a split vertex: its first copy
+      if (prepared.nearest_processed_vertex[prepared.input_vertex[v]] < 0)
+        prepared.nearest_processed_vertex[prepared.input_vertex[v]] = v;
 
     std::vector<int> dropped_vertices;
     for (int u = 0; u < num_input_vertices; ++u)

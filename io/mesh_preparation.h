@@ -25,6 +25,7 @@ struct PreparedMesh {
   std::vector<int> nearest_processed_vertex;   // per input vertex: nearest processed vertex
   int isolated_vertices_dropped = 0;
   int faces_flipped = 0;
+  int non_manifold_vertices_split = 0;         // kernels/mesh_validation.h
   int num_components = 0;
   double remesh_edge_length_used = 0;          // 0 when not remeshed
 };

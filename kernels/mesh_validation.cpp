@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <string>
 
@@ -180,18 +181,31 @@ MeshValidationResult validate_and_orient(const TriangleMesh& input,
     }
   }
 
-  // Non-manifold vertices: count distinct corner fans per vertex.
+  // Non-manifold vertices (two surfaces touching at a point): the first corner fan of a vertex
+  // keeps it, every further fan gets its own copy, so each copy is a manifold vertex. This is
+  // the usual repair (CGAL's duplicate_non_manifold_vertices); the copies map back to the
+  // input vertex through original_vertex, and geodesics do not pass between the fans.
+  std::vector<int> corner_vertex(num_h);
   std::vector<int> fan_of_vertex(num_v, -1);
+  std::map<std::pair<int, int>, int> copy_of_fan;  // (input vertex, fan root) -> output vertex
+  std::vector<char> split(num_v, 0);
   for (int h = 0; h < num_h; ++h) {
     const int v = tail(h);
     const int fan = find_root(corner_parent, h);
-    if (fan_of_vertex[v] < 0) {
-      fan_of_vertex[v] = fan;
-    } else if (fan_of_vertex[v] != fan) {
-      throw InvalidInputException("vertex " + std::to_string(v) +
-                                  " is non-manifold (its faces form more than one fan)");
+    if (fan_of_vertex[v] < 0) fan_of_vertex[v] = fan;
+    if (fan_of_vertex[v] == fan) {
+      corner_vertex[h] = new_index[v];
+      continue;
     }
+    auto [it, inserted] = copy_of_fan.emplace(std::make_pair(v, fan), 0);
+    if (inserted) {
+      it->second = static_cast<int>(result.original_vertex.size());
+      result.original_vertex.push_back(v);
+      split[v] = 1;
+    }
+    corner_vertex[h] = it->second;
   }
+  result.non_manifold_vertices_split = static_cast<int>(std::count(split.begin(), split.end(), 1));
 
   // Flip faces to agree with their component's root face. Closed components are then turned
   // outward (positive signed volume); open ones keep the orientation of their first face.
@@ -204,9 +218,7 @@ MeshValidationResult validate_and_orient(const TriangleMesh& input,
   for (int f = 0; f < num_f; ++f) {
     int parity;
     face_root[f] = root_with_parity(f, parity);
-    const int a = new_index[input.faces(f, 0)];
-    const int b = new_index[input.faces(f, 1)];
-    const int c = new_index[input.faces(f, 2)];
+    const int a = corner_vertex[3 * f], b = corner_vertex[3 * f + 1], c = corner_vertex[3 * f + 2];
     if (parity) {
       result.mesh.faces.row(f) << a, c, b;
     } else {
@@ -233,7 +245,7 @@ MeshValidationResult validate_and_orient(const TriangleMesh& input,
       std::swap(result.mesh.faces(f, 1), result.mesh.faces(f, 2));
     }
     // Corner 0 never moves, so a face is reversed exactly when its corner 1 changed.
-    if (result.mesh.faces(f, 1) != new_index[input.faces(f, 1)]) ++result.faces_flipped;
+    if (result.mesh.faces(f, 1) != corner_vertex[3 * f + 1]) ++result.faces_flipped;
   }
   std::vector<char> is_root(num_f, 0);
   for (int f = 0; f < num_f; ++f) is_root[face_root[f]] = 1;

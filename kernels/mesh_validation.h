@@ -18,13 +18,16 @@ struct MeshValidationResult {
   std::vector<int> original_vertex;   // for every vertex of `mesh`, its index in the input
   int isolated_vertices_dropped = 0;  // reported to the user as a warning
   int faces_flipped = 0;              // faces reoriented to agree with their neighbours
+  int non_manifold_vertices_split = 0;  // vertices whose extra corner fans got their own copy
+                                        // (reported as a warning)
   int num_components = 0;
 };
 
 // Throws InvalidInputException (message without file name; the caller prefixes it) for:
 // no faces, non-finite coordinates, face indices out of range, repeated corners, zero-area
-// faces, edges shared by more than two faces, non-manifold vertices, non-orientable surfaces,
-// and zero total area. Several connected components are accepted.
+// faces, edges shared by more than two faces, non-orientable surfaces, and zero total area.
+// Non-manifold vertices are repaired (split per fan, see non_manifold_vertices_split). Several
+// connected components are accepted.
 MeshValidationResult validate_and_orient(const TriangleMesh& input,
                                          const MeshValidationOptions& options = {});
 

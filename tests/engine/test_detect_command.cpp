@@ -325,6 +325,6 @@ TEST_CASE("export writes a PLY with the paper's slippability colours", "[engine]
   CHECK(colours[{255, 255, 255}] > 0);           // white corners
 
   const CommandResult bad = run_command(rsym_binary() + " export " + out.string() + " --field nope -o " + (dir / "x.ply").string(), dir / "run");
-  CHECK(bad.exit_code == kExitInvalidInput);
+  CHECK(bad.exit_code == kExitUsage);
   CHECK_FALSE(fs::exists(dir / "x.ply"));
 }

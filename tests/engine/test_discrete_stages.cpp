@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
+#include <fstream>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -165,6 +167,47 @@ TEST_CASE("arms: the tips form one class of the symmetry-factored embedding", "[
 }
 
 // Known to fail for the same reason as the straight arms.
+TEST_CASE("export --field sfe colours the other tips blue and the body red, as Fig. 5", "[engine][discrete][sfe]") {
+  const fs::path& results = detect_output("arms");
+  const DiscreteOutput out = read_output(results);
+  const std::vector<int> tips = tip_samples(out, arms_body(5, 1, 6000));
+  const fs::path dir = fresh_directory("export-sfe");
+  const fs::path ply = dir / "sfe.ply";
+  const int from = out.sample_vertex[tips[0]];
+  const CommandResult r = run_command(rsym_binary() + " export " + results.string() + " --field sfe --from " +
+                                          std::to_string(from) + " -o " + ply.string(),
+                                      dir / "run");
+  INFO(r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  // Binary PLY: header, then V x (3 float + 3 uchar).
+  std::ifstream in(ply, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && line != "end_header") {
+  }
+  const std::size_t num_vertices = out.vertices.size() / 3;
+  std::vector<std::array<int, 3>> colour(num_vertices);
+  for (std::size_t v = 0; v < num_vertices; ++v) {
+    char record[15];
+    in.read(record, 15);
+    colour[v] = {static_cast<unsigned char>(record[12]), static_cast<unsigned char>(record[13]),
+                 static_cast<unsigned char>(record[14])};
+  }
+  REQUIRE(in);
+  for (int tip : tips) {
+    const auto& c = colour[out.sample_vertex[tip]];
+    INFO("tip vertex colour " << c[0] << "," << c[1] << "," << c[2]);
+    CHECK(c[2] > c[0]);  // blue: SFE distance near 0
+  }
+  long red = 0;
+  for (const auto& c : colour) red += c[0] > 2 * c[2];
+  CHECK(red > static_cast<long>(num_vertices) / 4);  // most of the body is far in SFE distance
+
+  const CommandResult missing_from =
+      run_command(rsym_binary() + " export " + results.string() + " --field sfe -o " + (dir / "x.ply").string(), dir / "run");
+  CHECK(missing_from.exit_code == kExitUsage);
+  CHECK_FALSE(fs::exists(dir / "x.ply"));
+}
+
 TEST_CASE("arms bent into different poses: the tip pairs are still found (intrinsic)",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("arms-bent"));

@@ -2,6 +2,8 @@
 // one-line message; repairable things (orientation, isolated vertices) are repaired.
 #include <catch2/catch.hpp>
 
+#include <set>
+
 #include <Eigen/Geometry>
 
 #include "kernels/errors.h"
@@ -124,11 +126,18 @@ TEST_CASE("defective meshes are rejected with a one-line reason", "[validation]"
                                {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}),
                      "non-manifold edge");
   }
-  SECTION("two cones touching at a vertex") {
-    // Two triangle fans around vertex 0 that share nothing else (a bow tie).
-    require_rejected(make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
-                               {{0, 1, 2}, {0, 3, 4}}),
-                     "non-manifold");
+  SECTION("two fans touching at a vertex are split, not rejected") {
+    // Two triangles around vertex 0 that share nothing else (a bow tie), as in SCAPE's meshes.
+    const MeshValidationResult r = validate_and_orient(
+        make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}}));
+    CHECK(r.non_manifold_vertices_split == 1);
+    REQUIRE(r.mesh.num_vertices() == 6);
+    CHECK(r.original_vertex[5] == 0);  // the copy maps back to the input vertex
+    CHECK(r.mesh.vertices.row(5) == r.mesh.vertices.row(0));
+    // Each face now has its own copy of the tip: no vertex is shared between the faces.
+    std::set<int> first(r.mesh.faces.row(0).data(), r.mesh.faces.row(0).data() + 3);
+    for (int c = 0; c < 3; ++c) CHECK(first.count(r.mesh.faces(1, c)) == 0);
+    CHECK(r.num_components == 2);
   }
   SECTION("Moebius strip") {
     // A strip of 5 quads whose ends are glued with a half twist.
