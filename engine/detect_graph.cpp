@@ -295,6 +295,7 @@ void find_candidates_stage(ShapeState& shape) {
   DiscreteCandidatesOptions candidates;
   candidates.radius = p.radius();
   candidates.max_directions_per_pair = p.alignments_per_pair;
+  candidates.max_descriptor_distance = p.wks_tolerance;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
                                               chosen, candidates);
   const double spacing = effective_sample_spacing(shape.rows);
