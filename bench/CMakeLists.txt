@@ -19,3 +19,12 @@ add_executable(bench_slippage bench_slippage.cpp)
 target_link_libraries(bench_slippage PRIVATE rsym_kernels rsym_io TBB::tbb)
 target_compile_definitions(bench_slippage PRIVATE
   RSYM_BENCH_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/../shared/datasets/tosca_isometric/vtx_5k/cat0.off")
+
+# bench_batch_scaling: a fixed subset of datasets.txt through the detect graph at 1..P threads,
+# repeated: speedup, efficiency, serial fraction, identical results, projection to 16-64 cores
+# (docs/SCALING.md).
+add_executable(bench_batch_scaling bench_batch_scaling.cpp)
+target_link_libraries(bench_batch_scaling PRIVATE rsym_engine TBB::tbb)
+target_compile_definitions(bench_batch_scaling PRIVATE
+  RSYM_BENCH_DEFAULT_MANIFEST="${CMAKE_SOURCE_DIR}/datasets.txt"
+  RSYM_BENCH_DEFAULT_OUTPUT_DIR="${CMAKE_SOURCE_DIR}/bench/results")

@@ -14,8 +14,6 @@
 #include <thread>
 #include <vector>
 
-#include <fnmatch.h>
-
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -64,9 +62,7 @@ std::string stale_reason(const std::string& output, const std::string& input, co
 struct PlannedShape {
   const ManifestEntry* entry = nullptr;
   SummaryContext context;
-  std::string input;        // mesh path resolved against the data root
-  std::string output;       // RESULTS/set/shape.h5
-  DetectParameters parameters;
+  ShapeJob job;             // input resolved against the data root, output RESULTS/set/shape.h5
   bool up_to_date = false;  // --resume and the results file matches: skipped
 };
 
@@ -171,7 +167,7 @@ std::vector<SummaryLine> starting_summary(const std::string& summary_path, std::
   for (PlannedShape& shape : plan) {
     if (!shape.up_to_date || recorded.count(shape.entry->key())) continue;
     try {
-      const std::string json = summary_record_from_file(shape.output, shape.context);
+      const std::string json = summary_record_from_file(shape.job.output_path, shape.context);
       records.push_back({*parse_summary_key(json), json});
     } catch (const InvalidInputException&) {
       shape.up_to_date = false;
@@ -181,6 +177,18 @@ std::vector<SummaryLine> starting_summary(const std::string& summary_path, std::
 }
 
 }  // namespace
+
+ShapeJob manifest_shape_job(const ManifestEntry& entry, const std::string& data_root,
+                            const DetectParameters& base, const std::string& output_path,
+                            const std::string& command_line) {
+  ShapeJob job;
+  job.name = entry.key();
+  job.input = resolve_data_path(data_root, entry.mesh_path);
+  job.output_path = output_path;
+  job.command_line = command_line;
+  job.parameters = entry_parameters(entry, base);
+  return job;
+}
 
 void add_batch_command(CLI::App& app, BatchCommand& batch) {
   CLI::App* command = app.add_subcommand(
@@ -224,9 +232,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
   const std::string data_root = batch.data_root.empty() ? manifest.default_data_root : batch.data_root;
 
   // Selection: --only first, then every N-th of what is left, so shards split the filtered list.
-  std::vector<const ManifestEntry*> selected;
-  for (const ManifestEntry& entry : manifest.entries)
-    if (batch.only.empty() || fnmatch(batch.only.c_str(), entry.key().c_str(), 0) == 0) selected.push_back(&entry);
+  std::vector<const ManifestEntry*> selected = select_manifest_entries(manifest, batch.only);
   if (num_shards > 0) {
     std::vector<const ManifestEntry*> mine;
     for (std::size_t i = 0; i < selected.size(); ++i)
@@ -244,13 +250,12 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
       PlannedShape shape;
       shape.entry = entry;
       shape.context = {entry->set, entry->shape, entry->mesh_path, shape_output_relative(entry->set, entry->shape)};
-      shape.input = resolve_data_path(data_root, entry->mesh_path);
-      shape.output = (results / shape.context.output).string();
-      shape.parameters = entry_parameters(*entry, batch.parameters);
+      shape.job = manifest_shape_job(*entry, data_root, batch.parameters,
+                                     (results / shape.context.output).string(), command_line);
       fs::create_directories(results / entry->set);
-      fs::remove(shape.output + ".tmp");  // left by a killed run
+      fs::remove(shape.job.output_path + ".tmp");  // left by a killed run
       if (batch.resume) {
-        const std::string reason = stale_reason(shape.output, shape.input, shape.parameters.to_json());
+        const std::string reason = stale_reason(shape.job.output_path, shape.job.input, shape.job.parameters.to_json());
         shape.up_to_date = reason.empty();
         if (!shape.up_to_date && reason != "no results file") redo_reasons.push_back(entry->key() + ": " + reason);
       }
@@ -275,13 +280,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
   std::map<const ShapeState*, std::size_t> index_of;
   for (const PlannedShape& planned : plan) {
     if (planned.up_to_date) continue;
-    ShapeJob job;
-    job.name = planned.entry->key();
-    job.input = planned.input;
-    job.output_path = planned.output;
-    job.command_line = command_line;
-    job.parameters = planned.parameters;
-    index_of[shapes.emplace_back(std::make_shared<ShapeState>(job)).get()] = planned_of_shape.size();
+    index_of[shapes.emplace_back(std::make_shared<ShapeState>(planned.job)).get()] = planned_of_shape.size();
     planned_of_shape.push_back(&planned);
   }
   const std::size_t skipped = plan.size() - shapes.size();
@@ -316,7 +315,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
     // A failed shape leaves no results file, not even an older one, so files match done records.
     if (failed) {
       std::error_code error;
-      fs::remove(planned.output, error);
+      fs::remove(planned.job.output_path, error);
     }
     try {
       appender->append(summary_record_json(shape, planned.context));

@@ -6,7 +6,9 @@
 
 #include <string>
 
+#include "engine/dataset_manifest.h"
 #include "engine/detect_parameters.h"
+#include "engine/shape_state.h"
 
 namespace CLI {
 class App;
@@ -27,6 +29,14 @@ struct BatchCommand {
   DetectParameters parameters; // defaults; manifest key=value pairs override per shape
   CLI::App* command = nullptr;
 };
+
+// The detect job of one manifest entry: named by its key ("set/shape"), its mesh resolved
+// against `data_root`, the entry's parameter overrides applied to `base`, results written to
+// `output_path` (with `command_line` stored in the file). Shared by `rsym batch` and
+// bench/bench_batch_scaling.cpp.
+ShapeJob manifest_shape_job(const ManifestEntry& entry, const std::string& data_root,
+                            const DetectParameters& base, const std::string& output_path,
+                            const std::string& command_line);
 
 // Registers the `batch` subcommand on `app`, bound to `batch` (which must outlive parsing).
 void add_batch_command(CLI::App& app, BatchCommand& batch);

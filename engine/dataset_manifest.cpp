@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fnmatch.h>
+
 #include "engine/detect_options.h"
 
 namespace rsym {
@@ -113,6 +115,14 @@ std::string default_data_root(const std::string& manifest_path) {
 std::string resolve_data_path(const std::string& data_root, const std::string& path) {
   if (fs::path(path).is_absolute()) return path;
   return (fs::path(data_root) / path).string();
+}
+
+std::vector<const ManifestEntry*> select_manifest_entries(const DatasetManifest& manifest,
+                                                          const std::string& only) {
+  std::vector<const ManifestEntry*> selected;
+  for (const ManifestEntry& entry : manifest.entries)
+    if (only.empty() || fnmatch(only.c_str(), entry.key().c_str(), 0) == 0) selected.push_back(&entry);
+  return selected;
 }
 
 }  // namespace rsym

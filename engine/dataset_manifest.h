@@ -58,4 +58,9 @@ std::string default_data_root(const std::string& manifest_path);
 // `path` when absolute, else data_root/path.
 std::string resolve_data_path(const std::string& data_root, const std::string& path);
 
+// The entries whose key() ("set/shape") matches the fnmatch glob `only` (every entry when
+// `only` is empty), in file order; pointers into `manifest`.
+std::vector<const ManifestEntry*> select_manifest_entries(const DatasetManifest& manifest,
+                                                          const std::string& only);
+
 }  // namespace rsym
