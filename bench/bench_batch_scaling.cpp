@@ -59,16 +59,17 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using rsym::ShapeState;
 
-// The default subset: TOSCA (5k-vertex poses of four classes) and Watertight (five classes),
-// ordered most expensive first (1-thread seconds measured on the project machine, see
-// docs/SCALING.md), so that the batch does not end on one big shape running alone. About 3 min
-// at 1 thread and 1.5 min at 2 threads. SCAPE is left out: every SCAPE mesh of datasets.txt is
-// rejected at read time at the default parameters ("vertex 419 is non-manifold"), so it would
-// only time an error path.
+// The default subset: 8 Watertight shapes (six classes) and 6 TOSCA 5k-vertex poses (six
+// classes), ordered most expensive first (1-thread seconds measured on the project machine,
+// docs/SCALING.md), so that the batch does not end on one big shape running alone. About
+// 2.5 min at 1 thread. SCAPE is left out: every SCAPE mesh of datasets.txt is rejected at read
+// time at the default parameters ("vertex 419 is non-manifold"), so it would time an error path.
 const std::vector<std::string> kDefaultSubset = {
-    "watertight/ant89",     "watertight/plier203",  "watertight/human4",
-    "tosca_isometric/david13", "tosca_isometric/centaur5", "tosca_isometric/cat2",
-    "tosca_isometric/dog7", "watertight/bird241",   "watertight/hand185",
+    "watertight/octopus127",  "watertight/ant82",        "watertight/ant89",
+    "watertight/plier210",    "watertight/human4",       "watertight/plier203",
+    "tosca_isometric/michael3", "tosca_isometric/david13", "tosca_isometric/cat2",
+    "tosca_isometric/dog7",   "tosca_isometric/centaur5", "tosca_isometric/horse10",
+    "watertight/bird241",     "watertight/hand185",
 };
 
 // The result datasets whose bytes must not depend on the thread count (docs/FORMAT.md).

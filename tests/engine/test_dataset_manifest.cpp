@@ -54,6 +54,26 @@ TEST_CASE("manifest entries keep every column, overrides apply by their to_json(
   CHECK(default_data_root((dir / "inner" / "datasets.txt").string()) == (dir / "shared" / "datasets").string());
 }
 
+TEST_CASE("select_manifest_entries keeps file order and matches the glob on set/shape", "[engine][manifest]") {
+  const fs::path dir = fresh_directory("manifest-select");
+  const fs::path path = dir / "datasets.txt";
+  std::ofstream(path) << "scape mesh001 a.off - -\n"
+                         "tosca cat0 b.off - -\n"
+                         "scape mesh000 c.off - -\n";
+  const DatasetManifest manifest = read_dataset_manifest(path.string());
+  const auto keys = [](const std::vector<const ManifestEntry*>& entries) {
+    std::vector<std::string> out;
+    for (const ManifestEntry* e : entries) out.push_back(e->key());
+    return out;
+  };
+  CHECK(keys(select_manifest_entries(manifest, "")) ==
+        std::vector<std::string>{"scape/mesh001", "tosca/cat0", "scape/mesh000"});
+  CHECK(keys(select_manifest_entries(manifest, "scape/*")) ==
+        std::vector<std::string>{"scape/mesh001", "scape/mesh000"});
+  CHECK(keys(select_manifest_entries(manifest, "*/cat?")) == std::vector<std::string>{"tosca/cat0"});
+  CHECK(select_manifest_entries(manifest, "kids/*").empty());
+}
+
 TEST_CASE("every overridable parameter is named as in to_json() and changes its value", "[engine][manifest]") {
   const std::string defaults = DetectParameters().to_json();
   for (const std::string& name : overridable_parameter_names()) {
