@@ -473,8 +473,32 @@ int main(int argc, char** argv) {
   chart.y_max = 64;
   chart.y_ticks = 8;
   chart.label_decimals = 0;
-  rsym::write_png((out / "scaling_speedup.png").string(),
-                  rsym::line_chart(x, {ideal, amdahl, wide, full, subset, measured}, chart));
+  const rsym::RasterImage projected = rsym::line_chart(x, {ideal, amdahl, wide, full, subset, measured}, chart);
+  // Left panel: the measured thread counts alone, where the 1..64 axis leaves them unreadable.
+  std::vector<double> measured_x;
+  rsym::ChartSeries measured_ideal{"ideal", {}}, measured_only{"measured (median)", {}};
+  for (const Summary& s : summary) {
+    measured_x.push_back(s.threads);
+    measured_ideal.values.push_back(s.threads);
+    measured_only.values.push_back(s.speedup);
+  }
+  if (measured_x.size() == 1) {  // a line chart needs an x range
+    measured_x.push_back(2);
+    measured_ideal.values.push_back(2);
+    measured_only.values.push_back(std::nan(""));
+  }
+  rsym::ChartOptions left = chart;
+  left.width = 640;
+  left.title = "measured, 1.." + std::to_string(max_threads) + " threads";
+  left.y_max = std::max(2, max_threads);
+  left.y_ticks = 4;
+  left.x_tick_step = 1;
+  left.label_decimals = 1;
+  const rsym::RasterImage near = rsym::line_chart(measured_x, {measured_ideal, measured_only}, left);
+  rsym::RasterImage figure(near.width() + projected.width(), std::max(near.height(), projected.height()));
+  rsym::draw_image(figure, near, 0, 0);
+  rsym::draw_image(figure, projected, near.width(), 0);
+  rsym::write_png((out / "scaling_speedup.png").string(), figure);
 
   // Report.
   std::ostringstream md;
