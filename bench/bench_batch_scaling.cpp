@@ -108,6 +108,12 @@ struct RunRecord {
   int order = 0;  // position in the sequence of runs
   double seconds = 0;
   std::vector<ShapeRecord> shapes;  // job order
+  std::vector<double> close_seconds;  // when each shape closed, in closing order
+  // The end of the batch with a single shape left (after the next-to-last one closed): where
+  // whole-shape parallelism has run out and only the last shape's own parallelism is left.
+  double tail_seconds() const {
+    return close_seconds.size() < 2 ? seconds : seconds - close_seconds[close_seconds.size() - 2];
+  }
 };
 
 double median(std::vector<double> v) {
@@ -149,15 +155,14 @@ RunRecord run_batch_once(const std::vector<rsym::ShapeJob>& templates, int threa
   options.max_shapes_in_flight = shapes_in_flight;
   options.print_warnings = false;
   options.release_closed_shapes = true;  // as rsym batch: memory bounded by the shapes in flight
-  const auto start = Clock::now();
-  // One short line per closed shape (from the serial writer node; negligible next to a shape).
-  options.on_shape_closed = [&start](const ShapeState& shape) {
-    std::fprintf(stderr, "    %6.1f s  %s closed\n", std::chrono::duration<double>(Clock::now() - start).count(),
-                 shape.job.name.c_str());
-  };
-
   RunRecord run;
   run.threads = threads;
+  const auto start = Clock::now();
+  // One short line per closed shape (from the serial writer node; negligible next to a shape).
+  options.on_shape_closed = [&start, &run](const ShapeState& shape) {
+    run.close_seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    std::fprintf(stderr, "    %6.1f s  %s closed\n", run.close_seconds.back(), shape.job.name.c_str());
+  };
   std::vector<rsym::ShapePtr> states;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -285,6 +290,7 @@ std::string fixed(double value, int decimals) {
 struct Summary {
   int threads = 0;
   double seconds = 0, speedup = 0, efficiency = 0, shapes_per_hour = 0, serial_fraction = 0;
+  double tail = 0;  // median RunRecord::tail_seconds()
 };
 
 }  // namespace
@@ -368,12 +374,16 @@ int main(int argc, char** argv) {
   // Measured summary per thread count.
   std::vector<Summary> summary;
   for (int p = 1; p <= max_threads; ++p) {
-    std::vector<double> times;
-    for (const RunRecord& run : runs)
-      if (run.threads == p) times.push_back(run.seconds);
+    std::vector<double> times, tails;
+    for (const RunRecord& run : runs) {
+      if (run.threads != p) continue;
+      times.push_back(run.seconds);
+      tails.push_back(run.tail_seconds());
+    }
     Summary s;
     s.threads = p;
     s.seconds = median(times);
+    s.tail = median(tails);
     summary.push_back(s);
   }
   for (Summary& s : summary) {
@@ -405,12 +415,13 @@ int main(int argc, char** argv) {
   fs::create_directories(out);
   {
     std::ofstream csv(out / "scaling_runs.csv");
-    csv << "order,threads,repeat,shapes_in_flight,seconds,shapes,shapes_done\n";
+    csv << "order,threads,repeat,shapes_in_flight,seconds,shapes,shapes_done,last_shape_alone_seconds\n";
     for (const RunRecord& run : runs) {
       int done = 0;
       for (const ShapeRecord& s : run.shapes) done += s.status == "done";
       csv << run.order << "," << run.threads << "," << run.repeat << "," << (run.threads == 1 ? 1 : bench.shapes_in_flight)
-          << "," << fixed(run.seconds, 3) << "," << run.shapes.size() << "," << done << "\n";
+          << "," << fixed(run.seconds, 3) << "," << run.shapes.size() << "," << done << ","
+          << fixed(run.tail_seconds(), 3) << "\n";
     }
   }
   {
@@ -509,10 +520,11 @@ int main(int argc, char** argv) {
      << bench.shapes_in_flight << " at p >= 2, 1 at p = 1. Machine: "
      << tbb::info::default_concurrency() << " hardware threads.\n\n";
   md << "## Measured (median of " << bench.repeats << " runs)\n\n";
-  md << "| threads | seconds | speedup | efficiency | shapes/hour | serial fraction (Karp-Flatt) |\n|---|---|---|---|---|---|\n";
+  md << "| threads | seconds | speedup | efficiency | shapes/hour | serial fraction (Karp-Flatt) | last shape alone (s) |\n"
+        "|---|---|---|---|---|---|---|\n";
   for (const Summary& s : summary)
     md << "| " << s.threads << " | " << fixed(s.seconds, 1) << " | " << fixed(s.speedup, 3) << " | "
-       << fixed(s.efficiency, 3) << " | " << fixed(s.shapes_per_hour, 0) << " | " << fixed(s.serial_fraction, 4) << " |\n";
+       << fixed(s.efficiency, 3) << " | " << fixed(s.shapes_per_hour, 0) << " | " << fixed(s.serial_fraction, 4) << " | " << fixed(s.tail, 1) << " |\n";
   md << "\nRuns in order:";
   for (const RunRecord& run : runs) md << " " << run.threads << "t " << fixed(run.seconds, 1) << " s;";
   md << "\n\nResults identical at every thread count: **" << (all_identical ? "yes" : "no") << "**\n\n";
