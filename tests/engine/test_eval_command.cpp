@@ -296,8 +296,11 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
 TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine][eval][datasets]") {
   const std::string manifest_path = std::string(RSYM_SOURCE_DIR) + "/datasets.txt";
   const DatasetManifest manifest = read_dataset_manifest(manifest_path);
-  if (!fs::is_directory(manifest.default_data_root)) {
-    WARN("no benchmark data at " << manifest.default_data_root << ": skipped");
+  // Without ../shared/datasets the default root falls back to the manifest's own directory,
+  // which exists but holds no meshes: test for the data itself.
+  REQUIRE_FALSE(manifest.entries.empty());
+  if (!fs::exists(resolve_data_path(manifest.default_data_root, manifest.entries.front().mesh_path))) {
+    WARN("no benchmark data under " << manifest.default_data_root << ": skipped");
     return;
   }
   std::map<std::string, long> pairs_per_set;
