@@ -372,15 +372,8 @@ void choose_next_wave(ShapeState& shape) {
 // Section 4.2: approximate equivalence classes from every detected pair.
 void embed_symmetries_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
-  std::sort(pairs.begin(), pairs.end(), [](const SymmetricPair& a, const SymmetricPair& b) {
-    return a.sample < b.sample || (a.sample == b.sample && a.image < b.image);
-  });
-  pairs.erase(std::unique(pairs.begin(), pairs.end(),
-                          [](const SymmetricPair& a, const SymmetricPair& b) {
-                            return a.sample == b.sample && a.image == b.image;
-                          }),
-              pairs.end());
+  // Pairs found by several maps repeat; the kernel deduplicates them (its image lists).
+  const std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
   SymmetryFactoredEmbeddingOptions embedding;
   embedding.sigma = p.sfe_sigma;
   embedding.diameter = 2 * p.intrinsic_radius();
