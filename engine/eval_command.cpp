@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 
-#include <fnmatch.h>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -176,9 +175,9 @@ int run_eval_command(const EvalCommand& eval) {
     EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, eval.max_pairs,
                               SymmetryEvaluationOptions{}};
 
-    std::vector<const ManifestEntry*> selected;
-    for (const ManifestEntry& entry : manifest.entries) {
-      if (!eval.only.empty() && fnmatch(eval.only.c_str(), entry.key().c_str(), 0) != 0) continue;
+    const std::vector<const ManifestEntry*> selected = select_manifest_entries(manifest, eval.only);
+    for (const ManifestEntry* entry_pointer : selected) {
+      const ManifestEntry& entry = *entry_pointer;
       // Checked up front, so a typo in the manifest fails before any work.
       const int file_count = symmetry_truth_file_count(entry.truth_format);
       const std::string where = eval.manifest_path + ":" + std::to_string(entry.line) + ": ";
@@ -189,7 +188,6 @@ int run_eval_command(const EvalCommand& eval) {
         throw InvalidInputException(where + "truth format " + entry.truth_format + " takes " +
                                     std::to_string(file_count) + " file(s), got " +
                                     std::to_string(entry.truth_files.size()));
-      selected.push_back(&entry);
     }
 
     std::vector<ShapeEvaluation> shapes;
