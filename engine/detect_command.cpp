@@ -37,9 +37,10 @@ void print_summary(const ShapeState& shape) {
   std::printf("  slippage   threshold %.3g: %ld / %ld / %ld / %ld samples 0- / 1- / 2- / 3-slippable\n",
               p.effective_slippage_threshold(), classes[0], classes[1], classes[2], classes[3]);
   const DiscreteCandidates& c = shape.candidates;
-  std::printf("  candidates %d non-slippable, %zu entered; pairs: %lld farther than 2r, %lld within tau, "
-              "%lld k-best, %zu kept; %zu seeds\n",
-              shape.non_slippable_samples, c.candidate_samples.size(), c.pairs_considered, c.pairs_within_tau,
+  std::printf("  candidates %d non-slippable, %zu entered, matched against %d; pairs: %lld farther than 2r, "
+              "%lld within tau, %lld k-best, %zu kept; %zu seeds\n",
+              shape.non_slippable_samples, c.candidate_samples.size(), c.target_samples, c.pairs_considered,
+              c.pairs_within_tau,
               c.pairs_best_k, c.pairs_after_descriptor.size(), c.seeds.size());
   std::printf("  growing    %lld seeds grown, %lld explained by earlier maps, %lld maps with pairs, "
               "%lld (epsilon, r)-symmetric pairs (epsilon %.4g)\n",

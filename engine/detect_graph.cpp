@@ -277,18 +277,26 @@ void find_candidates_stage(ShapeState& shape) {
   };
   std::stable_sort(non_slippable.begin(), non_slippable.end(),
                    [&](int a, int b) { return rigidity(a) > rigidity(b); });
-  std::vector<char> taken(num_samples, 0);
-  std::vector<int> chosen;
-  for (int s : non_slippable) {
-    if (static_cast<int>(chosen.size()) >= p.max_candidates) break;
-    const GeodesicRow& row = shape.rows[s];
-    bool near_taken = false;
-    for (std::size_t j = 0; j < row.neighbor.size() && !near_taken; ++j)
-      near_taken = row.distance[j] < thinning && taken[row.neighbor[j]];
-    if (near_taken) continue;
-    taken[s] = 1;
-    chosen.push_back(s);
-  }
+  // Greedy thinning in rigidity order: a sample is taken unless a taken one lies closer than
+  // `spacing` (0 takes every sample), up to `cap` samples.
+  auto thin = [&](double spacing, int cap) {
+    std::vector<char> taken(num_samples, 0);
+    std::vector<int> kept;
+    for (int s : non_slippable) {
+      if (static_cast<int>(kept.size()) >= cap) break;
+      const GeodesicRow& row = shape.rows[s];
+      bool near_taken = false;
+      for (std::size_t j = 0; j < row.neighbor.size() && !near_taken; ++j)
+        near_taken = row.distance[j] < spacing && taken[row.neighbor[j]];
+      if (near_taken) continue;
+      taken[s] = 1;
+      kept.push_back(s);
+    }
+    return kept;
+  };
+  std::vector<int> chosen = thin(thinning, p.max_candidates);
+  std::vector<int> targets = thin(p.target_spacing_fraction * p.radius(), num_samples);
+  std::sort(targets.begin(), targets.end());
   std::vector<int> rank(num_samples, num_samples);  // position in the rigidity order
   for (std::size_t i = 0; i < chosen.size(); ++i) rank[chosen[i]] = static_cast<int>(i);
   std::sort(chosen.begin(), chosen.end());
@@ -297,7 +305,7 @@ void find_candidates_stage(ShapeState& shape) {
   candidates.max_directions_per_pair = p.alignments_per_pair;
   candidates.max_descriptor_distance = p.wks_tolerance;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
-                                              chosen, candidates);
+                                              chosen, candidates, targets);
   const double spacing = effective_sample_spacing(shape.rows);
   shape.epsilon = p.epsilon_factor * spacing;
   RegionGrowingOptions growing;

@@ -21,6 +21,9 @@ struct DetectParameters {
   double epsilon_factor = 1.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing
   double candidate_spacing_fraction = 1.0;  // non-slippable samples are thinned to r apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
+  double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable
+                                   // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
+                                   // a seed's target must be the sample nearest the true image)
   double wks_tolerance = 0.07;      // tau: scale-free WKS distance of kept point pairs
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
   double growth_radius_factor = 2.5;  // a region grows at most 2.5 r from its seed (cost bound;

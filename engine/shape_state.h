@@ -172,6 +172,7 @@ inline std::vector<std::pair<std::string, long long>> discrete_counts(const Shap
   const DiscreteCandidates& c = shape.candidates;
   return {{"non_slippable_samples", shape.non_slippable_samples},
           {"candidate_samples", static_cast<long long>(c.candidate_samples.size())},
+          {"target_samples", c.target_samples},
           {"pairs_considered", c.pairs_considered},
           {"pairs_within_tau", c.pairs_within_tau},
           {"pairs_best_k", c.pairs_best_k},

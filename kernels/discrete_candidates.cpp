@@ -212,7 +212,8 @@ struct AngleCandidate {
 DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                             const std::vector<GeodesicRow>& rows,
                                             const std::vector<int>& candidate_samples,
-                                            const DiscreteCandidatesOptions& options) {
+                                            const DiscreteCandidatesOptions& options,
+                                            const std::vector<int>& target_samples) {
   if (!(options.radius > 0)) throw InvalidInputException("find_discrete_candidates: radius must be > 0");
   if (options.best_matches_per_sample < 1 || options.max_directions_per_pair < 1)
     throw InvalidInputException("find_discrete_candidates: best_matches_per_sample and max_directions_per_pair must be >= 1");
@@ -223,64 +224,86 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
     throw InvalidInputException("find_discrete_candidates: invalid threshold");
   if (rows.size() != sample_vertex.size())
     throw InvalidInputException("find_discrete_candidates: one geodesic row per sample required");
-  for (int s : candidate_samples)
-    if (s < 0 || s >= static_cast<int>(sample_vertex.size()))
-      throw InvalidInputException("find_discrete_candidates: candidate sample out of range");
+  for (const std::vector<int>* list : {&candidate_samples, &target_samples})
+    for (int s : *list)
+      if (s < 0 || s >= static_cast<int>(sample_vertex.size()))
+        throw InvalidInputException("find_discrete_candidates: candidate or target sample out of range");
   for (int v : sample_vertex)
     if (v < 0 || v >= mesh.num_vertices())
       throw InvalidInputException("find_discrete_candidates: sample vertex out of range");
 
   DiscreteCandidates result;
   result.candidate_samples = candidate_samples;
-  const int n = static_cast<int>(candidate_samples.size());
-  if (n == 0) return result;
+  if (candidate_samples.empty()) return result;
   const double r = options.radius;
   const double h = mesh.mean_edge_length();
   const WaveKernelEnergies energies = wave_kernel_energies(r, h, options.wave_kernel);
 
-  // 1. Local descriptors, one r-disk per candidate.
-  std::vector<Descriptor> descriptors(n);
+  // Every sample with a descriptor: the sources (candidate_samples) and the targets, in one
+  // list (`described`, sorted, unique); source i is described[source_index[i]], target j is
+  // described[target_index[j]].
+  std::vector<int> described = candidate_samples;
+  described.insert(described.end(), target_samples.begin(), target_samples.end());
+  std::sort(described.begin(), described.end());
+  described.erase(std::unique(described.begin(), described.end()), described.end());
+  auto index_in_described = [&](const std::vector<int>& list) {
+    std::vector<int> index(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i)
+      index[i] = static_cast<int>(std::lower_bound(described.begin(), described.end(), list[i]) - described.begin());
+    return index;
+  };
+  const std::vector<int> source_index = index_in_described(candidate_samples);
+  const std::vector<int> target_index = index_in_described(target_samples.empty() ? candidate_samples : target_samples);
+  const int n = static_cast<int>(candidate_samples.size());
+  const int num_targets = static_cast<int>(target_index.size());
+  const int num_described = static_cast<int>(described.size());
+  result.target_samples = num_targets;
+
+  // 1. Local descriptors, one r-disk per source or target.
+  std::vector<Descriptor> descriptors(num_described);
   {
     tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&mesh] { return LocalGeodesicSolver(mesh); });
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4), [&](const tbb::blocked_range<int>& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, num_described, 4), [&](const tbb::blocked_range<int>& range) {
       LocalGeodesicSolver& solver = solvers.local();
       for (int i = range.begin(); i < range.end(); ++i)
-        compute_descriptor(mesh, solver, sample_vertex[candidate_samples[i]], energies, options, descriptors[i]);
+        compute_descriptor(mesh, solver, sample_vertex[described[i]], energies, options, descriptors[i]);
     });
   }
-  for (const Descriptor& d : descriptors) result.candidates_without_descriptor += d.valid ? 0 : 1;
+  for (int i : source_index) result.candidates_without_descriptor += descriptors[i].valid ? 0 : 1;
 
   // 2. Point pruning: per source, distances to every candidate farther than 2 r, the k best
   //    within tau after non-maximum suppression.
   struct SourceStats {
     long long considered = 0, within_tau = 0;
   };
-  std::vector<std::vector<std::pair<int, double>>> kept(n);  // candidate index, distance
+  std::vector<std::vector<std::pair<int, double>>> kept(n);  // index into described, distance
   std::vector<SourceStats> stats(n);
   const double separation = options.match_separation * r;
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& range) {
     std::vector<std::pair<double, int>> matches;
     for (int i = range.begin(); i < range.end(); ++i) {
       const int s = candidate_samples[i];
+      const Descriptor& source = descriptors[source_index[i]];
       const GeodesicRow& row = rows[s];
       matches.clear();
-      for (int j = 0; j < n; ++j) {
-        const int t = candidate_samples[j];
+      for (int j = 0; j < num_targets; ++j) {
+        const int t = described[target_index[j]];
         if (t == s || listed_closer(row, t, options.min_pair_distance)) continue;
         ++stats[i].considered;
-        if (!descriptors[i].valid || !descriptors[j].valid) continue;
-        const double d = wave_kernel_signature_distance(descriptors[i].wks, descriptors[j].wks);
-        if (d <= options.max_descriptor_distance) matches.emplace_back(d, j);
+        const Descriptor& target = descriptors[target_index[j]];
+        if (!source.valid || !target.valid) continue;
+        const double d = wave_kernel_signature_distance(source.wks, target.wks);
+        if (d <= options.max_descriptor_distance) matches.emplace_back(d, target_index[j]);
       }
       stats[i].within_tau = static_cast<long long>(matches.size());
       std::sort(matches.begin(), matches.end());
       for (const auto& m : matches) {
         if (static_cast<int>(kept[i].size()) >= options.best_matches_per_sample) break;
-        const int t = candidate_samples[m.second];
+        const int t = described[m.second];
         bool suppressed = false;
         if (separation > 0)
           for (const auto& k : kept[i])
-            if (candidate_samples[k.first] == t || listed_closer(rows[t], candidate_samples[k.first], separation)) {
+            if (described[k.first] == t || listed_closer(rows[t], described[k.first], separation)) {
               suppressed = true;
               break;
             }
@@ -297,14 +320,14 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
     result.pairs_within_tau += stats[i].within_tau;
     result.pairs_best_k += static_cast<long long>(kept[i].size());
     for (const auto& k : kept[i]) {
-      ordered.push_back({{i, k.first}, k.second});
-      ordered.push_back({{k.first, i}, k.second});
+      ordered.push_back({{source_index[i], k.first}, k.second});
+      ordered.push_back({{k.first, source_index[i]}, k.second});
     }
   }
   auto by_samples = [&](const std::pair<std::pair<int, int>, double>& a, const std::pair<std::pair<int, int>, double>& b) {
-    const int as = candidate_samples[a.first.first], bs = candidate_samples[b.first.first];
+    const int as = described[a.first.first], bs = described[b.first.first];
     if (as != bs) return as < bs;
-    return candidate_samples[a.first.second] < candidate_samples[b.first.second];
+    return described[a.first.second] < described[b.first.second];
   };
   std::sort(ordered.begin(), ordered.end(), by_samples);
   ordered.erase(std::unique(ordered.begin(), ordered.end(),
@@ -315,7 +338,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   result.pairs_after_descriptor.reserve(ordered.size());
   for (const auto& o : ordered)
     result.pairs_after_descriptor.push_back(
-        {candidate_samples[o.first.first], candidate_samples[o.first.second], o.second});
+        {described[o.first.first], described[o.first.second], o.second});
 
   // 3. Direction pruning (Eq. 12-13) per kept pair, then alignment scoring and refinement.
   const int num_pairs = static_cast<int>(ordered.size());

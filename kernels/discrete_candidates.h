@@ -155,6 +155,7 @@ struct DiscreteCandidates {
 
   // Counts per step (for the report).
   int candidates_without_descriptor = 0;  // patch without faces or failed spectrum: skipped
+  int target_samples = 0;                 // samples the candidates were matched against
   long long pairs_considered = 0;         // ordered pairs of candidates farther than 2 r apart
   long long pairs_within_tau = 0;         // ... with WKS distance <= tau
   long long pairs_best_k = 0;             // ... among the k best (after suppression) of their source
@@ -165,13 +166,22 @@ struct DiscreteCandidates {
 };
 
 // Point and direction pruning for the candidate samples (indices into sample_vertex; normally
-// the 0-slippable samples). rows: the geodesic table rows of ALL samples (GeodesicRow, R_t =
-// 2 r), used for the "closer than 2 r" test and the suppression. Parallel over candidates and
-// pairs with oneTBB; the result is identical for every thread count. Throws
-// InvalidInputException on bad options or indices.
+// the 0-slippable samples thinned to r apart) against target_samples (normally the 0-slippable
+// samples thinned much more finely; empty: the candidates themselves). Each candidate s is
+// compared with every target t and keeps its k best; the kept pairs are closed symmetrically,
+// so a target can also be a seed's source.
+// Why the targets are denser than the sources: a seed sends s exactly onto t, so t must be
+// the sample nearest the true image f(s). Candidates thinned to r apart sit at unrelated
+// places on congruent parts (on arms_body the candidate nearest each tip is 0.28 to 0.5 from
+// it, 2-4 spacings), and a seed pairing two of them starts the map off by up to r.
+// rows: the geodesic table rows of ALL samples (GeodesicRow, R_t = 2 r), used for the
+// "closer than 2 r" test and the suppression. Parallel over samples and pairs with oneTBB;
+// the result is identical for every thread count. Throws InvalidInputException on bad options
+// or indices.
 DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                             const std::vector<GeodesicRow>& rows,
                                             const std::vector<int>& candidate_samples,
-                                            const DiscreteCandidatesOptions& options);
+                                            const DiscreteCandidatesOptions& options,
+                                            const std::vector<int>& target_samples = {});
 
 }  // namespace rsym

@@ -82,6 +82,8 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     result.image.push_back(y);
     result.stretch.push_back(stretch);
     result.frame_offset.push_back(static_cast<float>(offset));
+    result.image_offset.push_back(static_cast<float>(dx));
+    result.image_offset.push_back(static_cast<float>(dy));
     result.max_stretch = std::max<double>(result.max_stretch, stretch);
   };
   auto push_neighbours = [&](int x, double key) {
@@ -255,6 +257,24 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
                                                       : frame_offset_[a];
     map_sample(x, best, offset, static_cast<float>(best_worst), best_dx, best_dy);
     push_neighbours(x, top.key);
+  }
+  // The image point f(x) = exp_y(offset) can lie nearer another sample than the sample y it was
+  // fitted at (offsets reach 0.75 spacings): report the nearest sample. Injectivity and the
+  // stretch checks above work on (y, offset), which this leaves alone.
+  for (std::size_t i = 0; i < result.region.size(); ++i) {
+    const int y = result.image[i];
+    const double ox = result.image_offset[2 * i], oy = result.image_offset[2 * i + 1];
+    double nearest = ox * ox + oy * oy;
+    int nearest_sample = y;
+    const float* xy = log_xy_.data() + 2 * row_start_[y];
+    for (std::size_t j = 0; j < rows_[y].neighbor.size(); ++j) {
+      const double ex = xy[2 * j] - ox, ey = xy[2 * j + 1] - oy;
+      if (ex * ex + ey * ey < nearest) {
+        nearest = ex * ex + ey * ey;
+        nearest_sample = rows_[y].neighbor[j];
+      }
+    }
+    result.image[i] = nearest_sample;
   }
   return result;
 }

@@ -42,10 +42,11 @@ struct RegionGrowingOptions {
 struct GrownRegion {
   RegionGrowingSeed seed;
   std::vector<int> region;        // samples of V, in order of growth (region[0] = seed.source)
-  std::vector<int> image;         // f of each
+  std::vector<int> image;         // f of each: the sample nearest the image point f(x)
   std::vector<float> stretch;     // largest checked stretch of each sample when it was added
   std::vector<float> frame_offset;  // rotation from each sample's tangent frame into its image's
                                     // (radians; region[0]'s is seed.angle)
+  std::vector<float> image_offset;  // 2 per sample: f(x) = exp_y(offset), y = image, in y's frame
   double max_stretch = 0;         // over the whole region
 };
 

@@ -132,8 +132,10 @@ void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& t
 
 // Known to fail (README, "Discrete symmetries"): on the 5.8k-vertex built-in every vertex is a
 // sample, so epsilon = 1 spacing is r / 4.4; at that tolerance most disks of the body match
-// each other and the tips' seeds compete with thousands of body maps. Measured: 8-10 of the
-// 20 ordered tip pairs lack an image within 2 spacings.
+// each other and the tips' seeds compete with thousands of body maps, while the true tip maps
+// themselves need about 1 spacing (at 0.8 spacings 13 of 20 pairs fail, at 0.6 all 20).
+// Measured at the defaults: 3 of the 20 ordered tip pairs lack an image within 2 spacings
+// (8-10 before the candidates were matched against denser targets).
 TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images within 2 spacings",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("arms"));
@@ -166,7 +168,6 @@ TEST_CASE("arms: the tips form one class of the symmetry-factored embedding", "[
   CHECK(tip_to_tip < 0.1 * tip_to_centre);
 }
 
-// Known to fail for the same reason as the straight arms.
 TEST_CASE("export --field sfe colours the other tips blue and the body red, as Fig. 5", "[engine][discrete][sfe]") {
   const fs::path& results = detect_output("arms");
   const DiscreteOutput out = read_output(results);
@@ -208,6 +209,7 @@ TEST_CASE("export --field sfe colours the other tips blue and the body red, as F
   CHECK_FALSE(fs::exists(dir / "x.ply"));
 }
 
+// Known to fail for the same reason as the straight arms: 7 of the 20 ordered tip pairs.
 TEST_CASE("arms bent into different poses: the tip pairs are still found (intrinsic)",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("arms-bent"));
@@ -217,7 +219,9 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
 
 // Known to fail: on the bumpy sphere the local WKS keeps 99 % of the candidate pairs within tau,
 // and at epsilon = r / 5.9 almost every seed grows (measured at the defaults: 727k of 736k pairs
-// farther than 2r). Run with a cap on the seeds grown, to keep the suite's time bounded.
+// farther than 2r; 9,350 with this cap). The bumps (0.025-0.05 high on a unit sphere) distort
+// distances less than epsilon; with 3x taller bumps it is still 25,998 of 26,124 pairs at the
+// default seed cap. Run with a cap on the seeds grown, to keep the suite's time bounded.
 TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("bumpy-sphere", "--max-seeds-grown 64"));

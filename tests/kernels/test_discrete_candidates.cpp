@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -220,6 +221,71 @@ TEST_CASE("discrete candidates: bent arms (intrinsically identical tips)", "[dis
   check_tip_pairs(s, c, "bent");
   CHECK(c.pairs_considered > static_cast<long long>(c.pairs_after_descriptor.size()));
   CHECK(!c.pairs_after_descriptor.empty());
+}
+
+// One source per arm, at a different place on each (distance (0.15 + 0.08 i) r from tip i): no
+// source is the image of another, which is what thinning candidates to r apart produces. The
+// kept pairs of each source must then reach, on every other arm, the sample nearest its true
+// image (straight arms: rotation about z by 2 pi (j - i) / 5, or its mirror across arm j's
+// vertical mid-plane). Against dense targets (every sample within r / 2 of a tip) they do, to
+// within 2 edges (the WKS localizes no better); against the sources alone they cannot.
+TEST_CASE("discrete candidates: sparse sources find the true images among dense targets", "[discrete_candidates]") {
+  const Setup& s = straight_setup();
+  const double edge = s.mesh->mean_edge_length();
+  LocalGeodesicSolver solver(*s.mesh);
+  std::vector<int> sources;
+  for (int i = 0; i < 5; ++i) {
+    const double wanted = (0.15 + 0.08 * i) * s.r;
+    solver.solve(s.tips[i], 0.5 * s.r);
+    int best = -1;
+    for (int v : solver.reached())
+      if (best < 0 || std::abs(solver.distance(v) - wanted) < std::abs(solver.distance(best) - wanted)) best = v;
+    sources.push_back(best);
+  }
+  // The sample of tip j's r / 2 disk nearest a point.
+  auto nearest_on_arm = [&](int j, const Eigen::Vector3d& p) {
+    int best = -1;
+    for (int v : s.candidates)
+      if (table_distance(s, v, s.tips[j]) <= 0.5 * s.r &&
+          (best < 0 || (s.mesh->position(v) - p).norm() < (s.mesh->position(best) - p).norm()))
+        best = v;
+    return best;
+  };
+  // Per ordered arm pair: the distance (edges) from the true image to the nearest kept target.
+  auto image_errors = [&](const DiscreteCandidates& c) {
+    std::vector<double> errors;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j) {
+        if (i == j) continue;
+        const double aj = 2 * kPi * j / 5;
+        const Eigen::Vector3d image = Eigen::AngleAxisd(2 * kPi * (j - i) / 5, Eigen::Vector3d::UnitZ()) *
+                                      s.mesh->position(sources[i]);
+        const Eigen::Vector3d ey(-std::sin(aj), std::cos(aj), 0);
+        const Eigen::Vector3d mirrored = image - 2 * ey.dot(image) * ey;
+        const int true_images[2] = {nearest_on_arm(j, image), nearest_on_arm(j, mirrored)};
+        double nearest = 1e300;
+        for (const CandidatePair& p : c.pairs_after_descriptor)
+          if (p.source == sources[i])
+            for (int t : true_images) nearest = std::min(nearest, table_distance(s, p.target, t));
+        errors.push_back(nearest / edge);
+      }
+    return errors;
+  };
+  auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  std::vector<int> sorted_sources = sources;
+  std::sort(sorted_sources.begin(), sorted_sources.end());
+  const DiscreteCandidates dense =
+      find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, sorted_sources, default_options(s), s.candidates);
+  CHECK(dense.target_samples == static_cast<int>(s.candidates.size()));
+  const std::vector<double> dense_errors = image_errors(dense);
+  const std::vector<double> sparse_errors =
+      image_errors(find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, sorted_sources, default_options(s)));
+  const double dense_worst = *std::max_element(dense_errors.begin(), dense_errors.end());
+  std::printf("sparse sources, nearest kept target to the true image: dense targets mean %.2f, worst %.2f edges; "
+              "the sources alone mean %.2f, worst %.2f edges\n", mean(dense_errors), dense_worst,
+              mean(sparse_errors), *std::max_element(sparse_errors.begin(), sparse_errors.end()));
+  CHECK(dense_worst <= 2.0);
+  CHECK(mean(dense_errors) < 0.5 * mean(sparse_errors));
 }
 
 TEST_CASE("discrete candidates: deterministic for any thread count", "[discrete_candidates]") {
