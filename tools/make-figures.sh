@@ -92,6 +92,12 @@ render cat0 sfe cat0-sfe.png --from "$cat_paw" --view -60,20
 render octopus pairs octopus-121-pairs.png --from "$(most_paired_vertex "$SCRATCH/octopus.h5")" --view 35,60
 render cat0 pairs cat0-pairs.png --from "$(most_paired_vertex "$SCRATCH/cat0.h5")" --view -60,20
 
+# Fig. 5 on a shape whose answer is known: the built-in body with 5 identical arms, SFE
+# distance from the tip of the arm along +x (default parameters), seen from above.
+"$RSYM" detect -q builtin:arms -o "$SCRATCH/arms.h5"
+arms_tip=$(pick_vertex "$SCRATCH/arms.h5" "v[:,0]" "v[:,0] == v[:,0]")
+render arms sfe arms-sfe.png --from "$arms_tip" --view 0,90
+
 ls -l "$OUT"/*.png
 if [ ${#pending[@]} -gt 0 ]; then
   echo "pending (field not in the results file):"
