@@ -40,8 +40,7 @@ void print_summary(const ShapeState& shape) {
   std::printf("  candidates %d non-slippable, %zu entered, matched against %d; pairs: %lld farther than 2r, "
               "%lld within tau, %lld k-best, %zu kept; %zu seeds\n",
               shape.non_slippable_samples, c.candidate_samples.size(), c.target_samples, c.pairs_considered,
-              c.pairs_within_tau,
-              c.pairs_best_k, c.pairs_after_descriptor.size(), c.seeds.size());
+              c.pairs_within_tau, c.pairs_best_k, c.pairs_after_descriptor.size(), c.seeds.size());
   std::printf("  growing    %lld seeds grown, %lld explained by earlier maps, %lld maps with pairs, "
               "%lld (epsilon, r)-symmetric pairs (epsilon %.4g)\n",
               shape.seeds_grown, shape.seeds_explained, shape.maps_found, shape.pairs_found, shape.epsilon);

@@ -271,7 +271,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   }
   for (int i : source_index) result.candidates_without_descriptor += descriptors[i].valid ? 0 : 1;
 
-  // 2. Point pruning: per source, distances to every candidate farther than 2 r, the k best
+  // 2. Point pruning: per source, distances to every target farther than 2 r, the k best
   //    within tau after non-maximum suppression.
   struct SourceStats {
     long long considered = 0, within_tau = 0;

@@ -156,7 +156,7 @@ struct DiscreteCandidates {
   // Counts per step (for the report).
   int candidates_without_descriptor = 0;  // patch without faces or failed spectrum: skipped
   int target_samples = 0;                 // samples the candidates were matched against
-  long long pairs_considered = 0;         // ordered pairs of candidates farther than 2 r apart
+  long long pairs_considered = 0;         // ordered (candidate, target) pairs farther than 2 r apart
   long long pairs_within_tau = 0;         // ... with WKS distance <= tau
   long long pairs_best_k = 0;             // ... among the k best (after suppression) of their source
   // pairs_after_descriptor.size(): the symmetric closure of pairs_best_k.
