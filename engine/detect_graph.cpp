@@ -304,6 +304,8 @@ void find_candidates_stage(ShapeState& shape) {
   candidates.radius = p.radius();
   candidates.max_directions_per_pair = p.alignments_per_pair;
   candidates.max_descriptor_distance = p.wks_tolerance;
+  candidates.best_matches_per_sample = p.best_matches;
+  candidates.wave_kernel.max_energy_factor = p.wks_max_energy_factor;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
                                               chosen, candidates, targets);
   const double spacing = effective_sample_spacing(shape.rows);
@@ -341,6 +343,7 @@ void find_candidates_stage(ShapeState& shape) {
 std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
   auto kept = std::make_shared<std::vector<GrownMap>>();
   for (ShapeState::WaveSlot& slot : shape.wave) {
+    shape.samples_grown += static_cast<long long>(slot.grown.region.size());
     if (slot.pairs.empty()) continue;
     if (shape.coverage->covers(slot.grown.seed)) {
       ++shape.maps_redundant;
@@ -365,7 +368,9 @@ void choose_next_wave(ShapeState& shape) {
       ++shape.seeds_explained;
       continue;
     }
-    if (shape.job.parameters.max_seeds_grown > 0 && shape.seeds_grown >= shape.job.parameters.max_seeds_grown) {
+    const DetectParameters& p = shape.job.parameters;
+    if ((p.max_seeds_grown > 0 && shape.seeds_grown >= p.max_seeds_grown) ||
+        (p.max_grown_samples > 0 && shape.samples_grown >= p.max_grown_samples)) {
       shape.seeds_over_cap = static_cast<long long>(shape.seed_order.size() - shape.next_seed + 1);
       shape.next_seed = shape.seed_order.size();
       break;

@@ -25,15 +25,24 @@ struct DetectParameters {
                                    // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
                                    // a seed's target must be the sample nearest the true image)
   double wks_tolerance = 0.07;      // tau: scale-free WKS distance of kept point pairs
+  int best_matches = 8;            // k: each candidate keeps its k best targets within tau
+  double wks_max_energy_factor = 1.0;  // top of the WKS energy grid, E_max = min(f / h^2, (8 / r)^2)
+                                   // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: README)
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
-  double growth_radius_factor = 2.5;  // a region grows at most 2.5 r from its seed (cost bound;
-                                   // pairs need their whole r-disk inside, so >= 2 r)
+  double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed (cost bound;
+                                   // pairs need their whole r-disk inside, so >= 2 r; TOSCA's
+                                   // mirror maps reach farther: recall 0.109 at 2.5 r, 0.162 at 5 r)
   int max_region = 4000;           // a grown region stops at this many samples (cost bound)
   int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
                                    // sample spacings of its image (kernels/seed_coverage.h)
-  int max_seeds_grown = 1000;      // cost bound per shape: seeds grown at most, best first (0: no bound)
+  int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most, best first (0: no bound)
+  int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
+                                   // hold this many samples in all (0: no bound). A bound on the
+                                   // work, not on the seeds: where seeds stall early (TOSCA, ~40
+                                   // samples each) all of them grow; where most disks match (the
+                                   // arms body, ~300 each) the best ~800 do.
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

@@ -102,6 +102,7 @@ struct ShapeState {
   std::atomic<int> wave_jobs_remaining{0};
   int waves_done = 0;
   long long seeds_grown = 0, seeds_explained = 0, seeds_over_cap = 0, maps_redundant = 0;
+  long long samples_grown = 0;  // sum of the grown regions' sizes (the growth budget)
   std::vector<SymmetricPair> symmetric_pairs;  // of every kept map, for the embedding
   std::chrono::steady_clock::time_point growing_started;
   long long maps_found = 0, pairs_found = 0;  // set by the writer
@@ -182,6 +183,7 @@ inline std::vector<std::pair<std::string, long long>> discrete_counts(const Shap
           {"seeds_grown", shape.seeds_grown},
           {"seeds_explained", shape.seeds_explained},
           {"seeds_over_cap", shape.seeds_over_cap},
+          {"samples_grown", shape.samples_grown},
           {"maps_redundant", shape.maps_redundant},
           {"maps", shape.maps_found},
           {"pairs", shape.pairs_found}};

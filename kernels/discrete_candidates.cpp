@@ -32,6 +32,8 @@ double angle_gap(double a, double b) {
   return std::min(d, kTwoPi - d);
 }
 
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // Everything direction pruning needs about one candidate's r-disk.
 struct Descriptor {
   bool valid = false;
@@ -39,8 +41,9 @@ struct Descriptor {
   // Direction points: patch mesh vertices at distance in [min_direction_radius r, r].
   std::vector<float> distance;  // d(centre, x)
   std::vector<float> angle;     // direction at the centre toward x (centre's tangent frame)
-  Eigen::MatrixXf wkm;          // one row per point: WKM_e(centre, x), every stride-th energy
-  Eigen::MatrixXf smooth;       // the same, interpolated at the point itself (interpolate_wkm)
+  // Row-major: the alignment score reads whole rows (one point's WKM over the energies).
+  RowMatrixXf wkm;              // one row per point: WKM_e(centre, x), every stride-th energy
+  RowMatrixXf smooth;           // the same, interpolated at the point itself (interpolate_wkm)
   Eigen::VectorXf wkm_norm;     // row norms
   int max_point = -1;           // argmax of the band-summed WKM (Eq. 12), -1 if no point
   // Log-map coordinates (d cos theta, d sin theta) of the points, bucketed in a grid of cell
@@ -114,9 +117,11 @@ double alignment_mismatch(const Descriptor& s, const Descriptor& t, int orientat
   double num = 0, den = 0;
   int matched = 0;
   buffer.resize(t.wkm.cols());
+  // (d, theta) -> (d, o theta + a) as a rotation of (px, o py): one sincos per score.
+  const double ca = std::cos(angle), sa = std::sin(angle);
   for (int x : s.profile_points) {
-    const double phi = orientation * static_cast<double>(s.angle[x]) + angle;
-    if (!interpolate_wkm(t, s.distance[x] * std::cos(phi), s.distance[x] * std::sin(phi), r, buffer)) continue;
+    const double px = s.px[x], py = orientation * static_cast<double>(s.py[x]);
+    if (!interpolate_wkm(t, px * ca - py * sa, px * sa + py * ca, r, buffer)) continue;
     ++matched;
     num += (s.smooth.row(x).transpose() - buffer).squaredNorm();
     den += static_cast<double>(s.smooth.row(x).squaredNorm()) + static_cast<double>(buffer.squaredNorm());
@@ -187,7 +192,7 @@ void compute_descriptor(const HalfedgeMesh& mesh, LocalGeodesicSolver& solver, i
   out.valid = true;
 }
 
-double relative_distance(const Eigen::MatrixXf& a, int ia, float na, const Eigen::MatrixXf& b, int ib,
+double relative_distance(const RowMatrixXf& a, int ia, float na, const RowMatrixXf& b, int ib,
                          float nb) {
   const float denom = na + nb;
   if (denom <= 0) return 0;

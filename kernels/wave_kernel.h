@@ -135,6 +135,12 @@ struct WaveKernelOptions {
   //    and 7.3), max tip-tip / min tip-other distance ratio: factor 2 -> 3-7x, 1.5 -> 6-21x,
   //    1 -> 13-23x, 0.75 -> 9-38x (relative L2 distance, see
   //    wave_kernel_signature_distance).
+  //    On TOSCA cat0 (5k vertices, r / h ~ 4) the same cap leaves about one radial eigenfunction
+  //    in the grid, and the true mirror image of a candidate ranks at the 3rd percentile of all
+  //    farther-than-2r samples by WKS distance (median; distance 0.23 against 0.67 for a
+  //    random pair); at factor 4 it ranks at the 0.1th (0.06 against 0.21) but the arms tips no
+  //    longer separate (ratio 1.2). The factor stays 1; rsym detect --wks-max-energy-factor
+  //    overrides it (measured in the README).
   //  * (8 / r)^2: on fine meshes (r / h > 8) the grid stops at a fixed multiple of the disk's
   //    own frequency (Weyl: ~20 interior eigenvalues below it), so the number of eigenpairs a
   //    patch needs -- hence the cost -- stays bounded (~50) however fine the mesh, and the

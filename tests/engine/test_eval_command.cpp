@@ -323,3 +323,39 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
   CHECK(pairs_per_set["kids"] == 2 * (59727 - 465));
   CHECK(pairs_per_set["scape"] == 12 * 28);
 }
+
+// The discrete stage on real data, at the defaults (skipped without the benchmark data): two
+// TOSCA shapes through `rsym batch` and `rsym eval`. Measured at the defaults: recall at 0.2
+// of 0.198 (david0) and 0.344 (michael0). Before the growth budget and the 5 r growth bound
+// (a cap of 1000 seeds, 2.5 r) the same shapes gave 0.068 and 0.041, so the floor of 0.12 per
+// shape catches a return to that. It is a floor, not success: see README "Discrete symmetries".
+TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 12 % of the mirror pairs recalled",
+          "[engine][eval][datasets]") {
+  const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
+  if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
+    WARN("no benchmark data under " << manifest.default_data_root << ": skipped");
+    return;
+  }
+  const fs::path dir = fresh_directory("eval-tosca");
+  const fs::path results = dir / "RESULTS";
+  {  // the two shapes' lines of datasets.txt
+    std::ifstream in(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
+    std::ofstream out(dir / "datasets.txt");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("tosca_isometric david0 ", 0) == 0 || line.rfind("tosca_isometric michael0 ", 0) == 0)
+        out << line << "\n";
+  }
+  const std::string common = " " + (dir / "datasets.txt").string() + " --data-root " + manifest.default_data_root;
+  const CommandResult batch = run_command(rsym_binary() + " batch" + common + " -o " + results.string(), dir / "batch");
+  INFO("batch stderr: " << batch.err);
+  REQUIRE(batch.exit_code == kExitSuccess);
+  const CommandResult eval = run_command(rsym_binary() + " eval " + results.string() + common, dir / "eval");
+  INFO("eval stderr: " << eval.err);
+  REQUIRE(eval.exit_code == kExitSuccess);
+  const auto rows = read_csv(results / "eval" / "report.csv");
+  REQUIRE(rows.size() == 2);
+  for (const char* shape : {"david0", "michael0"}) {
+    INFO(shape);
+    CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.12);
+  }
+}
