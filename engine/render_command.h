@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/vertex_fields.h"
 #include "io/hdf5_file.h"
 #include "io/mesh_renderer.h"
 #include "io/raster_image.h"
@@ -34,10 +35,9 @@ struct RenderOptions {
                                         // Required by sfe, optional for pairs, ignored otherwise
   int from_input_vertex = -1;           // instead of from_vertex: a vertex of the INPUT mesh file,
                                         // mapped by /mesh/nearest_processed_vertex
-  double clip_quantile = 0.95;          // sfe: the colour bar ends (red) at this quantile of the
-                                        // distances, larger ones saturate; 1 = the largest. A few
-                                        // far samples (a tail tip) would otherwise squeeze the rest
-                                        // into blue
+  double clip_quantile = kDefaultSfeClipQuantile;  // sfe: the colour bar ends (red) at this
+                                        // quantile of the distances, larger ones saturate; 1 = the
+                                        // largest (vertex_fields.h says why the median)
   MeshViewOptions view;                 // picture size (whole figure), camera, background
   bool legend = true;                   // false: the mesh fills the whole picture, no text
 };

@@ -66,7 +66,7 @@ int run_export(const std::string& results_path, const std::string& field, int fr
       sample_colours = slippability_colours(read_slippability(file, results.sample_vertex.size()));
     } else {
       // The same colour map as `rsym render --field sfe` (Fig. 5: blue small to red large).
-      sample_colours = sfe_distance_colours(file, results, from_vertex, 0.95).sample_colours;
+      sample_colours = sfe_distance_colours(file, results, from_vertex, kDefaultSfeClipQuantile).sample_colours;
     }
     const std::vector<Rgb> colours = spread_to_vertices(results, sample_colours);
     const TriangleMesh& mesh = results.mesh;

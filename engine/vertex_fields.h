@@ -61,6 +61,13 @@ Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, 
 // The SFE distance (paper Section 4.2; /sfe/embedding) from the sample owning `from_vertex`
 // to every sample, as colours: distance / maximum through distance_colour, where maximum is
 // the clip_quantile-quantile of the distances (in (0, 1]; larger distances are red too).
+//
+// The default clip is the median: SFE distances are heavy-tailed. Samples without any detected
+// image diffuse only along the surface and sit far from every class (built-in arms: 6 % of the
+// samples at 5-8x the body's median distance, which a 0.95 clip made the red end, leaving the
+// body and the marked class both blue). With the bar ending at the median, every sample at
+// least as far as the typical one is red and the marked point's class shows blue to green.
+constexpr double kDefaultSfeClipQuantile = 0.5;
 struct SfeDistanceColours {
   std::vector<Rgb> sample_colours;  // S
   double maximum = 1;               // the distance shown as red

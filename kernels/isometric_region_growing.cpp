@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 namespace rsym {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
-// A sample rejected early (too few or badly placed neighbours mapped) gets another chance
-// each time a neighbour joins V, up to this many tries, so V does not keep pinholes.
-constexpr char kMaxAttempts = 3;
-
 double wrap_angle(double a) {
   a = std::fmod(a, kTwoPi);
   return a < 0 ? a + kTwoPi : a;
@@ -38,11 +35,12 @@ RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
     : rows_(rows),
       options_(options),
       image_of_(rows.size(), -1),
-      preimage_of_(rows.size(), -1),
       frame_offset_(rows.size(), 0.0),
       image_offset_(2 * rows.size(), 0.0),
-      tried_(rows.size(), 0) {
+      tried_(rows.size(), 0),
+      changed_(rows.size(), 0) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
+  attempt_limit_ = options_.max_attempts > 0 ? options_.max_attempts : std::numeric_limits<int>::max();
   row_start_.resize(rows.size() + 1, 0);
   for (std::size_t i = 0; i < rows.size(); ++i) row_start_[i + 1] = row_start_[i] + rows[i].neighbor.size();
   log_xy_.resize(2 * row_start_.back());
@@ -56,9 +54,9 @@ RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
 
 void RegionGrowingSolver::reset() {
   for (int x : touched_) {
-    if (image_of_[x] >= 0) preimage_of_[image_of_[x]] = -1;
     image_of_[x] = -1;
     tried_[x] = 0;
+    changed_[x] = 0;
   }
   touched_.clear();
   queue_.clear();
@@ -74,7 +72,6 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
 
   auto map_sample = [&](int x, int y, double offset, float stretch, double dx, double dy) {
     image_of_[x] = y;
-    preimage_of_[y] = x;
     frame_offset_[x] = offset;
     image_offset_[2 * x] = dx;
     image_offset_[2 * x + 1] = dy;
@@ -90,13 +87,19 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     const GeodesicRow& row = rows_[x];
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       const int k = row.neighbor[j];
-      if (image_of_[k] >= 0 || tried_[k] >= kMaxAttempts) continue;
+      if (image_of_[k] >= 0 || tried_[k] >= attempt_limit_) continue;
+      if (tried_[k] > 0) {
+        // Rejected before: x joined the row of a new sample of V, so its checks (spread over
+        // the mapped samples within R_t) differ now; one queued retry covers all such joins.
+        if (changed_[k]) continue;
+        changed_[k] = 1;
+      }
       queue_.push_back({key + row.distance[j], k});
       std::push_heap(queue_.begin(), queue_.end());
     }
   };
 
-  tried_[seed.source] = kMaxAttempts;
+  tried_[seed.source] = attempt_limit_;
   touched_.push_back(seed.source);
   map_sample(seed.source, seed.target, seed.angle, 0.0f, 0.0, 0.0);
   push_neighbours(seed.source, 0.0);
@@ -129,7 +132,11 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
         if (seed_row.distance[j] <= options_.radius && image_of_[seed_row.neighbor[j]] < 0) return result;
       }
     }
-    if (image_of_[x] >= 0 || tried_[x] >= kMaxAttempts) continue;
+    if (image_of_[x] >= 0 || tried_[x] >= attempt_limit_) continue;
+    // Before its first try x was queued once per mapped sample within R_t; after it, only
+    // the one retry queued by a later join counts (the stale entries repeat an older test).
+    if (tried_[x] > 0 && !changed_[x]) continue;
+    changed_[x] = 0;
     if (tried_[x]++ == 0) touched_.push_back(x);
 
     // Mapped samples around x, nearest first: the anchor and the stretch checks.
@@ -193,7 +200,11 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       const Candidate& candidate = candidates[c];
       if (candidate.planar_error > options_.match_tolerance * options_.match_tolerance) break;
       const int y = candidate.sample;
-      if (preimage_of_[y] >= 0) continue;  // f must be injective
+      // No sample-level injectivity: f(x) = exp_y(delta) is a point of the surface, and where
+      // the target is sampled more sparsely than the source two points of V legitimately fit
+      // at the same y (different delta). Requiring distinct y left pinholes wherever the two
+      // samplings differ (the arms' tips: 3 and 7 of 20 tip pairs lost). A fold is still bounded
+      // by Eq. 2: two points of V can share an image only if they are within epsilon.
       const GeodesicRow& row_y = rows_[y];
       // Linearized residual of check b: e_b = c_b + u_{y->f(b)} . delta, with
       // c_b = d(x, b) - d(y, y_b) + u_{y_b->y} . delta_b (f(b) = exp_{y_b}(delta_b)).

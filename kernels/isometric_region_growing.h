@@ -32,6 +32,12 @@ struct RegionGrowingOptions {
   int max_checks = 32;           // mapped samples each new point is checked against, spread
                                  // evenly over their distances (near and far)
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
+  int max_attempts = 0;          // tries per sample (0: unlimited). A rejected sample is tried
+                                 // again after samples within R_t of it join V, since its
+                                 // checks and anchor change (one retry per pop, however many
+                                 // joins). With 3 tries V kept pinholes, and one pinhole
+                                 // removes every pair whose r-disk contains it (README,
+                                 // "Region growing": TOSCA subset recall at 0.2 0.16 -> 0.41)
   int max_region = 0;            // stop after this many mapped samples (0: unlimited)
   double max_growth_distance = 0;  // grow only to this distance from the seed along the front
                                    // (mesh units; 0: unlimited). A cost bound: the pairs are the
@@ -74,13 +80,15 @@ class RegionGrowingSolver {
   const std::vector<GeodesicRow>& rows_;
   RegionGrowingOptions options_;
   std::vector<int> image_of_;       // S: f(x) or -1
-  std::vector<int> preimage_of_;    // S: x with f(x) = y, or -1 (f must be injective)
   std::vector<double> frame_offset_;  // S: rotation from x's frame into f(x)'s frame
   // S x 2: f(x) = exp_y(offset) with y = image_of_[x], in y's tangent frame. Images are points
   // of the surface, not samples: snapping them to samples would add up to half a spacing of
   // error to every distance, more than the asymmetry of many real symmetries.
   std::vector<double> image_offset_;
-  std::vector<char> tried_;         // S: attempts made to map the sample
+  std::vector<int> tried_;          // S: attempts made to map the sample
+  std::vector<char> changed_;       // S: a retry of x is queued (a sample joined V since x's
+                                    // last try)
+  int attempt_limit_ = 0;           // max_attempts, or INT_MAX for unlimited
   std::vector<int> touched_;
   struct QueueEntry {
     double key;

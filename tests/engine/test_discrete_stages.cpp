@@ -130,14 +130,13 @@ void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& t
 
 }  // namespace
 
-// Known to fail (README, "Discrete symmetries"): on the 5.8k-vertex built-in every vertex is a
-// sample, so epsilon = 1 spacing is r / 4.4; at that tolerance most disks of the body match
-// each other and the tips' seeds compete with thousands of body maps, while the true tip maps
-// themselves need about 1 spacing (at 0.8 spacings 13 of 20 pairs fail, at 0.6 all 20).
-// Measured at the defaults: 3 of the 20 ordered tip pairs lack an image within 2 spacings
-// (8-10 before the candidates were matched against denser targets).
+// On the 5.8k-vertex built-in every vertex is a sample and epsilon = 1 spacing = r / 4.4. The
+// tips' own maps need that much (at 0.8 spacings 13 of 20 pairs failed). Before region growing
+// dropped sample-level injectivity and retried rejected samples, 3 of the 20 ordered pairs
+// (7 of 20 bent) lacked an image within 2 spacings: pinholes at the tips' differently sampled
+// copies removed the disks around them.
 TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images within 2 spacings",
-          "[engine][discrete][!mayfail]") {
+          "[engine][discrete]") {
   const DiscreteOutput out = read_output(detect_output("arms"));
   const ArmsBody body = arms_body(5, 1, 6000);
   REQUIRE(out.nearest_processed_vertex.size() == static_cast<std::size_t>(body.mesh.num_vertices()));
@@ -209,19 +208,22 @@ TEST_CASE("export --field sfe colours the other tips blue and the body red, as F
   CHECK_FALSE(fs::exists(dir / "x.ply"));
 }
 
-// Known to fail for the same reason as the straight arms: 7 of the 20 ordered tip pairs.
 TEST_CASE("arms bent into different poses: the tip pairs are still found (intrinsic)",
-          "[engine][discrete][!mayfail]") {
+          "[engine][discrete]") {
   const DiscreteOutput out = read_output(detect_output("arms-bent"));
   const ArmsBody body = arms_body(5, 1, 6000, builtin_arm_bend_angles());
   require_every_tip_pair(out, tip_samples(out, body));
 }
 
-// Known to fail: on the bumpy sphere the local WKS keeps 99 % of the candidate pairs within tau,
-// and at epsilon = r / 5.9 almost every seed grows (measured at the defaults: 727k of 736k pairs
-// farther than 2r; 9,350 with this cap). The bumps (0.025-0.05 high on a unit sphere) distort
-// distances less than epsilon; with 3x taller bumps it is still 25,998 of 26,124 pairs at the
-// default seed cap. Run with a cap on the seeds grown, to keep the suite's time bounded.
+// Known to fail, and by Definition 2 the built-in bumpy sphere does have repeated parts at the
+// default epsilon (1 spacing = 0.096 = r / 5.9): measured from its geodesic table, the surface
+// distances of sample pairs within 2r differ from those of the best-fitting round sphere
+// (radius 2.81) by a median of 0.011 and at most 0.060 for 99 % of pairs, so a rotation maps
+// most disks onto other disks with a stretch below epsilon. It reports 200,900 of 207,502
+// pairs farther than 2r with this cap (18,166 before growth retried rejected samples). Bumps
+// 4x taller (deviation median 0.048, 99 % 0.25) left 206 far pairs from 64 seeds even before that change: random
+// detail makes near-coincident disks. A shape whose far disks all differ by more than epsilon
+// is what this test needs. Run with a cap on the seeds grown, to keep the suite's time bounded.
 TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("bumpy-sphere", "--max-seeds-grown 64"));

@@ -326,10 +326,10 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 
 // The discrete stage on real data, at the defaults (skipped without the benchmark data): two
 // TOSCA shapes through `rsym batch` and `rsym eval`. Measured at the defaults: recall at 0.2
-// of 0.198 (david0) and 0.344 (michael0). Before the growth budget and the 5 r growth bound
-// (a cap of 1000 seeds, 2.5 r) the same shapes gave 0.068 and 0.041, so the floor of 0.12 per
-// shape catches a return to that. It is a floor, not success: see README "Discrete symmetries".
-TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 12 % of the mirror pairs recalled",
+// of 0.564 (david0) and 0.718 (michael0). Before region growing retried rejected samples and
+// dropped sample-level injectivity they were 0.197 and 0.344, and before the growth budget and
+// the 5 r bound 0.068 and 0.041, so the floor of 0.4 per shape catches a return to either.
+TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 40 % of the mirror pairs recalled",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
   if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
@@ -356,6 +356,6 @@ TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 12 % of the mirro
   REQUIRE(rows.size() == 2);
   for (const char* shape : {"david0", "michael0"}) {
     INFO(shape);
-    CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.12);
+    CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.4);
   }
 }

@@ -95,11 +95,15 @@ TEST_CASE("a true seed grows over the arm and pairs the tips", "[region-growing]
     });
     // The tip region is non-slippable, so the map is pinned there: every reported pair within
     // r of the tip has its image within 2 sample spacings of the true image. (Along the arm's
-    // tube, which is slippable, the map may slide: that is an (eps, r)-symmetry too.)
+    // tube, which is slippable, the map may slide: that is an (eps, r)-symmetry too.) The pairs
+    // hold f and its inverse, and the rotation by j arms grows over the whole body: a sample
+    // near tip 0 is also paired, through the inverse, with a point of arm -j, from the far end
+    // of the region where the map has drifted. Only the images on arm j are f near the seed.
     int near_tip = 0;
     double worst = 0;
     for (const SymmetricSamplePair& p : pairs) {
       if ((f.mesh->position(p.sample) - f.mesh->position(seed.source)).norm() > f.r) continue;
+      if ((f.mesh->position(p.image) - f.mesh->position(seed.target)).norm() > 2 * f.r) continue;  // not arm j
       ++near_tip;
       worst = std::max(worst, (f.rotate(f.mesh->position(p.sample), j) - f.mesh->position(p.image)).norm());
     }
