@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <limits>
 
 namespace rsym {
 namespace {
@@ -38,9 +37,8 @@ RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
       frame_offset_(rows.size(), 0.0),
       image_offset_(2 * rows.size(), 0.0),
       tried_(rows.size(), 0),
-      changed_(rows.size(), 0) {
+      retry_queued_(rows.size(), 0) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
-  attempt_limit_ = options_.max_attempts > 0 ? options_.max_attempts : std::numeric_limits<int>::max();
   row_start_.resize(rows.size() + 1, 0);
   for (std::size_t i = 0; i < rows.size(); ++i) row_start_[i + 1] = row_start_[i] + rows[i].neighbor.size();
   log_xy_.resize(2 * row_start_.back());
@@ -56,7 +54,7 @@ void RegionGrowingSolver::reset() {
   for (int x : touched_) {
     image_of_[x] = -1;
     tried_[x] = 0;
-    changed_[x] = 0;
+    retry_queued_[x] = 0;
   }
   touched_.clear();
   queue_.clear();
@@ -87,19 +85,22 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     const GeodesicRow& row = rows_[x];
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       const int k = row.neighbor[j];
-      if (image_of_[k] >= 0 || tried_[k] >= attempt_limit_) continue;
-      if (tried_[k] > 0) {
-        // Rejected before: x joined the row of a new sample of V, so its checks (spread over
-        // the mapped samples within R_t) differ now; one queued retry covers all such joins.
-        if (changed_[k]) continue;
-        changed_[k] = 1;
+      if (image_of_[k] >= 0) continue;
+      if (tried_[k]) {
+        // k was rejected before. Now x, within R_t of it, is in V, so k's checks (spread over
+        // the mapped samples within R_t) and anchor differ: try k again. No cap: with 3 tries
+        // V kept pinholes, and one pinhole removes every pair whose r-disk contains it (README,
+        // "Region growing": TOSCA subset recall at 0.2 from 0.16 to 0.41). One queued retry
+        // covers all the joins until it is popped.
+        if (retry_queued_[k]) continue;
+        retry_queued_[k] = 1;
       }
       queue_.push_back({key + row.distance[j], k});
       std::push_heap(queue_.begin(), queue_.end());
     }
   };
 
-  tried_[seed.source] = attempt_limit_;
+  tried_[seed.source] = 1;
   touched_.push_back(seed.source);
   map_sample(seed.source, seed.target, seed.angle, 0.0f, 0.0, 0.0);
   push_neighbours(seed.source, 0.0);
@@ -132,12 +133,15 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
         if (seed_row.distance[j] <= options_.radius && image_of_[seed_row.neighbor[j]] < 0) return result;
       }
     }
-    if (image_of_[x] >= 0 || tried_[x] >= attempt_limit_) continue;
+    if (image_of_[x] >= 0) continue;
     // Before its first try x was queued once per mapped sample within R_t; after it, only
-    // the one retry queued by a later join counts (the stale entries repeat an older test).
-    if (tried_[x] > 0 && !changed_[x]) continue;
-    changed_[x] = 0;
-    if (tried_[x]++ == 0) touched_.push_back(x);
+    // the retry queued by a later join counts (the stale entries would repeat an older test).
+    if (tried_[x] && !retry_queued_[x]) continue;
+    retry_queued_[x] = 0;
+    if (!tried_[x]) {
+      tried_[x] = 1;
+      touched_.push_back(x);
+    }
 
     // Mapped samples around x, nearest first: the anchor and the stretch checks.
     const GeodesicRow& row_x = rows_[x];

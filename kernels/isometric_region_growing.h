@@ -12,6 +12,8 @@
 // linearized distances d(exp_y(delta), z) ~ d(y, z) - u_yz . delta) keeps every checked pair
 // within epsilon becomes the image. Pairs farther apart than R_t
 // are not checked: every pair inside one r-disk is within 2r, which is what Definition 2 needs.
+// A sample that fails is tried again after another sample within R_t of it joins V, with no
+// cap; two points of V may fit at the same image sample (their images are surface points).
 #pragma once
 
 #include <cstdint>
@@ -32,12 +34,6 @@ struct RegionGrowingOptions {
   int max_checks = 32;           // mapped samples each new point is checked against, spread
                                  // evenly over their distances (near and far)
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
-  int max_attempts = 0;          // tries per sample (0: unlimited). A rejected sample is tried
-                                 // again after samples within R_t of it join V, since its
-                                 // checks and anchor change (one retry per pop, however many
-                                 // joins). With 3 tries V kept pinholes, and one pinhole
-                                 // removes every pair whose r-disk contains it (README,
-                                 // "Region growing": TOSCA subset recall at 0.2 0.16 -> 0.41)
   int max_region = 0;            // stop after this many mapped samples (0: unlimited)
   double max_growth_distance = 0;  // grow only to this distance from the seed along the front
                                    // (mesh units; 0: unlimited). A cost bound: the pairs are the
@@ -85,10 +81,8 @@ class RegionGrowingSolver {
   // of the surface, not samples: snapping them to samples would add up to half a spacing of
   // error to every distance, more than the asymmetry of many real symmetries.
   std::vector<double> image_offset_;
-  std::vector<int> tried_;          // S: attempts made to map the sample
-  std::vector<char> changed_;       // S: a retry of x is queued (a sample joined V since x's
-                                    // last try)
-  int attempt_limit_ = 0;           // max_attempts, or INT_MAX for unlimited
+  std::vector<char> tried_;         // S: the sample has been tried (and rejected, unless mapped)
+  std::vector<char> retry_queued_;  // S: a sample joined V near it since its last try
   std::vector<int> touched_;
   struct QueueEntry {
     double key;
