@@ -32,10 +32,14 @@ fail() { echo "test_slurm_array: FAIL: $*"; exit 1; }
 for program in slurmctld slurmd sbatch squeue scontrol munged mungekey; do
   command -v "$program" >/dev/null || skip "$program not installed (apt-get install slurmctld slurmd slurm-client munge)"
 done
+# The help texts are captured first: with pipefail, `rsym --help | grep -q` fails whenever grep
+# exits before rsym has written everything (SIGPIPE), which made this check flaky.
+help_text=$("$rsym" --help)
+batch_help=$("$rsym" batch --help)
 for subcommand in batch merge; do
-  "$rsym" --help | grep -qE "^ +$subcommand " || fail "$rsym has no $subcommand subcommand"
+  grep -qE "^ +$subcommand " <<<"$help_text" || fail "$rsym has no $subcommand subcommand"
 done
-"$rsym" batch --help | grep -q -- --shard || fail "$rsym batch has no --shard option"
+grep -q -- --shard <<<"$batch_help" || fail "$rsym batch has no --shard option"
 
 work=$(mktemp -d /tmp/rsym-slurm-test.XXXXXX)
 cluster=$work/cluster
