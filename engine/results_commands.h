@@ -15,7 +15,8 @@ int run_reclassify(const std::string& results_path, double threshold);
 // nearest sample's value. field "slippability": white 0, red 1, green 2, blue 3 (the paper's
 // scheme). Returns an exit code.
 // field "sfe": the SFE distance from the sample owning processed-mesh vertex from_vertex, blue
-// (small) to red (the 0.95-quantile and beyond), as `rsym render --field sfe`.
+// (small) to red (the median distance and beyond, kDefaultSfeClipQuantile), as `rsym render
+// --field sfe`.
 int run_export(const std::string& results_path, const std::string& field, int from_vertex,
                const std::string& ply_path);
 
