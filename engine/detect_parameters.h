@@ -18,7 +18,9 @@ struct DetectParameters {
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)
   double slippage_threshold = -1;  // < 0: default_slippage_threshold(radius_fraction)
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
-  double epsilon_factor = 1.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing
+  double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; with
+                                   // every disk checked pair by pair, 1 loses the posed shapes'
+                                   // maps (README, "Every reported disk keeps Eq. 2")
   double candidate_spacing_fraction = 1.0;  // non-slippable samples are thinned to r apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
   double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable

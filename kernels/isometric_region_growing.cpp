@@ -24,6 +24,24 @@ double effective_sample_spacing(const std::vector<GeodesicRow>& rows) {
   return nearest[nearest.size() / 2];
 }
 
+bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegion& grown, int ia, int ib,
+                          double& distance) {
+  const int ya = grown.fitted_image[ia], yb = grown.fitted_image[ib];
+  const double ax = grown.image_offset[2 * ia], ay = grown.image_offset[2 * ia + 1];
+  const double bx = grown.image_offset[2 * ib], by = grown.image_offset[2 * ib + 1];
+  if (ya == yb) {  // both offsets are in y's frame
+    distance = std::hypot(ax - bx, ay - by);
+    return true;
+  }
+  const int ab = find_in_row(rows[ya], yb);
+  if (ab < 0) return false;
+  // d(exp_ya(a), exp_yb(b)) ~ d(ya, yb) - u_{ya->yb} . a - u_{yb->ya} . b, as in the growth's fit.
+  distance = rows[ya].distance[ab] - std::cos(rows[ya].angle[ab]) * ax - std::sin(rows[ya].angle[ab]) * ay;
+  const int ba = find_in_row(rows[yb], ya);
+  if (ba >= 0) distance -= std::cos(rows[yb].angle[ba]) * bx + std::sin(rows[yb].angle[ba]) * by;
+  return true;
+}
+
 int find_in_row(const GeodesicRow& row, int k) {
   const auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), k);
   return (it != row.neighbor.end() && *it == k) ? static_cast<int>(it - row.neighbor.begin()) : -1;
@@ -75,6 +93,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     image_offset_[2 * x + 1] = dy;
     result.region.push_back(x);
     result.image.push_back(y);
+    result.fitted_image.push_back(y);
     result.stretch.push_back(stretch);
     result.frame_offset.push_back(static_cast<float>(offset));
     result.image_offset.push_back(static_cast<float>(dx));
@@ -295,28 +314,81 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
 }
 
 std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const GrownRegion& grown) const {
-  // image_of_ still describes `grown` when called right after grow(); rebuild it otherwise.
-  std::vector<int> image(rows_.size(), -1);
-  std::vector<float> stretch(rows_.size(), 0.0f);
-  for (std::size_t i = 0; i < grown.region.size(); ++i) {
-    image[grown.region[i]] = grown.image[i];
-    stretch[grown.region[i]] = grown.stretch[i];
-  }
-  std::vector<SymmetricSamplePair> pairs;
-  for (std::size_t i = 0; i < grown.region.size(); ++i) {
-    const int s = grown.region[i];
+  const std::size_t num_samples = rows_.size();
+  std::vector<int> index_in_region(num_samples, -1);
+  for (std::size_t i = 0; i < grown.region.size(); ++i) index_in_region[grown.region[i]] = static_cast<int>(i);
+  const double radius = options_.radius, epsilon = options_.epsilon;
+
+  // Samples of V whose whole r-disk lies in V: the candidates of Definition 2.
+  std::vector<char> candidate(num_samples, 0), in_some_disk(num_samples, 0);
+  std::vector<int> candidates;
+  for (const int s : grown.region) {
     const GeodesicRow& row = rows_[s];
     bool disk_inside = true;
-    float disk_stretch = stretch[s];
-    for (std::size_t j = 0; j < row.neighbor.size() && disk_inside; ++j) {
-      if (row.distance[j] > options_.radius) continue;
-      const int k = row.neighbor[j];
-      if (image[k] < 0) disk_inside = false;
-      disk_stretch = std::max(disk_stretch, stretch[k]);
+    for (std::size_t j = 0; j < row.neighbor.size() && disk_inside; ++j)
+      if (row.distance[j] <= radius && index_in_region[row.neighbor[j]] < 0) disk_inside = false;
+    if (!disk_inside) continue;
+    candidate[s] = 1;
+    candidates.push_back(s);
+    in_some_disk[s] = 1;
+    for (std::size_t j = 0; j < row.neighbor.size(); ++j)
+      if (row.distance[j] <= radius) in_some_disk[row.neighbor[j]] = 1;
+  }
+
+  // Growth checked each sample against at most max_checks mapped samples, so V can hold pairs
+  // that break Eq. 2. Definition 2 needs every pair inside the disk: check every pair (a, b)
+  // of samples that share some candidate's disk (d(a, b) <= 2 r), with the images' surface
+  // points f(a) = exp_ya(delta_a) through the same linearization the growth used, and drop
+  // each candidate whose disk holds a pair stretched by more than epsilon.
+  if (options_.verify_disks) {
+    // Pass 1: the stretched pairs among samples of the candidates' disks (rows reach 2 r; the
+    // pair (a, b), a < b, is read from a's row as Definition 2's d(a, b)).
+    std::vector<std::vector<int>> stretched(num_samples);
+    for (const int a : grown.region) {
+      if (!in_some_disk[a]) continue;
+      const GeodesicRow& row_a = rows_[a];
+      for (std::size_t j = 0; j < row_a.neighbor.size(); ++j) {
+        const int b = row_a.neighbor[j];
+        if (b < a || !in_some_disk[b] || row_a.distance[j] > 2 * radius) continue;
+        double d_image = 0;
+        const bool within_table = image_point_distance(rows_, grown, index_in_region[a], index_in_region[b], d_image);
+        const double d_source = row_a.distance[j];
+        if (within_table ? std::abs(d_image - d_source) <= epsilon : options_.table_radius - d_source <= epsilon)
+          continue;
+        stretched[a].push_back(b);
+        stretched[b].push_back(a);
+      }
     }
-    if (!disk_inside || image[s] == s) continue;
-    pairs.push_back({s, image[s], disk_stretch});
-    pairs.push_back({image[s], s, disk_stretch});
+    // Pass 2: a candidate fails if its disk (from its own row) holds both ends of one.
+    std::vector<char> in_disk(num_samples, 0);
+    std::vector<int> disk;
+    for (const int s : candidates) {
+      disk.assign(1, s);
+      const GeodesicRow& row = rows_[s];
+      for (std::size_t j = 0; j < row.neighbor.size(); ++j)
+        if (row.distance[j] <= radius) disk.push_back(row.neighbor[j]);
+      for (const int a : disk) in_disk[a] = 1;
+      for (std::size_t i = 0; i < disk.size() && candidate[s]; ++i)
+        for (const int b : stretched[disk[i]])
+          if (in_disk[b]) {
+            candidate[s] = 0;
+            break;
+          }
+      for (const int a : disk) in_disk[a] = 0;
+    }
+  }
+
+  std::vector<SymmetricSamplePair> pairs;
+  for (const int s : candidates) {
+    if (!candidate[s]) continue;
+    const int is = index_in_region[s];
+    if (grown.image[is] == s) continue;
+    const GeodesicRow& row = rows_[s];
+    float disk_stretch = grown.stretch[is];
+    for (std::size_t j = 0; j < row.neighbor.size(); ++j)
+      if (row.distance[j] <= radius) disk_stretch = std::max(disk_stretch, grown.stretch[index_in_region[row.neighbor[j]]]);
+    pairs.push_back({s, grown.image[is], disk_stretch});
+    pairs.push_back({grown.image[is], s, disk_stretch});
   }
   std::sort(pairs.begin(), pairs.end(), [](const SymmetricSamplePair& u, const SymmetricSamplePair& v) {
     return u.sample < v.sample || (u.sample == v.sample && u.image < v.image);

@@ -2,7 +2,8 @@
 // Brunton et al. 2014): a seed (s, t, direction pair, orientation) fixes a candidate isometry
 // f; the region V grows outward from s while every checked pair of samples keeps
 // |d(x_i, x_j) - d(f(x_i), f(x_j))| <= epsilon (Eq. 2). Every s' in V whose whole r-disk lies
-// in V is (epsilon, r)-symmetric with f(s').
+// in V, and inside whose disk every pair of samples keeps Eq. 2 (checked exhaustively, since
+// growth checks each sample against a subset), is (epsilon, r)-symmetric with f(s').
 //
 // Everything works on samples and the local geodesic table (rows within R_t = 2r): a point x
 // is predicted through the log map of its nearest mapped neighbour a (polar coordinates of x
@@ -35,6 +36,9 @@ struct RegionGrowingOptions {
                                  // evenly over their distances (near and far)
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
   int max_region = 0;            // stop after this many mapped samples (0: unlimited)
+  bool verify_disks = true;      // report a disk only if every pair of samples in it keeps
+                                 // Eq. 2; false reports every disk inside V (growth checked
+                                 // each sample against max_checks mapped samples only)
   double max_growth_distance = 0;  // grow only to this distance from the seed along the front
                                    // (mesh units; 0: unlimited). A cost bound: the pairs are the
                                    // samples whose r-disk lies in V, so V must reach >= 2 r.
@@ -45,10 +49,12 @@ struct GrownRegion {
   RegionGrowingSeed seed;
   std::vector<int> region;        // samples of V, in order of growth (region[0] = seed.source)
   std::vector<int> image;         // f of each: the sample nearest the image point f(x)
+  std::vector<int> fitted_image;  // the sample y each image was fitted at: f(x) = exp_y(offset)
   std::vector<float> stretch;     // largest checked stretch of each sample when it was added
   std::vector<float> frame_offset;  // rotation from each sample's tangent frame into its image's
                                     // (radians; region[0]'s is seed.angle)
-  std::vector<float> image_offset;  // 2 per sample: f(x) = exp_y(offset), y = image, in y's frame
+  std::vector<float> image_offset;  // 2 per sample: f(x) = exp_y(offset), y = fitted_image, in
+                                    // y's frame
   double max_stretch = 0;         // over the whole region
 };
 
@@ -66,8 +72,9 @@ class RegionGrowingSolver {
 
   GrownRegion grow(const RegionGrowingSeed& seed);
 
-  // The pairs (s', f(s')) of `region` whose r-disk around s' lies entirely in V, and their
-  // inverses (f(s'), s'), sorted by (sample, image).
+  // The pairs (s', f(s')) of `region` whose r-disk around s' lies entirely in V and (with
+  // verify_disks) keeps Eq. 2 for every pair of samples in it, and their inverses (f(s'), s'),
+  // sorted by (sample, image). `grown` must come from this solver's rows.
   std::vector<SymmetricSamplePair> symmetric_pairs(const GrownRegion& region) const;
 
  private:
@@ -104,6 +111,12 @@ class RegionGrowingSolver {
 // distance. It is s where the mesh is finer than s, and about the edge length where every
 // vertex is a sample; the default epsilon is a multiple of it.
 double effective_sample_spacing(const std::vector<GeodesicRow>& rows);
+
+// d(f(x_a), f(x_b)) for the entries ia, ib of grown.region, from the image points
+// exp_y(offset) linearized about their fitted samples (the growth's own distance model);
+// false when the fitted samples are farther apart than the rows reach (R_t).
+bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegion& grown, int ia, int ib,
+                          double& distance);
 
 // Index of sample k in row i (rows are sorted by k), or -1.
 int find_in_row(const GeodesicRow& row, int k);

@@ -130,8 +130,9 @@ void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& t
 
 }  // namespace
 
-// On the 5.8k-vertex built-in every vertex is a sample and epsilon = 1 spacing = r / 4.4. The
-// tips' own maps need that much (at 0.8 spacings 13 of 20 pairs failed). Before region growing
+// On the 5.8k-vertex built-in every vertex is a sample and epsilon = 2 spacings = r / 2.2. The
+// tips' own maps need at least 1 (at 0.8 spacings 13 of 20 pairs failed; with every disk
+// checked pair by pair, 1 spacing loses one pair). Before region growing
 // dropped sample-level injectivity and retried rejected samples, 3 of the 20 ordered pairs
 // (7 of 20 bent) lacked an image within 2 spacings: pinholes at the tips' differently sampled
 // copies removed the disks around them.
@@ -216,14 +217,14 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
 }
 
 // Known to fail, and by Definition 2 the built-in bumpy sphere does have repeated parts at the
-// default epsilon (1 spacing = 0.096 = r / 5.9): measured from its geodesic table, the surface
+// default epsilon (2 spacings = 0.19 = r / 2.9): measured from its geodesic table, the surface
 // distances of sample pairs within 2r differ from those of the best-fitting round sphere
 // (radius 2.81) by a median of 0.011 and at most 0.060 for 99 % of pairs, so a rotation maps
-// most disks onto other disks with a stretch below epsilon. It reports 200,900 of 207,502
-// pairs farther than 2r with this cap (18,166 before growth retried rejected samples). Bumps
-// 4x taller (deviation median 0.048, 99 % 0.25) left 206 far pairs from 64 seeds even before that change: random
-// detail makes near-coincident disks. A shape whose far disks all differ by more than epsilon
-// is what this test needs. Run with a cap on the seeds grown, to keep the suite's time bounded.
+// most disks onto other disks with a stretch below epsilon. It reports 126,644 of 131,000
+// pairs farther than 2r with this cap, every one with all pairs of its disk within epsilon.
+// Spheres with far larger bumps at r = 0.3 R still report thousands (README, "Why,
+// measured"). A shape whose far disks all differ by more than epsilon is what this test
+// needs. Run with a cap on the seeds grown, to keep the suite's time bounded.
 TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r",
           "[engine][discrete][!mayfail]") {
   const DiscreteOutput out = read_output(detect_output("bumpy-sphere", "--max-seeds-grown 64"));

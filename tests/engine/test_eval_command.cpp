@@ -326,7 +326,8 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 
 // The discrete stage on real data, at the defaults (skipped without the benchmark data): two
 // TOSCA shapes through `rsym batch` and `rsym eval`. Measured at the defaults: recall at 0.2
-// of 0.564 (david0) and 0.718 (michael0). Before region growing retried rejected samples and
+// of 0.712 (david0) and 0.534 (michael0); 0.564 and 0.718 at epsilon 1 spacing before every
+// reported disk was checked pair by pair. Before region growing retried rejected samples and
 // dropped sample-level injectivity they were 0.197 and 0.344, and before the growth budget and
 // the 5 r bound 0.068 and 0.041, so the floor of 0.4 per shape catches a return to either.
 TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 40 % of the mirror pairs recalled",

@@ -2,6 +2,7 @@
 // generated arms body: the tips pair up and the tip region maps near its true image.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -22,7 +23,7 @@ struct ArmsFixture {
   std::vector<int> samples;  // every vertex
   std::vector<GeodesicRow> rows;
   double r = 0, table_radius = 0, spacing = 0;
-  double epsilon_factor = 1.0;
+  double epsilon_factor = 2.0;  // rsym detect's default (engine/detect_parameters.h)
   Eigen::Vector3d centre, axis;
 
   explicit ArmsFixture(const std::vector<double>& bends) {
@@ -116,6 +117,88 @@ TEST_CASE("a true seed grows over the arm and pairs the tips", "[region-growing]
     CHECK(worst <= 2 * f.spacing);
     CHECK(grown.max_stretch <= f.options().epsilon);
   }
+}
+
+// Largest |d(a, b) - d(f(a), f(b))| over the pairs of samples inside the r-disk of `source`
+// (Eq. 2 over the disk); +inf when an image pair is beyond the table although the pair is
+// well inside it.
+// -1 when `source` is not mapped to `image` with its whole disk in V (an inverse pair).
+double disk_stretch(const ArmsFixture& f, const GrownRegion& grown, int source, int image) {
+  std::vector<int> index(f.rows.size(), -1);
+  for (std::size_t i = 0; i < grown.region.size(); ++i) index[grown.region[i]] = static_cast<int>(i);
+  if (index[source] < 0 || grown.image[index[source]] != image) return -1;
+  std::vector<int> disk{source};
+  const GeodesicRow& row = f.rows[source];
+  for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
+    if (row.distance[j] > f.r) continue;
+    if (index[row.neighbor[j]] < 0) return -1;
+    disk.push_back(row.neighbor[j]);
+  }
+  double worst = 0;
+  for (const int a : disk) {
+    for (const int b : disk) {
+      const int entry = find_in_row(f.rows[a], b);
+      if (a >= b || entry < 0) continue;
+      double d_image = 0;
+      if (!image_point_distance(f.rows, grown, index[a], index[b], d_image)) {
+        if (f.table_radius - f.rows[a].distance[entry] > f.options().epsilon) return INFINITY;
+        continue;
+      }
+      worst = std::max(worst, std::abs(d_image - f.rows[a].distance[entry]));
+    }
+  }
+  return worst;
+}
+
+TEST_CASE("every reported disk keeps Eq. 2 for all of its pairs, not only the checked ones", "[region-growing]") {
+  // Growth checks each new sample against at most 32 mapped samples, so V holds unchecked
+  // pairs. Seeds at wrong angles grow false maps whose regions contain disks that break
+  // Eq. 2; symmetric_pairs must drop exactly those. Counted over true and false seeds.
+  const ArmsFixture& f = straight_arms();
+  RegionGrowingOptions unverified = f.options();
+  unverified.verify_disks = false;
+  RegionGrowingSolver checked(f.rows, f.options()), unchecked(f.rows, unverified);
+  const double epsilon = f.options().epsilon;
+  int disks_inside = 0, disks_kept = 0, broken_unverified = 0;
+  for (int j = 1; j < 5; ++j) {
+    for (const double twist : {0.0, 0.35, 0.7, 2.0}) {
+      RegionGrowingSeed seed = f.true_seed(0, j);
+      seed.angle += twist;
+      const GrownRegion grown = checked.grow(seed);
+      const auto pairs = checked.symmetric_pairs(grown);
+      auto reported = [&](int a, int b) {
+        return std::binary_search(pairs.begin(), pairs.end(), SymmetricSamplePair{a, b, 0},
+                                  [](const SymmetricSamplePair& u, const SymmetricSamplePair& v) {
+                                    return u.sample < v.sample || (u.sample == v.sample && u.image < v.image);
+                                  });
+      };
+      // Each reported pair is a disk that keeps Eq. 2, itself or as the inverse of one.
+      for (const SymmetricSamplePair& p : pairs) {
+        const double forward = disk_stretch(f, grown, p.sample, p.image);
+        const double inverse = disk_stretch(f, grown, p.image, p.sample);
+        CHECK(((forward >= 0 && forward <= epsilon) || (inverse >= 0 && inverse <= epsilon)));
+      }
+      // And every disk inside V that keeps Eq. 2 is reported.
+      for (std::size_t i = 0; i < grown.region.size(); ++i) {
+        const int x = grown.region[i], y = grown.image[i];
+        const double stretch = disk_stretch(f, grown, x, y);
+        if (stretch < 0 || x == y) continue;
+        ++disks_inside;
+        if (stretch <= epsilon) {
+          ++disks_kept;
+          CHECK(reported(x, y));
+        }
+      }
+      const GrownRegion same = unchecked.grow(seed);
+      CHECK(same.region == grown.region);  // the check changes only what is reported
+      for (const SymmetricSamplePair& p : unchecked.symmetric_pairs(same))
+        broken_unverified += disk_stretch(f, same, p.sample, p.image) > epsilon;
+    }
+  }
+  std::printf("%d disks inside V, %d keep Eq. 2 and are reported; unverified, %d reported disks break it\n",
+              disks_inside, disks_kept, broken_unverified);
+  CHECK(disks_kept > 0);
+  CHECK(broken_unverified > 0);  // the check has something to remove
 }
 
 TEST_CASE("region growing is deterministic and independent of the thread count", "[region-growing][determinism]") {
