@@ -119,36 +119,51 @@ TEST_CASE("a true seed grows over the arm and pairs the tips", "[region-growing]
   }
 }
 
-// Largest |d(a, b) - d(f(a), f(b))| over the pairs of samples inside the r-disk of `source`
-// (Eq. 2 over the disk); +inf when an image pair is beyond the table although the pair is
-// well inside it.
-// -1 when `source` is not mapped to `image` with its whole disk in V (an inverse pair).
-double disk_stretch(const ArmsFixture& f, const GrownRegion& grown, int source, int image) {
-  std::vector<int> index(f.rows.size(), -1);
-  for (std::size_t i = 0; i < grown.region.size(); ++i) index[grown.region[i]] = static_cast<int>(i);
-  if (index[source] < 0 || grown.image[index[source]] != image) return -1;
-  std::vector<int> disk{source};
-  const GeodesicRow& row = f.rows[source];
-  for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
-    if (row.distance[j] > f.r) continue;
-    if (index[row.neighbor[j]] < 0) return -1;
-    disk.push_back(row.neighbor[j]);
+// Largest |d(a, b) - d(f(a), f(b))| over the pairs of samples inside the r-disk of each
+// sample of V (Eq. 2 over the disk), computed once per grown region: +inf when an image pair
+// is beyond the table although the pair is well inside it, -1 when the disk is not inside V.
+struct DiskStretches {
+  std::vector<int> index;       // S: position in grown.region, -1 outside V
+  std::vector<double> stretch;  // per entry of grown.region
+  const GrownRegion* grown = nullptr;
+
+  DiskStretches(const ArmsFixture& f, const GrownRegion& g) : index(f.rows.size(), -1), grown(&g) {
+    for (std::size_t i = 0; i < g.region.size(); ++i) index[g.region[i]] = static_cast<int>(i);
+    stretch.reserve(g.region.size());
+    for (const int source : g.region) stretch.push_back(of_disk(f, source));
   }
-  double worst = 0;
-  for (const int a : disk) {
-    for (const int b : disk) {
-      const int entry = find_in_row(f.rows[a], b);
-      if (a >= b || entry < 0) continue;
-      double d_image = 0;
-      if (!image_point_distance(f.rows, grown, index[a], index[b], d_image)) {
-        if (f.table_radius - f.rows[a].distance[entry] > f.options().epsilon) return INFINITY;
-        continue;
-      }
-      worst = std::max(worst, std::abs(d_image - f.rows[a].distance[entry]));
+  // The stretch of the disk of `source` mapped to `image`; -1 unless f(source) = image (an
+  // inverse pair) and the disk lies in V.
+  double operator()(int source, int image) const {
+    const int i = index[source];
+    return (i < 0 || grown->image[i] != image) ? -1 : stretch[i];
+  }
+
+ private:
+  double of_disk(const ArmsFixture& f, int source) const {
+    std::vector<int> disk{source};
+    const GeodesicRow& row = f.rows[source];
+    for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
+      if (row.distance[j] > f.r) continue;
+      if (index[row.neighbor[j]] < 0) return -1;
+      disk.push_back(row.neighbor[j]);
     }
+    double worst = 0;
+    for (const int a : disk) {
+      for (const int b : disk) {
+        const int entry = find_in_row(f.rows[a], b);
+        if (a >= b || entry < 0) continue;
+        double d_image = 0;
+        if (!image_point_distance(f.rows, *grown, index[a], index[b], d_image)) {
+          if (f.table_radius - f.rows[a].distance[entry] > f.options().epsilon) return INFINITY;
+          continue;
+        }
+        worst = std::max(worst, std::abs(d_image - f.rows[a].distance[entry]));
+      }
+    }
+    return worst;
   }
-  return worst;
-}
+};
 
 TEST_CASE("every reported disk keeps Eq. 2 for all of its pairs, not only the checked ones", "[region-growing]") {
   // Growth checks each new sample against at most 32 mapped samples, so V holds unchecked
@@ -165,6 +180,7 @@ TEST_CASE("every reported disk keeps Eq. 2 for all of its pairs, not only the ch
       RegionGrowingSeed seed = f.true_seed(0, j);
       seed.angle += twist;
       const GrownRegion grown = checked.grow(seed);
+      const DiskStretches disk_stretch(f, grown);
       const auto pairs = checked.symmetric_pairs(grown);
       auto reported = [&](int a, int b) {
         return std::binary_search(pairs.begin(), pairs.end(), SymmetricSamplePair{a, b, 0},
@@ -174,14 +190,14 @@ TEST_CASE("every reported disk keeps Eq. 2 for all of its pairs, not only the ch
       };
       // Each reported pair is a disk that keeps Eq. 2, itself or as the inverse of one.
       for (const SymmetricSamplePair& p : pairs) {
-        const double forward = disk_stretch(f, grown, p.sample, p.image);
-        const double inverse = disk_stretch(f, grown, p.image, p.sample);
+        const double forward = disk_stretch(p.sample, p.image);
+        const double inverse = disk_stretch(p.image, p.sample);
         CHECK(((forward >= 0 && forward <= epsilon) || (inverse >= 0 && inverse <= epsilon)));
       }
       // And every disk inside V that keeps Eq. 2 is reported.
       for (std::size_t i = 0; i < grown.region.size(); ++i) {
         const int x = grown.region[i], y = grown.image[i];
-        const double stretch = disk_stretch(f, grown, x, y);
+        const double stretch = disk_stretch(x, y);
         if (stretch < 0 || x == y) continue;
         ++disks_inside;
         if (stretch <= epsilon) {
@@ -191,8 +207,9 @@ TEST_CASE("every reported disk keeps Eq. 2 for all of its pairs, not only the ch
       }
       const GrownRegion same = unchecked.grow(seed);
       CHECK(same.region == grown.region);  // the check changes only what is reported
+      const DiskStretches same_stretch(f, same);
       for (const SymmetricSamplePair& p : unchecked.symmetric_pairs(same))
-        broken_unverified += disk_stretch(f, same, p.sample, p.image) > epsilon;
+        broken_unverified += same_stretch(p.sample, p.image) > epsilon;
     }
   }
   std::printf("%d disks inside V, %d keep Eq. 2 and are reported; unverified, %d reported disks break it\n",
