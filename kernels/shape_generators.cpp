@@ -249,37 +249,33 @@ void wavy_common(double width, double height, double amplitude, double wavelengt
 
 struct ArmsField {
   int k = 5;
-  std::vector<double> bend;
-  double body_r = 1.0, body_rz = 0.6;
-  double ry = 0.28, rz = 0.22, egg = 0.35, Lc = 3.2, rt = 0.3;
+  std::vector<ArmShape> arms;  // one per arm (k of them)
+  double body_r = 1.0, body_rz = 0.6, body_rz_below = 0.6;
+  double egg = 0.35;
   double s_mid = 2.2, rho = 0.7;
   double blend = 0.15;
 
-  double theta(int i) const { return i < static_cast<int>(bend.size()) ? bend[i] : 0.0; }
+  double theta(int i) const { return arms[i].bend; }
   double s1(int i) const { return s_mid - 0.5 * rho * std::abs(theta(i)); }
-  Vec3 ex(int i) const {
-    const double a = 2.0 * kPi * i / k;
-    return {std::cos(a), std::sin(a), 0.0};
-  }
-  Vec3 ey(int i) const {
-    const double a = 2.0 * kPi * i / k;
-    return {-std::sin(a), std::cos(a), 0.0};
-  }
+  double axis_length(int i) const { return arms[i].length + arms[i].cap; }
 
   // Per-arm constants (filled by prepare()).
   struct ArmConst {
-    Vec3 ex, ey;
+    Vec3 ex, ey, ez;  // axis, sideways, up (ez = (0, 0, 1) for an arm in the equatorial plane)
     double t = 0, sg = 1, c = 1, sn = 0, s1 = 0;
     bool bent = false;
   };
   std::vector<ArmConst> ac;
   void prepare() {
+    k = static_cast<int>(arms.size());
     ac.resize(k);
     for (int i = 0; i < k; ++i) {
       ArmConst& a = ac[i];
-      const double ang = 2.0 * kPi * i / k;
-      a.ex = {std::cos(ang), std::sin(ang), 0.0};
+      const double ang = arms[i].azimuth;
+      const double up = arms[i].elevation;
+      a.ex = {std::cos(ang) * std::cos(up), std::sin(ang) * std::cos(up), std::sin(up)};
       a.ey = {-std::sin(ang), std::cos(ang), 0.0};
+      a.ez = {-std::cos(ang) * std::sin(up), -std::sin(ang) * std::sin(up), std::cos(up)};  // ex x ey
       const double th = theta(i);
       a.bent = std::abs(th) >= 1e-12;
       a.sg = th > 0 ? 1.0 : -1.0;
@@ -349,14 +345,16 @@ struct ArmsField {
     return {qx, y, sg * qz};
   }
 
-  Vec3 world(int i, const Vec3& q) const { return q.x() * ex(i) + q.y() * ey(i) + Vec3(0, 0, q.z()); }
+  Vec3 world(int i, const Vec3& q) const { return q.x() * ac[i].ex + q.y() * ac[i].ey + q.z() * ac[i].ez; }
 
   double arm(int i, const Vec3& p) const {
-    const Vec3 q(p.dot(ac[i].ex), p.dot(ac[i].ey), p.z());
+    const Vec3 q(p.dot(ac[i].ex), p.dot(ac[i].ey), p.dot(ac[i].ez));
     double s, y, z;
     to_straight(i, q, s, y, z);
+    const ArmShape& shape = arms[i];
+    const double ry = shape.half_width, rz = shape.half_height, rt = shape.cap;
     const double w = std::max(1.0 + egg * z / rz, 0.3);
-    const double cap = std::max(s - Lc, 0.0) / rt;
+    const double cap = std::max(s - shape.length, 0.0) / rt;
     const double back = std::max(-s, 0.0) / rt;
     const double yy = y / (ry * w), zz = z / rz;
     return (std::sqrt(yy * yy + zz * zz + cap * cap + back * back) - 1.0) * std::min(ry, rz);
@@ -376,7 +374,7 @@ struct ArmsField {
     box_hi.assign(k, Vec3::Constant(-1e300));
     for (int i = 0; i < k; ++i) {
       for (int q = 0; q <= 200; ++q) {
-        const Vec3 p = world(i, from_straight(i, (Lc + rt) * q / 200.0, 0, 0));
+        const Vec3 p = world(i, from_straight(i, axis_length(i) * q / 200.0, 0, 0));
         box_lo[i] = box_lo[i].cwiseMin(p);
         box_hi[i] = box_hi[i].cwiseMax(p);
       }
@@ -390,7 +388,7 @@ struct ArmsField {
   }
 
   double value(const Vec3& p) const {
-    const double bx = p.x() / body_r, by = p.y() / body_r, bz = p.z() / body_rz;
+    const double bx = p.x() / body_r, by = p.y() / body_r, bz = p.z() / (p.z() >= 0 ? body_rz : body_rz_below);
     double d = (std::sqrt(bx * bx + by * by + bz * bz) - 1.0) * body_rz;
     for (int i = 0; i < k; ++i) d = smin(d, in_box(i, p) ? arm(i, p) : 1.0, blend);
     return d;
@@ -422,7 +420,7 @@ struct ArmsField {
     return g.normalized();
   }
 
-  Vec3 tip(int i) const { return world(i, from_straight(i, Lc + rt, 0.0, 0.0)); }
+  Vec3 tip(int i) const { return world(i, from_straight(i, axis_length(i), 0.0, 0.0)); }
 };
 
 // Marching tetrahedra (Kuhn subdivision, 6 tets per cube) of the zero level set.
@@ -1033,20 +1031,50 @@ TriangleMesh bumpy_sphere(double radius, int bump_count, double bump_height, std
   return to_mesh(P, F);
 }
 
+namespace {
+std::vector<ArmShape> identical_arms(int arm_count, const std::vector<double>& bend_angles) {
+  if (arm_count < 1 || arm_count > 12) throw std::invalid_argument("arms_body: arm_count must be in [1,12]");
+  std::vector<ArmShape> arms(static_cast<size_t>(arm_count));
+  for (int i = 0; i < arm_count; ++i) {
+    arms[i].azimuth = 2.0 * kPi * i / arm_count;
+    if (i < static_cast<int>(bend_angles.size())) arms[i].bend = bend_angles[i];
+  }
+  return arms;
+}
+}  // namespace
+
 ArmsBody arms_body(int arm_count, std::uint64_t seed, int target_vertices,
                    const std::vector<double>& bend_angles) {
-  if (arm_count < 1 || arm_count > 12) throw std::invalid_argument("arms_body: arm_count must be in [1,12]");
+  ArmsBodyDesign design;
+  design.arms = identical_arms(arm_count, bend_angles);
+  return arms_body(design, seed, target_vertices);
+}
+
+ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_vertices) {
+  const std::vector<ArmShape>& arms = design.arms;
+  if (arms.empty() || arms.size() > 12) throw std::invalid_argument("arms_body: 1 to 12 arms");
   ArmsField field;
-  field.k = arm_count;
-  field.bend = bend_angles;
-  for (double t : field.bend)
-    if (std::abs(t) > 0.5 * kPi) throw std::invalid_argument("arms_body: |bend angle| must be <= pi/2");
+  field.arms = arms;
+  field.body_r = design.body_radius;
+  field.body_rz = design.body_half_height;
+  field.body_rz_below = design.body_half_height_below;
+  for (const ArmShape& a : arms) {
+    if (std::abs(a.bend) > 0.5 * kPi) throw std::invalid_argument("arms_body: |bend angle| must be <= pi/2");
+    if (std::abs(a.elevation) > 0.25 * kPi) throw std::invalid_argument("arms_body: |elevation| must be <= pi/4");
+    if (!(a.half_width > 0 && a.half_height > 0 && a.cap > 0 && a.length > 0))
+      throw std::invalid_argument("arms_body: arm sizes must be positive");
+    if (a.bend != 0 && !(a.length > field.s_mid + 0.5 * field.rho * std::abs(a.bend)))
+      throw std::invalid_argument("arms_body: a bent arm must reach beyond its bend");
+  }
+  if (!(field.body_r > 0 && field.body_rz > 0 && field.body_rz_below > 0))
+    throw std::invalid_argument("arms_body: body sizes must be positive");
   field.prepare();
+  const int arm_count = field.k;
   // bounding box from the body and sampled arm axes
-  Vec3 lo(-field.body_r, -field.body_r, -field.body_rz), hi = -lo;
+  Vec3 lo(-field.body_r, -field.body_r, -std::max(field.body_rz, field.body_rz_below)), hi = -lo;
   for (int i = 0; i < arm_count; ++i)
     for (int q = 0; q <= 100; ++q) {
-      const Vec3 p = field.world(i, field.from_straight(i, (field.Lc + field.rt) * q / 100.0, 0, 0));
+      const Vec3 p = field.world(i, field.from_straight(i, field.axis_length(i) * q / 100.0, 0, 0));
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
@@ -1054,7 +1082,10 @@ ArmsBody arms_body(int arm_count, std::uint64_t seed, int target_vertices,
   lo -= Vec3::Constant(margin);
   hi += Vec3::Constant(margin);
   std::mt19937_64 rng(seed);
-  const double h = 0.06;
+  // Marching grid: 0.06, or finer where an arm is thin (3 cells across its narrowest part).
+  double thinnest = INFINITY;
+  for (const ArmShape& a : arms) thinnest = std::min({thinnest, 0.65 * a.half_width, a.half_height});
+  const double h = std::min(0.06, thinnest / 3.0);
   Vec3 jitter;
   for (int k = 0; k < 3; ++k) jitter[k] = (uniform01(rng) - 0.5) * h;
   std::vector<Vec3> P;
@@ -1090,10 +1121,36 @@ ArmsBody arms_body(int arm_count, std::uint64_t seed, int target_vertices,
     if (signed_volume(CP, CF) < 0) out.mesh.faces.col(1).swap(out.mesh.faces.col(2));
   }
   for (int v : tips) out.tip_vertices.push_back(remap[v]);
-  double max_bend = 0;
-  for (double t : field.bend) max_bend = std::max(max_bend, std::abs(t));
-  out.arm_tip_rigid_length = field.Lc + field.rt - (field.s_mid + 0.5 * field.rho * max_bend);
+  double rigid = INFINITY;
+  for (int i = 0; i < arm_count; ++i)
+    rigid = std::min(rigid, field.axis_length(i) - (field.s_mid + 0.5 * field.rho * std::abs(field.theta(i))));
+  out.arm_tip_rigid_length = rigid;
   return out;
+}
+
+ArmsBody tripod(TripodArms kind, std::uint64_t seed, int target_vertices) {
+  struct Arm {
+    double half_height, cap, length;
+  };
+  static const Arm identical[] = {{0.10, 0.14, 1.2}, {0.10, 0.14, 1.2}, {0.10, 0.14, 1.2}};
+  static const Arm distinct[] = {{0.06, 0.08, 1.1}, {0.10, 0.14, 1.3}, {0.17, 0.20, 1.2}};
+  static const double azimuth_degrees[] = {0, 110, 235}, elevation_degrees[] = {25, -15, 35};
+  const Arm* arms = kind == TripodArms::identical ? identical : distinct;
+  ArmsBodyDesign design;
+  design.body_radius = 0.1;
+  design.body_half_height = 0.08;
+  design.body_half_height_below = 0.06;
+  for (int i = 0; i < 3; ++i) {
+    ArmShape shape;
+    shape.azimuth = azimuth_degrees[i] * kPi / 180.0;
+    shape.elevation = elevation_degrees[i] * kPi / 180.0;
+    shape.half_height = arms[i].half_height;
+    shape.half_width = arms[i].half_height * (0.28 / 0.22);  // the 5-arm body's proportions
+    shape.cap = arms[i].cap;
+    shape.length = arms[i].length;
+    design.arms.push_back(shape);
+  }
+  return arms_body(design, seed, target_vertices);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1131,6 +1188,10 @@ const std::vector<Builtin>& builtins() {
        6000, [](int n) { return arms_body(5, 1, n).mesh; }},
       {{"arms-bent", "5 identical arms each bent into its own pose: tips stay intrinsically congruent."},
        6000, [](int n) { return arms_body(5, 1, n, builtin_arm_bend_angles()).mesh; }},
+      {{"tripod", "3 identical thin arms on a small hub (for r = 0.4 R): the tips pair discretely."},
+       6000, [](int n) { return tripod(TripodArms::identical, 1, n).mesh; }},
+      {{"tripod-distinct", "3 thin arms of distinct thickness on a small hub: no repeated parts at r = 0.4 R."},
+       6000, [](int n) { return tripod(TripodArms::distinct, 1, n).mesh; }},
   };
   return list;
 }

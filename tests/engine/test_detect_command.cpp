@@ -12,6 +12,8 @@
 #include <set>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "engine/exit_codes.h"
 #include "io/hdf5_file.h"
 #include "kernels/shape_generators.h"

@@ -1,8 +1,9 @@
 // The discrete-symmetry stages of `rsym detect` end to end (paper Section 4): on the generated
 // body with 5 identical arms, every ordered pair of arm tips is reported (epsilon, r)-symmetric
 // with the image within 2 sample spacings of the true tip, straight and bent (the analysis is
-// intrinsic); the tips form one class of the symmetry-factored embedding; a shape without
-// repeated parts reports no pair farther apart than 2r; results do not depend on threads.
+// intrinsic); the tips form one class of the symmetry-factored embedding; at r = 0.4 R a tripod
+// of identical arms pairs its tips, and the same tripod with distinct arms (no repeated parts)
+// reports no pair farther apart than 2r; results do not depend on threads.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -34,7 +35,7 @@ struct DiscreteOutput {
   std::vector<std::int32_t> neighbor;
   std::vector<float> distance;
   std::vector<double> pairs;             // P x 4: sample, image, map id, stretch
-  Eigen::MatrixXd embedding;             // S x k
+  Eigen::MatrixXd embedding;             // S x k (0 x 0 without pairs)
   double r = 0;
 
   int sample_of_vertex(int v) const {
@@ -78,10 +79,12 @@ DiscreteOutput read_output(const fs::path& path) {
   out.neighbor = file.read<std::int32_t>("/geodesics/neighbor");
   out.distance = file.read<float>("/geodesics/distance");
   out.pairs = file.read<double>("/discrete/pairs");
-  const std::vector<std::size_t> shape = file.shape("/sfe/embedding");
-  const std::vector<double> embedding = file.read<double>("/sfe/embedding");
-  out.embedding = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      embedding.data(), shape.at(0), shape.at(1));
+  if (file.has("/sfe/embedding")) {  // absent when no pair was found (docs/FORMAT.md)
+    const std::vector<std::size_t> shape = file.shape("/sfe/embedding");
+    const std::vector<double> embedding = file.read<double>("/sfe/embedding");
+    out.embedding = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        embedding.data(), shape.at(0), shape.at(1));
+  }
   out.r = file.read_double_attribute("/", "r");
   return out;
 }
@@ -216,18 +219,73 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
   require_every_tip_pair(out, tip_samples(out, body));
 }
 
-// Known to fail, and by Definition 2 the built-in bumpy sphere does have repeated parts at the
-// default epsilon (2 spacings = 0.19 = r / 2.9): measured from its geodesic table, the surface
-// distances of sample pairs within 2r differ from those of the best-fitting round sphere
-// (radius 2.81) by a median of 0.011 and at most 0.060 for 99 % of pairs, so a rotation maps
-// most disks onto other disks with a stretch below epsilon. It reports 126,644 of 131,000
-// pairs farther than 2r with this cap, every one with all pairs of its disk within epsilon.
-// Spheres with far larger bumps at r = 0.3 R still report thousands (README, "Why,
-// measured"). A shape whose far disks all differ by more than epsilon is what this test
-// needs. Run with a cap on the seeds grown, to keep the suite's time bounded.
-TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r",
-          "[engine][discrete][!mayfail]") {
-  const DiscreteOutput out = read_output(detect_output("bumpy-sphere", "--max-seeds-grown 64"));
+// The tripods are made for r = 0.4 R (kernels/shape_generators.h): there every r-disk holds part
+// of the hub or of a tip cap. Their meshes are finer than the sample spacing, so a tip is
+// rarely a sample: the sample nearest it stands in, o_i away from tip i. An image within 2
+// spacings of that sample's true image (o_i from tip j, the arms being rigid copies) lies
+// within 2 spacings + o_i + o_j of tip j's sample; that bound is what is checked.
+const char* const kTripodOptions = "--threads 2 --radius-fraction 0.4";
+
+struct TipSample {
+  int sample;
+  double offset;  // distance from the tip (Euclidean; at under a spacing, the geodesic one)
+};
+std::vector<TipSample> nearest_tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
+  std::vector<TipSample> tips;
+  for (int v : body.tip_vertices) {
+    const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.nearest_processed_vertex.at(v)]);
+    TipSample best{-1, INFINITY};
+    for (std::size_t s = 0; s < out.sample_vertex.size(); ++s) {
+      const double d = (Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.sample_vertex[s]]) - tip).norm();
+      if (d < best.offset) best = {static_cast<int>(s), d};
+    }
+    REQUIRE(best.sample >= 0);
+    tips.push_back(best);
+  }
+  return tips;
+}
+
+TEST_CASE("tripod with identical arms (r = 0.4 R): every ordered pair of tips is (epsilon, r)-symmetric",
+          "[engine][discrete]") {
+  const DiscreteOutput out = read_output(detect_output("tripod", kTripodOptions));
+  const std::vector<TipSample> tips = nearest_tip_samples(out, tripod(TripodArms::identical));
+  const double spacing = out.spacing();
+  for (std::size_t i = 0; i < tips.size(); ++i) {
+    const std::vector<int> images = out.images_of(tips[i].sample);
+    for (std::size_t j = 0; j < tips.size(); ++j) {
+      if (i == j) continue;
+      double nearest = INFINITY;
+      for (int image : images) nearest = std::min(nearest, out.table_distance(tips[j].sample, image));
+      const double bound = 2 * spacing + tips[i].offset + tips[j].offset;
+      INFO("tip " << i << " -> tip " << j << ": " << images.size() << " images, nearest " << nearest / spacing
+                  << " spacings from tip " << j << "'s sample (bound " << bound / spacing << ")");
+      CHECK(nearest <= bound);
+    }
+  }
+}
+
+// The control for the test above: the same hub, angles and scale, but arms of distinct
+// thickness, so that no non-slippable disk has an (epsilon, r)-symmetric partner farther than
+// 2 r (the argument is in kernels/shape_generators.h). The run must not be vacuous: the tips
+// are non-slippable, candidate pairs survive the pruning, and their seeds are grown; growth
+// stops before any disk can be reported. (The built-in bumpy sphere cannot serve: measured
+// from its table, its far disks lie within epsilon of a round sphere's, so by Definition 2
+// they are symmetric; README, "A shape without repeated parts".)
+TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r", "[engine][discrete]") {
+  const fs::path& results = detect_output("tripod-distinct", kTripodOptions);
+  const DiscreteOutput out = read_output(results);
+  const Hdf5Reader file(results.string());
+  const std::vector<std::uint8_t> slippability = file.read<std::uint8_t>("/slippage/slippability");
+  for (const TipSample& tip : nearest_tip_samples(out, tripod(TripodArms::distinct)))
+    CHECK(slippability.at(tip.sample) == 0);
+  const std::int64_t kept = file.read_int_attribute("/discrete", "pairs_after_pruning");
+  const std::int64_t grown = file.read_int_attribute("/discrete", "seeds_grown");
+  const std::int64_t grown_samples = file.read_int_attribute("/discrete", "samples_grown");
+  INFO(kept << " candidate pairs kept, " << grown << " seeds grown over " << grown_samples << " samples");
+  CHECK(kept > 0);
+  CHECK(grown > 0);
+  CHECK(grown_samples > grown);  // the regions did grow beyond their seeds
+
   const double two_r = 2 * out.r;
   long far_pairs = 0;
   for (std::size_t p = 0; p < out.pairs.size() / 4; ++p) {

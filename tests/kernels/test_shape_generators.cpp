@@ -124,6 +124,8 @@ std::map<std::string, Expect> expectations() {
       {"bumpy-sphere", {true, 2, -1, 12000}},
       {"arms", {true, 2, -1, 6000}},
       {"arms-bent", {true, 2, -1, 6000}},
+      {"tripod", {true, 2, -1, 6000}},
+      {"tripod-distinct", {true, 2, -1, 6000}},
   };
 }
 
@@ -313,4 +315,43 @@ TEST_CASE("arm tips are intrinsically congruent, straight and bent", "[shape_gen
   const double a_straight = stats(straight.mesh).area, a_bent = stats(bent.mesh).area;
   INFO("areas straight " << a_straight << " bent " << a_bent);
   CHECK(std::abs(a_bent / a_straight - 1) < 0.01);
+}
+
+TEST_CASE("tripod tips: identical arms are congruent, distinct arms are not", "[shape_generators]") {
+  const double sigma = 0.15;  // weight negligible beyond 0.6, short of the hub (arms 1.1 to 1.3 long)
+  std::vector<double> areas[2];
+  int kind = 0;
+  for (const rsym::TripodArms arms : {rsym::TripodArms::identical, rsym::TripodArms::distinct}) {
+    const rsym::ArmsBody body = rsym::tripod(arms);
+    REQUIRE(body.tip_vertices.size() == 3);
+    for (int i = 0; i < 3; ++i) {
+      CHECK((body.mesh.vertices.row(body.tip_vertices[i]).transpose() - body.tip_points[i]).norm() < 1e-12);
+      areas[kind].push_back(weighted_area(body.mesh, body.tip_points[i], sigma));
+    }
+    ++kind;
+  }
+  const auto [imin, imax] = std::minmax_element(areas[0].begin(), areas[0].end());
+  INFO("identical tips' weighted areas " << *imin << " .. " << *imax);
+  CHECK(*imax / *imin - 1 < 0.01);
+  // Distinct: a thicker arm carries more area near its tip (thickness ratios 1.67 and 1.7).
+  std::vector<double> d = areas[1];
+  INFO("distinct tips' weighted areas " << d[0] << ", " << d[1] << ", " << d[2]);
+  CHECK(d[1] > 1.2 * d[0]);  // measured 1.43
+  CHECK(d[2] > 1.2 * d[1]);  // measured 1.29
+}
+
+TEST_CASE("arms_body rejects impossible designs", "[shape_generators]") {
+  rsym::ArmsBodyDesign design;
+  design.arms.resize(2);
+  design.arms[1].elevation = 1.0;  // > pi/4
+  CHECK_THROWS_AS(rsym::arms_body(design, 1, 2000), std::invalid_argument);
+  design.arms[1].elevation = 0;
+  design.arms[0].half_height = 0;
+  CHECK_THROWS_AS(rsym::arms_body(design, 1, 2000), std::invalid_argument);
+  design.arms[0].half_height = 0.22;
+  design.body_half_height_below = -1;
+  CHECK_THROWS_AS(rsym::arms_body(design, 1, 2000), std::invalid_argument);
+  design.arms.clear();
+  design.body_half_height_below = 0.6;
+  CHECK_THROWS_AS(rsym::arms_body(design, 1, 2000), std::invalid_argument);
 }
