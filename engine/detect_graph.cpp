@@ -392,7 +392,8 @@ void embed_symmetries_stage(ShapeState& shape) {
   embedding.diameter = 2 * p.intrinsic_radius();
   embedding.num_eigenpairs = std::min<int>(p.sfe_dimensions, static_cast<int>(shape.rows.size()));
   // Without pairs C~ is the identity: every sample is its own class and any basis is an
-  // embedding, so /sfe/embedding stays S x 0 rather than an arbitrary basis.
+  // embedding, so the embedding stays S x 0 rather than an arbitrary basis, and no /sfe
+  // group is written (docs/FORMAT.md).
   if (pairs.empty()) {
     shape.embedding.coordinates.resize(static_cast<Eigen::Index>(shape.rows.size()), 0);
     shape.embedding.eigenvalues.resize(0);
