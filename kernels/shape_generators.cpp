@@ -1121,10 +1121,17 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
     if (signed_volume(CP, CF) < 0) out.mesh.faces.col(1).swap(out.mesh.faces.col(2));
   }
   for (int v : tips) out.tip_vertices.push_back(remap[v]);
+  // A bent arm is a rigid copy beyond its arc; a straight one beyond the body's blend.
   double rigid = INFINITY;
-  for (int i = 0; i < arm_count; ++i)
-    rigid = std::min(rigid, field.axis_length(i) - (field.s_mid + 0.5 * field.rho * std::abs(field.theta(i))));
-  out.arm_tip_rigid_length = rigid;
+  for (int i = 0; i < arm_count; ++i) {
+    const double start = field.theta(i) != 0 ? field.s_mid + 0.5 * field.rho * std::abs(field.theta(i))
+                                             : field.body_r + field.blend;
+    rigid = std::min(rigid, field.axis_length(i) - start);
+  }
+  for (const ArmShape& a : arms)
+    if (a.half_width != arms[0].half_width || a.half_height != arms[0].half_height || a.cap != arms[0].cap)
+      rigid = 0;  // the arms differ: no part of them is a copy of another
+  out.arm_tip_rigid_length = std::max(rigid, 0.0);
   return out;
 }
 

@@ -76,7 +76,8 @@ struct ArmsBody {
   std::vector<int> tip_vertices;            // vertex index of each arm tip (arm order)
   std::vector<Eigen::Vector3d> tip_points;  // exact tip point on the surface (arm axis end)
   double arm_tip_rigid_length = 0.0;        // length from the tip along the arm that is
-                                            // rigidly identical for all arms (bent or not)
+                                            // rigidly identical for all arms (bent or not;
+                                            // 0 when the arms differ)
 };
 
 // Body: flattened ellipsoid (radii 1, 1, 0.6). Arm i points along angle 2 pi i / k in the

@@ -324,6 +324,10 @@ TEST_CASE("tripod tips: identical arms are congruent, distinct arms are not", "[
   for (const rsym::TripodArms arms : {rsym::TripodArms::identical, rsym::TripodArms::distinct}) {
     const rsym::ArmsBody body = rsym::tripod(arms);
     REQUIRE(body.tip_vertices.size() == 3);
+    if (arms == rsym::TripodArms::identical)
+      CHECK(body.arm_tip_rigid_length > 4 * sigma);  // the weights below see copies only
+    else
+      CHECK(body.arm_tip_rigid_length == 0);
     for (int i = 0; i < 3; ++i) {
       CHECK((body.mesh.vertices.row(body.tip_vertices[i]).transpose() - body.tip_points[i]).norm() < 1e-12);
       areas[kind].push_back(weighted_area(body.mesh, body.tip_points[i], sigma));
