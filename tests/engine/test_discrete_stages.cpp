@@ -116,19 +116,46 @@ std::vector<int> tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
   return tips;
 }
 
-void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& tips) {
+// Every ordered pair of tips has an image within 2 spacings of the true tip. offset[i] (none:
+// all 0) is how far tip i's sample lies from the tip itself: an image within 2 spacings of
+// that sample's true image (offset[i] from tip j, the arms being rigid copies) lies within
+// 2 spacings + offset[i] + offset[j] of tip j's sample, and that bound is what is checked.
+void require_every_tip_pair(const DiscreteOutput& out, const std::vector<int>& tips,
+                            const std::vector<double>& offset = {}) {
   const double spacing = out.spacing();
+  auto offset_of = [&](std::size_t i) { return offset.empty() ? 0.0 : offset.at(i); };
   for (std::size_t i = 0; i < tips.size(); ++i) {
     const std::vector<int> images = out.images_of(tips[i]);
     for (std::size_t j = 0; j < tips.size(); ++j) {
       if (i == j) continue;
       double nearest = INFINITY;
       for (int image : images) nearest = std::min(nearest, out.table_distance(tips[j], image));
-      INFO("tip " << i << " -> tip " << j << ": " << images.size() << " images, nearest to the true tip "
-                  << nearest / spacing << " spacings");
-      CHECK(nearest <= 2 * spacing);
+      const double bound = 2 * spacing + offset_of(i) + offset_of(j);
+      INFO("tip " << i << " -> tip " << j << ": " << images.size() << " images, nearest to tip " << j
+                  << "'s sample " << nearest / spacing << " spacings (bound " << bound / spacing << ")");
+      CHECK(nearest <= bound);
     }
   }
+}
+
+// The sample nearest each tip (Euclidean, in the processed mesh's coordinates; at under a
+// spacing, the geodesic distance) and, in `offset`, how far it lies from the tip.
+std::vector<int> nearest_tip_samples(const DiscreteOutput& out, const ArmsBody& body, std::vector<double>& offset) {
+  std::vector<int> tips;
+  offset.clear();
+  for (int v : body.tip_vertices) {
+    const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.nearest_processed_vertex.at(v)]);
+    int best = -1;
+    double best_distance = INFINITY;
+    for (std::size_t s = 0; s < out.sample_vertex.size(); ++s) {
+      const double d = (Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.sample_vertex[s]]) - tip).norm();
+      if (d < best_distance) best = static_cast<int>(s), best_distance = d;
+    }
+    REQUIRE(best >= 0);
+    tips.push_back(best);
+    offset.push_back(best_distance);
+  }
+  return tips;
 }
 
 }  // namespace
@@ -221,47 +248,15 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
 
 // The tripods are made for r = 0.4 R (kernels/shape_generators.h): there every r-disk holds part
 // of the hub or of a tip cap. Their meshes are finer than the sample spacing, so a tip is
-// rarely a sample: the sample nearest it stands in, o_i away from tip i. An image within 2
-// spacings of that sample's true image (o_i from tip j, the arms being rigid copies) lies
-// within 2 spacings + o_i + o_j of tip j's sample; that bound is what is checked.
+// rarely a sample: the sample nearest it stands in (require_every_tip_pair's offsets).
 const char* const kTripodOptions = "--threads 2 --radius-fraction 0.4";
-
-struct TipSample {
-  int sample;
-  double offset;  // distance from the tip (Euclidean; at under a spacing, the geodesic one)
-};
-std::vector<TipSample> nearest_tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
-  std::vector<TipSample> tips;
-  for (int v : body.tip_vertices) {
-    const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.nearest_processed_vertex.at(v)]);
-    TipSample best{-1, INFINITY};
-    for (std::size_t s = 0; s < out.sample_vertex.size(); ++s) {
-      const double d = (Eigen::Map<const Eigen::Vector3d>(&out.vertices[3 * out.sample_vertex[s]]) - tip).norm();
-      if (d < best.offset) best = {static_cast<int>(s), d};
-    }
-    REQUIRE(best.sample >= 0);
-    tips.push_back(best);
-  }
-  return tips;
-}
 
 TEST_CASE("tripod with identical arms (r = 0.4 R): every ordered pair of tips is (epsilon, r)-symmetric",
           "[engine][discrete]") {
   const DiscreteOutput out = read_output(detect_output("tripod", kTripodOptions));
-  const std::vector<TipSample> tips = nearest_tip_samples(out, tripod(TripodArms::identical));
-  const double spacing = out.spacing();
-  for (std::size_t i = 0; i < tips.size(); ++i) {
-    const std::vector<int> images = out.images_of(tips[i].sample);
-    for (std::size_t j = 0; j < tips.size(); ++j) {
-      if (i == j) continue;
-      double nearest = INFINITY;
-      for (int image : images) nearest = std::min(nearest, out.table_distance(tips[j].sample, image));
-      const double bound = 2 * spacing + tips[i].offset + tips[j].offset;
-      INFO("tip " << i << " -> tip " << j << ": " << images.size() << " images, nearest " << nearest / spacing
-                  << " spacings from tip " << j << "'s sample (bound " << bound / spacing << ")");
-      CHECK(nearest <= bound);
-    }
-  }
+  std::vector<double> offset;
+  const std::vector<int> tips = nearest_tip_samples(out, tripod(TripodArms::identical), offset);
+  require_every_tip_pair(out, tips, offset);
 }
 
 // The control for the test above: the same hub, angles and scale, but arms of distinct
@@ -276,8 +271,8 @@ TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r"
   const DiscreteOutput out = read_output(results);
   const Hdf5Reader file(results.string());
   const std::vector<std::uint8_t> slippability = file.read<std::uint8_t>("/slippage/slippability");
-  for (const TipSample& tip : nearest_tip_samples(out, tripod(TripodArms::distinct)))
-    CHECK(slippability.at(tip.sample) == 0);
+  std::vector<double> offset;
+  for (int tip : nearest_tip_samples(out, tripod(TripodArms::distinct), offset)) CHECK(slippability.at(tip) == 0);
   const std::int64_t kept = file.read_int_attribute("/discrete", "pairs_after_pruning");
   const std::int64_t grown = file.read_int_attribute("/discrete", "seeds_grown");
   const std::int64_t grown_samples = file.read_int_attribute("/discrete", "samples_grown");
