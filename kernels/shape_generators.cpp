@@ -248,8 +248,7 @@ void wavy_common(double width, double height, double amplitude, double wavelengt
 // Arms body: implicit field (negative inside) and isotropic remeshing.
 
 struct ArmsField {
-  int k = 5;
-  std::vector<ArmShape> arms;  // one per arm (k of them)
+  std::vector<ArmShape> arms;  // one per arm
   double body_r = 1.0, body_rz = 0.6, body_rz_below = 0.6;
   double egg = 0.35;
   double s_mid = 2.2, rho = 0.7;
@@ -257,6 +256,7 @@ struct ArmsField {
 
   double theta(int i) const { return arms[i].bend; }
   double s1(int i) const { return s_mid - 0.5 * rho * std::abs(theta(i)); }
+  int arm_count() const { return static_cast<int>(arms.size()); }
   double axis_length(int i) const { return arms[i].length + arms[i].cap; }
 
   // Per-arm constants (filled by prepare()).
@@ -267,9 +267,8 @@ struct ArmsField {
   };
   std::vector<ArmConst> ac;
   void prepare() {
-    k = static_cast<int>(arms.size());
-    ac.resize(k);
-    for (int i = 0; i < k; ++i) {
+    ac.resize(arms.size());
+    for (int i = 0; i < arm_count(); ++i) {
       ArmConst& a = ac[i];
       const double ang = arms[i].azimuth;
       const double up = arms[i].elevation;
@@ -370,9 +369,9 @@ struct ArmsField {
   // and a constant stands in for it.
   std::vector<Vec3> box_lo, box_hi;
   void build_boxes() {
-    box_lo.assign(k, Vec3::Constant(1e300));
-    box_hi.assign(k, Vec3::Constant(-1e300));
-    for (int i = 0; i < k; ++i) {
+    box_lo.assign(arms.size(), Vec3::Constant(1e300));
+    box_hi.assign(arms.size(), Vec3::Constant(-1e300));
+    for (int i = 0; i < arm_count(); ++i) {
       for (int q = 0; q <= 200; ++q) {
         const Vec3 p = world(i, from_straight(i, axis_length(i) * q / 200.0, 0, 0));
         box_lo[i] = box_lo[i].cwiseMin(p);
@@ -389,8 +388,9 @@ struct ArmsField {
 
   double value(const Vec3& p) const {
     const double bx = p.x() / body_r, by = p.y() / body_r, bz = p.z() / (p.z() >= 0 ? body_rz : body_rz_below);
+    // One scale for both halves keeps the field continuous at z = 0 (the zero set is exact).
     double d = (std::sqrt(bx * bx + by * by + bz * bz) - 1.0) * body_rz;
-    for (int i = 0; i < k; ++i) d = smin(d, in_box(i, p) ? arm(i, p) : 1.0, blend);
+    for (int i = 0; i < arm_count(); ++i) d = smin(d, in_box(i, p) ? arm(i, p) : 1.0, blend);
     return d;
   }
 
@@ -1069,7 +1069,7 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
   if (!(field.body_r > 0 && field.body_rz > 0 && field.body_rz_below > 0))
     throw std::invalid_argument("arms_body: body sizes must be positive");
   field.prepare();
-  const int arm_count = field.k;
+  const int arm_count = field.arm_count();
   // bounding box from the body and sampled arm axes
   Vec3 lo(-field.body_r, -field.body_r, -std::max(field.body_rz, field.body_rz_below)), hi = -lo;
   for (int i = 0; i < arm_count; ++i)
@@ -1124,8 +1124,8 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
   // A bent arm is a rigid copy beyond its arc; a straight one beyond the body's blend.
   double rigid = INFINITY;
   for (int i = 0; i < arm_count; ++i) {
-    const double start = field.theta(i) != 0 ? field.s_mid + 0.5 * field.rho * std::abs(field.theta(i))
-                                             : field.body_r + field.blend;
+    const double start = field.ac[i].bent ? field.s_mid + 0.5 * field.rho * std::abs(field.theta(i))
+                                          : field.body_r + field.blend;
     rigid = std::min(rigid, field.axis_length(i) - start);
   }
   for (const ArmShape& a : arms)

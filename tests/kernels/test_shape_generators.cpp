@@ -338,7 +338,7 @@ TEST_CASE("tripod tips: identical arms are congruent, distinct arms are not", "[
   INFO("identical tips' weighted areas " << *imin << " .. " << *imax);
   CHECK(*imax / *imin - 1 < 0.01);
   // Distinct: a thicker arm carries more area near its tip (thickness ratios 1.67 and 1.7).
-  std::vector<double> d = areas[1];
+  const std::vector<double>& d = areas[1];
   INFO("distinct tips' weighted areas " << d[0] << ", " << d[1] << ", " << d[2]);
   CHECK(d[1] > 1.2 * d[0]);  // measured 1.43
   CHECK(d[2] > 1.2 * d[1]);  // measured 1.29
