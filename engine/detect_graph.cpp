@@ -24,7 +24,6 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
-#include <numeric>
 #include <set>
 #include <tuple>
 
@@ -35,6 +34,7 @@
 #include "io/sha256.h"
 #include "kernels/errors.h"
 #include "kernels/seed_coverage.h"
+#include "kernels/seed_order.h"
 #include "kernels/shape_generators.h"
 
 namespace rsym {
@@ -297,8 +297,16 @@ void find_candidates_stage(ShapeState& shape) {
   std::vector<int> chosen = thin(thinning, p.max_candidates);
   std::vector<int> targets = thin(p.target_spacing_fraction * p.radius(), num_samples);
   std::sort(targets.begin(), targets.end());
-  std::vector<int> rank(num_samples, num_samples);  // position in the rigidity order
-  for (std::size_t i = 0; i < chosen.size(); ++i) rank[chosen[i]] = static_cast<int>(i);
+  // Seed order between sources (kernels/seed_order.h): the candidates in rigidity order. The
+  // other sources (targets, through the symmetric closure) come after them: all tied, as
+  // before, when each source offers all its seeds at once; in rigidity order when sources take
+  // turns (octopus recall at 0.2 0.424 against 0.259 with them tied; README, "Seed order").
+  std::vector<int> rank(num_samples, num_samples);
+  int next_rank = 0;
+  for (int s : chosen) rank[s] = next_rank++;
+  if (p.seeds_per_source_turn > 0)
+    for (int s : non_slippable)
+      if (rank[s] == num_samples) rank[s] = next_rank++;
   std::sort(chosen.begin(), chosen.end());
   DiscreteCandidatesOptions candidates;
   candidates.radius = p.radius();
@@ -318,23 +326,15 @@ void find_candidates_stage(ShapeState& shape) {
   growing.max_region = p.max_region;
   growing.max_growth_distance = p.growth_radius_factor * p.radius();
   const std::vector<GeodesicRow>* rows = &shape.rows;
+  auto tables = std::make_shared<const RegionGrowingTables>(shape.rows);  // one copy for all threads
   shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
-      [rows, growing] { return RegionGrowingSolver(*rows, growing); });
+      [rows, tables, growing] { return RegionGrowingSolver(*rows, tables, growing); });
   SeedCoverageOptions coverage;
   coverage.position_tolerance = p.coverage_spacings * spacing;
   shape.coverage = std::make_unique<SeedCoverage>(shape.rows, coverage);
-  // Best seeds first: the most rigid source, then the closest descriptors, then the smallest
-  // disk-wide WKM mismatch. The map a good seed grows explains the worse seeds of the same
-  // symmetry, which are never grown.
-  const std::vector<RegionGrowingSeed>& seeds = shape.candidates.seeds;
-  shape.seed_order.resize(seeds.size());
-  std::iota(shape.seed_order.begin(), shape.seed_order.end(), 0);
-  std::stable_sort(shape.seed_order.begin(), shape.seed_order.end(), [&](int a, int b) {
-    if (rank[seeds[a].source] != rank[seeds[b].source]) return rank[seeds[a].source] < rank[seeds[b].source];
-    if (seeds[a].descriptor_distance != seeds[b].descriptor_distance)
-      return seeds[a].descriptor_distance < seeds[b].descriptor_distance;
-    return seeds[a].direction_distance < seeds[b].direction_distance;
-  });
+  // Best seeds first, sources taking turns (kernels/seed_order.h). The map a good seed grows
+  // explains the worse seeds of the same symmetry, which are never grown.
+  shape.seed_order = order_seeds(shape.candidates.seeds, rank, p.seeds_per_source_turn);
   shape.next_seed = 0;
 }
 

@@ -39,6 +39,9 @@ struct DetectParameters {
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
                                    // sample spacings of its image (kernels/seed_coverage.h)
+  int seeds_per_source_turn = 0;   // seed order: each source offers this many of its best seeds per
+                                   // turn, sources in rigidity order (0: all of a source's seeds
+                                   // before the next source's; README, "Seed order")
   int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most, best first (0: no bound)
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the

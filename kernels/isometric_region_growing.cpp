@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numeric>
 
 namespace rsym {
 namespace {
@@ -43,11 +44,54 @@ bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegio
 }
 
 int find_in_row(const GeodesicRow& row, int k) {
-  const auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), k);
-  return (it != row.neighbor.end() && *it == k) ? static_cast<int>(it - row.neighbor.begin()) : -1;
+  // Branch-free lower bound: growth does two of these per checked pair and candidate image,
+  // and the branches of std::lower_bound mispredict half the time (perf on cat0: the searches
+  // were about 40 % of growth).
+  const std::size_t size = row.neighbor.size();
+  if (size == 0) return -1;
+  const std::int32_t* base = row.neighbor.data();
+  for (std::size_t n = size; n > 1;) {
+    const std::size_t half = n / 2;
+    base = base[half] < k ? base + half : base;
+    n -= half;
+  }
+  const std::int32_t* found = base + (*base < k);
+  return (found != row.neighbor.data() + size && *found == k) ? static_cast<int>(found - row.neighbor.data()) : -1;
+}
+
+RegionGrowingTables::RegionGrowingTables(const std::vector<GeodesicRow>& rows) {
+  row_start.resize(rows.size() + 1, 0);
+  for (std::size_t i = 0; i < rows.size(); ++i) row_start[i + 1] = row_start[i] + rows[i].neighbor.size();
+  const std::size_t nnz = row_start.back();
+  log_xy.resize(2 * nnz);
+  direction_xy.resize(2 * nnz);
+  distance_order.resize(nnz);
+  ordered_distance.resize(nnz);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const GeodesicRow& row = rows[i];
+    for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
+      const std::size_t e = row_start[i] + j;
+      direction_xy[2 * e] = std::cos(row.angle[j]);
+      direction_xy[2 * e + 1] = std::sin(row.angle[j]);
+      log_xy[2 * e] = row.distance[j] * direction_xy[2 * e];
+      log_xy[2 * e + 1] = row.distance[j] * direction_xy[2 * e + 1];
+    }
+    int* order = distance_order.data() + row_start[i];
+    std::iota(order, order + row.neighbor.size(), 0);
+    std::sort(order, order + row.neighbor.size(), [&row](int u, int v) {
+      return row.distance[u] < row.distance[v] ||
+             (row.distance[u] == row.distance[v] && row.neighbor[u] < row.neighbor[v]);
+    });
+    for (std::size_t j = 0; j < row.neighbor.size(); ++j) ordered_distance[row_start[i] + j] = row.distance[order[j]];
+  }
 }
 
 RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
+                                         const RegionGrowingOptions& options)
+    : RegionGrowingSolver(rows, std::make_shared<const RegionGrowingTables>(rows), options) {}
+
+RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
+                                         std::shared_ptr<const RegionGrowingTables> tables,
                                          const RegionGrowingOptions& options)
     : rows_(rows),
       options_(options),
@@ -55,17 +99,9 @@ RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
       frame_offset_(rows.size(), 0.0),
       image_offset_(2 * rows.size(), 0.0),
       tried_(rows.size(), 0),
-      retry_queued_(rows.size(), 0) {
+      retry_queued_(rows.size(), 0),
+      tables_(std::move(tables)) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
-  row_start_.resize(rows.size() + 1, 0);
-  for (std::size_t i = 0; i < rows.size(); ++i) row_start_[i + 1] = row_start_[i] + rows[i].neighbor.size();
-  log_xy_.resize(2 * row_start_.back());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < rows[i].neighbor.size(); ++j) {
-      log_xy_[2 * (row_start_[i] + j)] = rows[i].distance[j] * std::cos(rows[i].angle[j]);
-      log_xy_[2 * (row_start_[i] + j) + 1] = rows[i].distance[j] * std::sin(rows[i].angle[j]);
-    }
-  }
 }
 
 void RegionGrowingSolver::reset() {
@@ -127,6 +163,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
   struct Check {
     double distance;  // d(x, b)
     int mapped;       // b
+    int entry;        // b's index in x's row
   };
   std::vector<Check> checks;
   struct Candidate {
@@ -163,19 +200,18 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     }
 
     // Mapped samples around x, nearest first: the anchor and the stretch checks.
+    // Nearest first (x's row in distance order); then keep an evenly spread subset over the
+    // distances: the far checks are what pin the rotation (a twist by dtheta moves a point at
+    // distance d by d dtheta), the near ones the position.
     const GeodesicRow& row_x = rows_[x];
     checks.clear();
-    for (std::size_t j = 0; j < row_x.neighbor.size(); ++j) {
+    const int* order_x = tables_->distance_order.data() + tables_->row_start[x];
+    for (std::size_t i = 0; i < row_x.neighbor.size(); ++i) {
+      const int j = order_x[i];
       const int b = row_x.neighbor[j];
-      if (image_of_[b] >= 0) checks.push_back({row_x.distance[j], b});
+      if (image_of_[b] >= 0) checks.push_back({row_x.distance[j], b, j});
     }
     if (checks.empty()) continue;
-    // Nearest first; then keep an evenly spread subset over the distances: the far checks
-    // are what pin the rotation (a twist by dtheta moves a point at distance d by d dtheta),
-    // the near ones the position.
-    std::sort(checks.begin(), checks.end(), [](const Check& u, const Check& v) {
-      return u.distance < v.distance || (u.distance == v.distance && u.mapped < v.mapped);
-    });
     if (checks.size() > static_cast<std::size_t>(options_.max_checks)) {
       const std::size_t total = checks.size(), keep = options_.max_checks;
       for (std::size_t i = 0; i < keep; ++i) checks[i] = checks[i * (total - 1) / (keep - 1)];
@@ -200,8 +236,20 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // f(a) itself is a candidate image when x is very close to a.
     // (Squared planar errors while ranking; the tolerance test below squares too.)
     candidates.push_back({px * px + py * py, fa});
-    const float* xy = log_xy_.data() + 2 * row_start_[fa];
-    for (std::size_t j = 0; j < row_fa.neighbor.size(); ++j) {
+    // Only entries whose distance from f(a) is within match_tolerance of d(a, x) can lie
+    // within match_tolerance of the prediction (|q - p| >= ||q| - |p||), and only those are
+    // ever tried (below): scan that band of f(a)'s row in distance order. The slack covers
+    // the float rounding of the stored coordinates; the top candidates within tolerance are
+    // the same as from the whole row.
+    const float* xy = tables_->log_xy.data() + 2 * tables_->row_start[fa];
+    const int* order_fa = tables_->distance_order.data() + tables_->row_start[fa];
+    const float* distance_fa = tables_->ordered_distance.data() + tables_->row_start[fa];
+    const double band = options_.match_tolerance + 1e-4 * table_radius;
+    const std::size_t band_begin =
+        std::lower_bound(distance_fa, distance_fa + row_fa.neighbor.size(), static_cast<float>(d_ax - band)) -
+        distance_fa;
+    for (std::size_t i = band_begin; i < row_fa.neighbor.size() && distance_fa[i] <= d_ax + band; ++i) {
+      const int j = order_fa[i];
       const double ex = xy[2 * j] - px, ey = xy[2 * j + 1] - py;
       candidates.push_back({ex * ex + ey * ey, row_fa.neighbor[j]});
     }
@@ -244,10 +292,11 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
         const int back = find_in_row(rows_[yb], y);
         double c_b = check.distance - row_y.distance[entry];
         if (back >= 0) {
-          c_b += std::cos(rows_[yb].angle[back]) * image_offset_[2 * check.mapped] +
-                 std::sin(rows_[yb].angle[back]) * image_offset_[2 * check.mapped + 1];
+          const float* u_back = tables_->direction_xy.data() + 2 * (tables_->row_start[yb] + back);
+          c_b += u_back[0] * image_offset_[2 * check.mapped] + u_back[1] * image_offset_[2 * check.mapped + 1];
         }
-        fit_.push_back({std::cos(row_y.angle[entry]), std::sin(row_y.angle[entry]), c_b});
+        const float* u = tables_->direction_xy.data() + 2 * (tables_->row_start[y] + entry);
+        fit_.push_back({u[0], u[1], c_b});
       }
       if (missing_violation || fit_.empty()) continue;
       // Least squares with a small ridge (2x2): (A^T A + l I) delta = -A^T c.
@@ -282,10 +331,9 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     std::complex<double> mean_rotation(0, 0);
     const GeodesicRow& row_best = rows_[best];
     for (const Check& check : checks) {
-      const int from_x = find_in_row(row_x, check.mapped);
       const int from_y = find_in_row(row_best, image_of_[check.mapped]);
-      if (from_x < 0 || from_y < 0) continue;
-      mean_rotation += std::polar(1.0, static_cast<double>(row_best.angle[from_y]) - orientation * row_x.angle[from_x]);
+      if (from_y < 0) continue;
+      mean_rotation += std::polar(1.0, static_cast<double>(row_best.angle[from_y]) - orientation * row_x.angle[check.entry]);
     }
     const double offset = std::abs(mean_rotation) > 0 ? wrap_angle(std::arg(mean_rotation))
                                                       : frame_offset_[a];
@@ -300,7 +348,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     const double ox = result.image_offset[2 * i], oy = result.image_offset[2 * i + 1];
     double nearest = ox * ox + oy * oy;
     int nearest_sample = y;
-    const float* xy = log_xy_.data() + 2 * row_start_[y];
+    const float* xy = tables_->log_xy.data() + 2 * tables_->row_start[y];
     for (std::size_t j = 0; j < rows_[y].neighbor.size(); ++j) {
       const double ex = xy[2 * j] - ox, ey = xy[2 * j + 1] - oy;
       if (ex * ex + ey * ey < nearest) {

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "kernels/discrete_candidates.h"
@@ -65,10 +66,25 @@ struct SymmetricSamplePair {
   float stretch;  // largest stretch recorded over the disk of `sample`
 };
 
+// Per table entry of the rows (nnz entries in all, row after row), computed once per shape
+// because every try of a sample scans whole rows; read-only, so one copy serves every thread's
+// solver.
+struct RegionGrowingTables {
+  explicit RegionGrowingTables(const std::vector<GeodesicRow>& rows);
+  std::vector<std::size_t> row_start;  // S + 1: row i's entries are [row_start[i], row_start[i+1])
+  std::vector<float> log_xy;           // nnz x 2: log-map coordinates d (cos a, sin a)
+  std::vector<float> direction_xy;     // nnz x 2: (cos a, sin a), float as cosf of the float angle
+  std::vector<int> distance_order;     // nnz: each row's entry indices by (distance, neighbour)
+  std::vector<float> ordered_distance; // nnz: each row's distances in that order (ascending)
+};
+
 // Reusable per-thread workspace (sized once for S samples, reset sparsely per seed).
 class RegionGrowingSolver {
  public:
   RegionGrowingSolver(const std::vector<GeodesicRow>& rows, const RegionGrowingOptions& options);
+  // Shares `tables`, which must have been built from `rows` (one copy for all threads).
+  RegionGrowingSolver(const std::vector<GeodesicRow>& rows, std::shared_ptr<const RegionGrowingTables> tables,
+                      const RegionGrowingOptions& options);
 
   GrownRegion grow(const RegionGrowingSeed& seed);
 
@@ -101,10 +117,7 @@ class RegionGrowingSolver {
     double ux, uy, c;  // one linearized distance residual c + (ux, uy) . delta
   };
   std::vector<FitRow> fit_;
-  // Log-map coordinates of every table entry, d (cos a, sin a), row after row (nnz x 2):
-  // computed once, since every prediction scans a whole row.
-  std::vector<std::size_t> row_start_;
-  std::vector<float> log_xy_;
+  std::shared_ptr<const RegionGrowingTables> tables_;
 };
 
 // The spacing the samples actually have: the median over rows of the nearest neighbour's

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <random>
 
 #include <Eigen/Geometry>
 #include <tbb/global_control.h>
@@ -229,6 +231,46 @@ TEST_CASE("region growing is deterministic and independent of the thread count",
   CHECK(first.region == again.region);
   CHECK(first.image == again.image);
   CHECK(first.region == fresh.region);
+}
+
+TEST_CASE("solvers sharing one RegionGrowingTables grow what a solver with its own tables grows",
+          "[region-growing][determinism]") {
+  const ArmsFixture& f = straight_arms();
+  const auto tables = std::make_shared<const RegionGrowingTables>(f.rows);
+  RegionGrowingSolver own(f.rows, f.options()), shared_a(f.rows, tables, f.options()), shared_b(f.rows, tables, f.options());
+  for (const auto& [i, j] : {std::pair{0, 2}, std::pair{4, 1}}) {
+    const GrownRegion expected = own.grow(f.true_seed(i, j));
+    const GrownRegion a = shared_a.grow(f.true_seed(i, j)), b = shared_b.grow(f.true_seed(i, j));
+    REQUIRE(expected.region.size() > 100);  // the tip region, not a stalled seed
+    CHECK(a.region == expected.region);
+    CHECK(a.image == expected.image);
+    CHECK(a.image_offset == expected.image_offset);
+    CHECK(b.region == expected.region);
+    CHECK(own.symmetric_pairs(expected).size() == shared_a.symmetric_pairs(a).size());
+  }
+}
+
+TEST_CASE("find_in_row agrees with std::lower_bound on sorted rows", "[region-growing]") {
+  // find_in_row is a branch-free binary search (growth's hot loop); the reference is the
+  // standard library's, on rows of every size from empty to a few hundred entries.
+  std::mt19937 random(7);
+  long checked = 0, found = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    GeodesicRow row;
+    const int size = trial % 300;
+    for (int i = 0; i < size; ++i) row.neighbor.push_back(static_cast<int>(random() % 1000));
+    std::sort(row.neighbor.begin(), row.neighbor.end());
+    row.neighbor.erase(std::unique(row.neighbor.begin(), row.neighbor.end()), row.neighbor.end());
+    for (int k = -1; k <= 1000; k += 1 + trial % 7) {
+      const auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), k);
+      const int expected = (it != row.neighbor.end() && *it == k) ? static_cast<int>(it - row.neighbor.begin()) : -1;
+      REQUIRE(find_in_row(row, k) == expected);
+      ++checked;
+      found += expected >= 0;
+    }
+  }
+  CHECK(found > checked / 10);  // both outcomes are exercised
+  CHECK(found < checked);
 }
 
 TEST_CASE("bent arms: a seed between two bent tips grows a region that pairs them", "[region-growing]") {
