@@ -26,7 +26,9 @@ struct DetectParameters {
   double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable
                                    // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
                                    // a seed's target must be the sample nearest the true image)
-  double wks_tolerance = 0.07;      // tau: scale-free WKS distance of kept point pairs
+  double wks_tolerance = 0.15;      // tau: scale-free WKS distance of kept point pairs (with sources
+                                   // taking turns; 0.07 suited only the default order before:
+                                   // README, "Seed order")
   int best_matches = 8;            // k: each candidate keeps its k best targets within tau
   double wks_max_energy_factor = 1.0;  // top of the WKS energy grid, E_max = min(f / h^2, (8 / r)^2)
                                    // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: README)
@@ -39,9 +41,9 @@ struct DetectParameters {
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
                                    // sample spacings of its image (kernels/seed_coverage.h)
-  int seeds_per_source_turn = 0;   // seed order: each source offers this many of its best seeds per
+  int seeds_per_source_turn = 1;   // seed order: each source offers this many of its best seeds per
                                    // turn, sources in rigidity order (0: all of a source's seeds
-                                   // before the next source's; README, "Seed order")
+                                   // before the next source's, the order before; README, "Seed order")
   int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most, best first (0: no bound)
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
