@@ -26,9 +26,8 @@ struct DetectParameters {
   double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable
                                    // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
                                    // a seed's target must be the sample nearest the true image)
-  double wks_tolerance = 0.15;      // tau: scale-free WKS distance of kept point pairs (with sources
-                                   // taking turns; 0.07 suited only the default order before:
-                                   // README, "Seed order")
+  double wks_tolerance = 0.15;      // tau: scale-free WKS distance of kept point pairs (0.07 until
+                                   // sources took turns in the seed order: README, "Seed order")
   int best_matches = 8;            // k: each candidate keeps its k best targets within tau
   double wks_max_energy_factor = 1.0;  // top of the WKS energy grid, E_max = min(f / h^2, (8 / r)^2)
                                    // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: README)
