@@ -21,6 +21,7 @@
 // the shape, so one bad mesh never cancels the graph (an escaping exception would).
 #include "engine/detect_graph.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -300,7 +301,7 @@ void find_candidates_stage(ShapeState& shape) {
   // Seed order between sources (kernels/seed_order.h): the candidates in rigidity order. The
   // other sources (targets, through the symmetric closure) come after them: all tied, as
   // before, when each source offers all its seeds at once; in rigidity order when sources take
-  // turns (octopus recall at 0.2 0.424 against 0.259 with them tied; README, "Seed order").
+  // turns (octopus recall at 0.2 0.424 against 0.259 with them tied; docs/DISCRETE.md, "Seed order and tau").
   std::vector<int> rank(num_samples, num_samples);
   int next_rank = 0;
   for (int s : chosen) rank[s] = next_rank++;
@@ -313,6 +314,8 @@ void find_candidates_stage(ShapeState& shape) {
   candidates.max_directions_per_pair = p.alignments_per_pair;
   candidates.max_descriptor_distance = p.wks_tolerance;
   candidates.best_matches_per_sample = p.best_matches;
+  candidates.context_radius = p.context_rings > 0 ? p.table_radius() : 0.0;
+  candidates.context_rings = std::max(1, p.context_rings);
   candidates.wave_kernel.max_energy_factor = p.wks_max_energy_factor;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
                                               chosen, candidates, targets);

@@ -20,17 +20,20 @@ struct DetectParameters {
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
   double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; with
                                    // every disk checked pair by pair, 1 loses the posed shapes'
-                                   // maps (README, "Every reported disk keeps Eq. 2")
+                                   // maps (docs/DISCRETE.md, "Region growing")
   double candidate_spacing_fraction = 1.0;  // non-slippable samples are thinned to r apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
   double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable
                                    // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
                                    // a seed's target must be the sample nearest the true image)
   double wks_tolerance = 0.15;      // tau: scale-free WKS distance of kept point pairs (0.07 until
-                                   // sources took turns in the seed order: README, "Seed order")
+                                   // sources took turns in the seed order: docs/DISCRETE.md)
   int best_matches = 8;            // k: each candidate keeps its k best targets within tau
   double wks_max_energy_factor = 1.0;  // top of the WKS energy grid, E_max = min(f / h^2, (8 / r)^2)
-                                   // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: README)
+                                   // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: docs/DISCRETE.md)
+  int context_rings = 8;           // a source's kept targets are ranked by their geodesic ring
+                                   // profiles over R_t, in this many rings, before WKS (0: by WKS
+                                   // alone, the order before; kernels/geodesic_ring_profile.h)
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
   double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed (cost bound;
                                    // pairs need their whole r-disk inside, so >= 2 r; TOSCA's
@@ -42,13 +45,12 @@ struct DetectParameters {
                                    // sample spacings of its image (kernels/seed_coverage.h)
   int seeds_per_source_turn = 1;   // seed order: each source offers this many of its best seeds per
                                    // turn, sources in rigidity order (0: all of a source's seeds
-                                   // before the next source's, the order before; README, "Seed order")
+                                   // before the next source's, the order before; docs/DISCRETE.md)
   int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most, best first (0: no bound)
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
-                                   // work, not on the seeds: where seeds stall early (TOSCA, ~40
-                                   // samples each) all of them grow; where most disks match (the
-                                   // arms body, ~300 each) the best ~800 do.
+                                   // work, not on the seeds; it binds on every benchmark set
+                                   // (TOSCA grows a median of 1,392 of 9,975 seeds; README).
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

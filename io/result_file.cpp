@@ -123,13 +123,14 @@ void ResultFileWriter::write_slippage(const SlippageRecord& record) {
 void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
   const DiscreteCandidates& c = *record.candidates;
   std::vector<double> candidates;
-  candidates.reserve(3 * c.pairs_after_descriptor.size());
+  candidates.reserve(4 * c.pairs_after_descriptor.size());
   for (const CandidatePair& pair : c.pairs_after_descriptor) {
     candidates.push_back(pair.source);
     candidates.push_back(pair.target);
     candidates.push_back(pair.descriptor_distance);
+    candidates.push_back(pair.context_distance);
   }
-  file_->write_dataset("/discrete/candidates", candidates, 3);
+  file_->write_dataset("/discrete/candidates", candidates, 4);
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
   file_->write_dataset("/discrete/candidate_samples", candidate_samples);
   file_->write_attribute("/discrete", "epsilon", record.epsilon);

@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "kernels/errors.h"
+#include "kernels/geodesic_ring_profile.h"
 
 namespace rsym {
 
@@ -225,7 +226,8 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   if (!(options.max_descriptor_distance >= 0) || !(options.direction_tolerance >= 0) ||
       !(options.match_separation >= 0) || !(options.min_pair_distance >= 0) ||
       !(options.direction_distance_tolerance >= 0) || !(options.angle_cluster_tolerance >= 0) ||
-      !(options.min_direction_radius >= 0 && options.min_direction_radius < 1))
+      !(options.min_direction_radius >= 0 && options.min_direction_radius < 1) ||
+      !(options.context_radius >= 0) || (options.context_radius > 0 && options.context_rings < 1))
     throw InvalidInputException("find_discrete_candidates: invalid threshold");
   if (rows.size() != sample_vertex.size())
     throw InvalidInputException("find_discrete_candidates: one geodesic row per sample required");
@@ -344,6 +346,18 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   for (const auto& o : ordered)
     result.pairs_after_descriptor.push_back(
         {described[o.first.first], described[o.first.second], o.second});
+  // The context of each kept pair: its two samples' geodesic ring profiles, compared.
+  if (options.context_radius > 0) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, result.pairs_after_descriptor.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t p = range.begin(); p < range.end(); ++p) {
+                          CandidatePair& pair = result.pairs_after_descriptor[p];
+                          pair.context_distance = ring_profile_distance(
+                              geodesic_ring_profile(rows[pair.source], options.context_radius, options.context_rings),
+                              geodesic_ring_profile(rows[pair.target], options.context_radius, options.context_rings));
+                        }
+                      });
+  }
 
   // 3. Direction pruning (Eq. 12-13) per kept pair, then alignment scoring and refinement.
   const int num_pairs = static_cast<int>(ordered.size());
@@ -439,9 +453,9 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
         for (const AngleCandidate& d : distinct) {
           if (emitted >= options.max_directions_per_pair || d.mismatch > options.max_alignment_mismatch) break;
           ++emitted;
-          pair_seeds[p].push_back({result.pairs_after_descriptor[p].source, result.pairs_after_descriptor[p].target,
-                                   d.angle, orientation, result.pairs_after_descriptor[p].descriptor_distance,
-                                   d.mismatch});
+          const CandidatePair& pair = result.pairs_after_descriptor[p];
+          pair_seeds[p].push_back({pair.source, pair.target, d.angle, orientation, pair.descriptor_distance,
+                                   d.mismatch, pair.context_distance});
         }
       }
     }

@@ -71,12 +71,16 @@ struct RegionGrowingSeed {
   int orientation;             // +1 or -1
   double descriptor_distance;  // WKS distance of (source, target) (point pruning, Eq. 11 at x = y)
   double direction_distance = 0;  // disk-wide WKM mismatch E of the alignment (see file comment)
+  double context_distance = 0;    // ring profile distance of (source, target), 0 when not computed
 };
 
 struct CandidatePair {
   int source;
   int target;
   double descriptor_distance;  // wave_kernel_signature_distance of the two local WKS
+  // ring_profile_distance of the two geodesic ring profiles (geodesic_ring_profile.h) over
+  // context_radius; 0 when context_radius is 0. It orders seeds (seed_order.h), never prunes.
+  double context_distance = 0;
 };
 
 struct DiscreteCandidatesOptions {
@@ -106,6 +110,15 @@ struct DiscreteCandidatesOptions {
   // R_t, since farther pairs are not listed). Samples not listed in row s, in particular
   // samples of other connected components, are always paired.
   double min_pair_distance = 0;
+
+  // --- Context of a kept pair (beyond the paper; geodesic_ring_profile.h).
+  // Radius (mesh units) of the geodesic ring profiles compared for every kept pair; must not
+  // exceed the table's R_t (the rows hold nothing farther). 0 (the kernel's default) skips
+  // them. The engine passes R_t = 2 r.
+  double context_radius = 0;
+  // Rings of the profile. 8: rings of r/4 at R_t = 2 r, about 2.5 sample spacings wide, so a
+  // ring's count varies by a few samples where the sampling does, not by the placement of one.
+  int context_rings = 8;
 
   // --- Direction pruning (Eq. 12-13).
   // tau_d: relative L2 distance between the WKM vectors (over the energies) of the two points

@@ -144,8 +144,8 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       if (tried_[k]) {
         // k was rejected before. Now x, within R_t of it, is in V, so k's checks (spread over
         // the mapped samples within R_t) and anchor differ: try k again. No cap: with 3 tries
-        // V kept pinholes, and one pinhole removes every pair whose r-disk contains it (README,
-        // "Region growing": TOSCA subset recall at 0.2 from 0.16 to 0.41). One queued retry
+        // V kept pinholes, and one pinhole removes every pair whose r-disk contains it (docs/DISCRETE.md,
+        // "Where TOSCA's true seeds were lost": TOSCA subset recall at 0.2 from 0.16 to 0.41). One queued retry
         // covers all the joins until it is popped.
         if (retry_queued_[k]) continue;
         retry_queued_[k] = 1;

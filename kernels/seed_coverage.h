@@ -8,7 +8,7 @@
 // tolerances) the same map, so growing it again finds the same region and the same pairs.
 // Skipping such seeds is what makes region growing affordable: on the arms body, 77 % of the
 // ~23k seeds that survive pruning are accepted, and each takes ~0.3 s to grow, almost all of
-// them copies of a few dozen distinct maps (measured, README).
+// them copies of a few dozen distinct maps (measured on the arms body when coverage was added).
 #pragma once
 
 #include <vector>

@@ -8,6 +8,8 @@ namespace rsym {
 std::vector<int> order_seeds(const std::vector<RegionGrowingSeed>& seeds, const std::vector<int>& source_rank,
                              int seeds_per_turn) {
   auto better_for_source = [&](int a, int b) {
+    if (seeds[a].context_distance != seeds[b].context_distance)
+      return seeds[a].context_distance < seeds[b].context_distance;
     if (seeds[a].descriptor_distance != seeds[b].descriptor_distance)
       return seeds[a].descriptor_distance < seeds[b].descriptor_distance;
     return seeds[a].direction_distance < seeds[b].direction_distance;

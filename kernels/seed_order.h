@@ -2,14 +2,16 @@
 //
 // Growth has a per-shape budget (engine/detect_parameters.h: max_grown_samples), so the order
 // decides which seeds are grown at all. A seed's own quality comes from its source's
-// candidates: descriptor distance (WKS, Eq. 11 at x = y), then the disk-wide WKM mismatch of
-// its alignment (Eq. 12-13). Between sources, the more rigid source goes first (Section 3.2).
+// candidates: the context distance of its pair (geodesic ring profiles over R_t,
+// geodesic_ring_profile.h; 0 for every seed when it is off), then the descriptor distance
+// (WKS, Eq. 11 at x = y), then the disk-wide WKM mismatch of its alignment (Eq. 12-13).
+// Between sources, the more rigid source goes first (Section 3.2).
 //
 // Sources take turns: each offers its `seeds_per_turn` best seeds not offered yet, every
 // source in rigidity order, before any source offers more. With seeds_per_turn 0 a source
 // offers all of its seeds in its one turn (the order rsym used before). Taking turns spends
 // the budget over the whole shape: on SCAPE mesh000 all seeds of one source first grew 1,296
-// seeds from 13 of its 225 sources before the budget ran out (README, "Seed order").
+// seeds from 13 of its 225 sources before the budget ran out (docs/DISCRETE.md, "Seed order and tau").
 #pragma once
 
 #include <vector>

@@ -140,7 +140,7 @@ struct WaveKernelOptions {
   //    farther-than-2r samples by WKS distance (median; distance 0.23 against 0.67 for a
   //    random pair); at factor 4 it ranks at the 0.1th (0.06 against 0.21) but the arms tips no
   //    longer separate (ratio 1.2). The factor stays 1; rsym detect --wks-max-energy-factor
-  //    overrides it (measured in the README).
+  //    overrides it (measured in docs/DISCRETE.md).
   //  * (8 / r)^2: on fine meshes (r / h > 8) the grid stops at a fixed multiple of the disk's
   //    own frequency (Weyl: ~20 interior eigenvalues below it), so the number of eigenpairs a
   //    patch needs -- hence the cost -- stays bounded (~50) however fine the mesh, and the

@@ -281,7 +281,7 @@ TEST_CASE("tripod with identical arms (r = 0.4 R): every ordered pair of tips is
 // are non-slippable, candidate pairs survive the pruning, and their seeds are grown; growth
 // stops before any disk can be reported. (The built-in bumpy sphere cannot serve: measured
 // from its table, its far disks lie within epsilon of a round sphere's, so by Definition 2
-// they are symmetric; README, "A shape without repeated parts".)
+// they are symmetric; docs/DISCRETE.md, "The shape without repeated parts".)
 TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r", "[engine][discrete]") {
   const fs::path& results = detect_output("tripod-distinct", kTripodOptions);
   const DiscreteOutput out = read_output(results);

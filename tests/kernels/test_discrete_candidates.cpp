@@ -17,6 +17,8 @@
 #include <tbb/global_control.h>
 
 #include "kernels/discrete_candidates.h"
+#include "kernels/errors.h"
+#include "kernels/geodesic_ring_profile.h"
 #include "kernels/local_geodesics.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/shape_generators.h"
@@ -203,6 +205,7 @@ TEST_CASE("discrete candidates: every tip pair keeps a seed with the true alignm
   for (const CandidatePair& p : c.pairs_after_descriptor) {
     CHECK(table_distance(s, p.source, p.target) > 2 * s.r);
     CHECK(p.descriptor_distance <= 0.07);
+    CHECK(p.context_distance == 0.0);  // off by default in the kernel's options
     CHECK(std::binary_search(c.pairs_after_descriptor.begin(), c.pairs_after_descriptor.end(),
                              CandidatePair{p.target, p.source, 0}, [](const CandidatePair& x, const CandidatePair& y) {
                                return x.source != y.source ? x.source < y.source : x.target < y.target;
@@ -290,14 +293,16 @@ TEST_CASE("discrete candidates: sparse sources find the true images among dense 
 
 TEST_CASE("discrete candidates: deterministic for any thread count", "[discrete_candidates]") {
   const Setup& s = straight_setup();
+  DiscreteCandidatesOptions options = default_options(s);
+  options.context_radius = 2 * s.r;
   DiscreteCandidates one, two;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, default_options(s));
+    one = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options);
   }
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, default_options(s));
+    two = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options);
   }
   REQUIRE(one.seeds.size() == two.seeds.size());
   for (std::size_t k = 0; k < one.seeds.size(); ++k) {
@@ -306,9 +311,44 @@ TEST_CASE("discrete candidates: deterministic for any thread count", "[discrete_
     CHECK(one.seeds[k].orientation == two.seeds[k].orientation);
     CHECK(one.seeds[k].angle == two.seeds[k].angle);
     CHECK(one.seeds[k].descriptor_distance == two.seeds[k].descriptor_distance);
+    CHECK(one.seeds[k].context_distance == two.seeds[k].context_distance);
   }
   CHECK(one.pairs_considered == two.pairs_considered);
   CHECK(one.direction_pairs == two.direction_pairs);
+}
+
+// The context distance (kernels/geodesic_ring_profile.h) of every kept pair is that of its two
+// samples' ring profiles over R_t. (It tells apart which part of a shape a sample lies on, not
+// where on one part: on these tips, pairs at corresponding places average 0.053 and pairs
+// offset by r/4 or more 0.057, where the WKS differs by 1.6x. So it orders seeds and never
+// prunes.)
+TEST_CASE("discrete candidates: the context distance of the kept pairs", "[discrete_candidates]") {
+  const Setup& s = straight_setup();
+  DiscreteCandidatesOptions options = default_options(s);
+  options.context_radius = 2 * s.r;
+  const DiscreteCandidates c = timed_run(s, options, "straight, context");
+  REQUIRE(!c.pairs_after_descriptor.empty());
+  int positive = 0;
+  for (const CandidatePair& p : c.pairs_after_descriptor) {
+    const double expected = ring_profile_distance(geodesic_ring_profile(s.rows[p.source], 2 * s.r, 8),
+                                                  geodesic_ring_profile(s.rows[p.target], 2 * s.r, 8));
+    CHECK(p.context_distance == expected);
+    positive += p.context_distance > 0;
+  }
+  CHECK(positive > 0);
+  // Every seed carries its pair's context distance.
+  for (const RegionGrowingSeed& seed : c.seeds) {
+    const auto it = std::lower_bound(c.pairs_after_descriptor.begin(), c.pairs_after_descriptor.end(),
+                                     CandidatePair{seed.source, seed.target, 0},
+                                     [](const CandidatePair& x, const CandidatePair& y) {
+                                       return x.source != y.source ? x.source < y.source : x.target < y.target;
+                                     });
+    REQUIRE(it != c.pairs_after_descriptor.end());
+    CHECK(seed.context_distance == it->context_distance);
+  }
+  options.context_rings = 0;
+  CHECK_THROWS_AS(find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options),
+                  InvalidInputException);
 }
 
 TEST_CASE("discrete candidates: invalid options and empty input", "[discrete_candidates]") {

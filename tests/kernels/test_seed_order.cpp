@@ -87,3 +87,16 @@ TEST_CASE("the seed order is a permutation and does not depend on the seeds' inp
     }
   }
 }
+
+TEST_CASE("the context distance ranks a source's seeds before the descriptor distance", "[seed-order]") {
+  // Source 5's four seeds: by WKS 103 (0.10) would lead, but 106 (0.40) has the closest
+  // context. The other sources keep their order: their contexts tie.
+  auto seeds = example_seeds();
+  for (auto& seed : seeds) seed.context_distance = 0.5;
+  seeds[6].context_distance = 0.1;  // target 106
+  seeds[8].context_distance = 0.2;  // target 108
+  CHECK(targets_in_order(seeds, order_seeds(seeds, example_ranks(), 0)) ==
+        std::vector<int>{106, 108, 103, 101, 105, 102, 104, 107, 100});
+  CHECK(targets_in_order(seeds, order_seeds(seeds, example_ranks(), 1)) ==
+        std::vector<int>{106, 105, 104, 108, 102, 107, 103, 100, 101});
+}
