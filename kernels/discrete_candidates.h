@@ -116,8 +116,10 @@ struct DiscreteCandidatesOptions {
   // exceed the table's R_t (the rows hold nothing farther). 0 (the kernel's default) skips
   // them. The engine passes R_t = 2 r.
   double context_radius = 0;
-  // Rings of the profile. 8: rings of r/4 at R_t = 2 r, about 2.5 sample spacings wide, so a
-  // ring's count varies by a few samples where the sampling does, not by the placement of one.
+  // Rings of the profile. 8: rings r/4 wide at R_t = 2 r (2.5 s; one to one and a half edges
+  // on the benchmark meshes, where every vertex is a sample), so a ring holds tens of samples
+  // and one sample's placement barely moves it. Only 8 was measured on TOSCA. On SCAPE mesh000,
+  // 16 rings put the true target first for 4 of 7 sources, 8 rings for 3.
   int context_rings = 8;
 
   // --- Direction pruning (Eq. 12-13).

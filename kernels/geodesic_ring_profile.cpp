@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kernels/errors.h"
+#include "kernels/wave_kernel.h"
 
 namespace rsym {
 
@@ -23,14 +24,11 @@ std::vector<double> geodesic_ring_profile(const GeodesicRow& row, double max_dis
 
 double ring_profile_distance(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) throw InvalidInputException("ring_profile_distance: profiles differ in size");
-  double diff = 0, norm_a = 0, norm_b = 0;
-  for (std::size_t j = 0; j < a.size(); ++j) {
-    diff += (a[j] - b[j]) * (a[j] - b[j]);
-    norm_a += a[j] * a[j];
-    norm_b += b[j] * b[j];
-  }
-  const double denominator = std::sqrt(norm_a) + std::sqrt(norm_b);
-  return denominator > 0 ? std::sqrt(diff) / denominator : 0.0;
+  // The same relative L2 distance as the WKS's, computed by it.
+  const auto as_vector = [](const std::vector<double>& p) {
+    return Eigen::Map<const Eigen::VectorXd>(p.data(), static_cast<Eigen::Index>(p.size())).eval();
+  };
+  return wave_kernel_signature_distance(as_vector(a), as_vector(b));
 }
 
 }  // namespace rsym

@@ -28,7 +28,8 @@ namespace rsym {
 // j * R_t / rings < d(row, k) <= (j + 1) * R_t / rings (d = 0 falls into ring 0).
 std::vector<double> geodesic_ring_profile(const GeodesicRow& row, double max_distance, int rings);
 
-// Scale-free distance ||a - b|| / (||a|| + ||b||) of two profiles of equal size, in [0, 1]:
+// Scale-free distance ||a - b|| / (||a|| + ||b||) of two profiles of equal size (the WKS's,
+// wave_kernel_signature_distance), in [0, 1]:
 // 0 for equal profiles (and for two empty ones), 1 when exactly one is empty, at least
 // 1/sqrt(2) when they have no ring in common. Scaling both by one factor (a denser sampling of
 // the same surface) leaves it unchanged, as for the WKS distance.
