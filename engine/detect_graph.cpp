@@ -315,7 +315,7 @@ void find_candidates_stage(ShapeState& shape) {
   candidates.max_descriptor_distance = p.wks_tolerance;
   candidates.best_matches_per_sample = p.best_matches;
   candidates.context_radius = p.context_rings > 0 ? p.table_radius() : 0.0;
-  candidates.context_rings = std::max(1, p.context_rings);
+  candidates.context_rings = p.context_rings;  // checked by the kernel only when the radius is > 0
   candidates.wave_kernel.max_energy_factor = p.wks_max_energy_factor;
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
                                               chosen, candidates, targets);
