@@ -29,7 +29,7 @@
 
 #include "io/mesh_reader.h"
 #include "kernels/halfedge_mesh.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/shape_generators.h"
 #include "kernels/slippage_analysis.h"
@@ -109,8 +109,8 @@ int main(int argc, char** argv) {
   const double f_a = std::min(0.5, std::sqrt(360.0 / V));
   const double r_a = f_a * R;
   auto t0 = Clock::now();
-  const std::vector<rsym::GeodesicRow> rows_a =
-      rsym::compute_geodesic_rows(mesh, sample_vertex, 2 * r_a);
+  const rsym::GeodesicTable rows_a =
+      rsym::compute_geodesic_table(mesh, sample_vertex, {2 * r_a});
   std::printf("\n(a) r = %.3f R (%.3f), geodesic rows to 2r in %.2f s\n", f_a, r_a,
               seconds_since(t0));
   rsym::SlippageOptions options;
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   std::printf("    %6s %6s %12s %12s\n", "r/R", "2n", "dense ms", "lanczos ms");
   for (double f : {0.06, 0.08, 0.1, 0.12, 0.14, 0.17}) {
     const double r = f * R;
-    const std::vector<rsym::GeodesicRow> rows = rsym::compute_geodesic_rows(mesh, sample_vertex, r);
+    const rsym::GeodesicTable rows = rsym::compute_geodesic_table(mesh, sample_vertex, {r});
     rsym::SlippageOptions dense_opt, lanczos_opt;
     dense_opt.radius = lanczos_opt.radius = r;
     dense_opt.dense_below = 1 << 30;
@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
 
   // ---------------------------------------------------------------- (b) the whole stage
   const double r_b = 0.1 * R;
-  const std::vector<rsym::GeodesicRow> rows_b =
-      rsym::compute_geodesic_rows(mesh, sample_vertex, 2 * r_b);
+  const rsym::GeodesicTable rows_b =
+      rsym::compute_geodesic_table(mesh, sample_vertex, {2 * r_b});
   options.radius = r_b;
   double time1 = 0, time2 = 0;
   rsym::SlippageResult res1, res2;

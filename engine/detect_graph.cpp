@@ -33,6 +33,7 @@
 #include "io/mesh_reader.h"
 #include "io/result_file.h"
 #include "io/sha256.h"
+#include "kernels/candidate_selection.h"
 #include "kernels/errors.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/seed_order.h"
@@ -250,65 +251,18 @@ ResultFileWriter& ensure_open(ResultWriterState::OpenFile& slot, ShapeState& sha
   return *slot.file;
 }
 
-void write_block(ResultFileWriter& file, ShapeState& shape, int block) {
-  const int rows_per_block = shape.job.parameters.rows_per_block;
-  const int begin = block * rows_per_block;
-  const int end = std::min<int>(begin + rows_per_block, static_cast<int>(shape.rows.size()));
-  file.append_geodesic_rows(shape.rows.data() + begin, end - begin);
-}
-
-// Section 4.1: the non-slippable samples, thinned to candidate_spacing apart (the paper, too,
-// "samples a subset of the surface points left after removing all slippable points"), then
-// point and direction pruning into seeds.
+// Section 4.1: the non-slippable samples thinned into sources and targets
+// (kernels/candidate_selection.h), then point and direction pruning into seeds.
 void find_candidates_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  const int num_samples = static_cast<int>(shape.rows.size());
-  std::vector<int> non_slippable;
-  for (int s = 0; s < num_samples; ++s)
-    if (shape.slippability[s] == 0) non_slippable.push_back(s);
-  shape.non_slippable_samples = static_cast<int>(non_slippable.size());
-  // Most rigid first: the larger the third eigenvalue mu3 of Eq. 9, the farther the disk is
-  // from any continuous isometry (Section 3.2), and the more distinctive its descriptor. On the
-  // arms body the tips have median mu3 1.5e-3 to 2.2e-3, the body 2.8e-4 (measured).
-  const double thinning = p.candidate_spacing_fraction * p.radius();
-  const int third = std::min<int>(2, static_cast<int>(shape.slippage.eigenvalues.cols()) - 1);
-  auto rigidity = [&](int s) {
-    const double mu3 = third >= 0 ? shape.slippage.eigenvalues(s, third) : 0.0;
-    return std::isfinite(mu3) ? mu3 : 0.0;
-  };
-  std::stable_sort(non_slippable.begin(), non_slippable.end(),
-                   [&](int a, int b) { return rigidity(a) > rigidity(b); });
-  // Greedy thinning in rigidity order: a sample is taken unless a taken one lies closer than
-  // `spacing` (0 takes every sample), up to `cap` samples.
-  auto thin = [&](double spacing, int cap) {
-    std::vector<char> taken(num_samples, 0);
-    std::vector<int> kept;
-    for (int s : non_slippable) {
-      if (static_cast<int>(kept.size()) >= cap) break;
-      const GeodesicRow& row = shape.rows[s];
-      bool near_taken = false;
-      for (std::size_t j = 0; j < row.neighbor.size() && !near_taken; ++j)
-        near_taken = row.distance[j] < spacing && taken[row.neighbor[j]];
-      if (near_taken) continue;
-      taken[s] = 1;
-      kept.push_back(s);
-    }
-    return kept;
-  };
-  std::vector<int> chosen = thin(thinning, p.max_candidates);
-  std::vector<int> targets = thin(p.target_spacing_fraction * p.radius(), num_samples);
-  std::sort(targets.begin(), targets.end());
-  // Seed order between sources (kernels/seed_order.h): the candidates in rigidity order. The
-  // other sources (targets, through the symmetric closure) come after them: all tied, as
-  // before, when each source offers all its seeds at once; in rigidity order when sources take
-  // turns (octopus recall at 0.2 0.424 against 0.259 with them tied; docs/DISCRETE.md, "Seed order and tau").
-  std::vector<int> rank(num_samples, num_samples);
-  int next_rank = 0;
-  for (int s : chosen) rank[s] = next_rank++;
-  if (p.seeds_per_source_turn > 0)
-    for (int s : non_slippable)
-      if (rank[s] == num_samples) rank[s] = next_rank++;
-  std::sort(chosen.begin(), chosen.end());
+  CandidateSelectionOptions selection_options;
+  selection_options.candidate_spacing = p.candidate_spacing_fraction * p.radius();
+  selection_options.max_candidates = p.max_candidates;
+  selection_options.target_spacing = p.target_spacing_fraction * p.radius();
+  selection_options.rank_every_source = p.seeds_per_source_turn > 0;
+  const CandidateSelection selection =
+      select_candidates(shape.table, shape.slippability, shape.slippage.eigenvalues, selection_options);
+  shape.non_slippable_samples = static_cast<int>(selection.non_slippable.size());
   DiscreteCandidatesOptions candidates;
   candidates.radius = p.radius();
   candidates.max_directions_per_pair = p.alignments_per_pair;
@@ -317,9 +271,9 @@ void find_candidates_stage(ShapeState& shape) {
   candidates.context_radius = p.context_rings > 0 ? p.table_radius() : 0.0;
   candidates.context_rings = p.context_rings;  // checked by the kernel only when the radius is > 0
   candidates.wave_kernel.max_energy_factor = p.wks_max_energy_factor;
-  shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.rows,
-                                              chosen, candidates, targets);
-  const double spacing = effective_sample_spacing(shape.rows);
+  shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,
+                                              selection.candidates, candidates, selection.targets);
+  const double spacing = effective_sample_spacing(shape.table);
   shape.epsilon = p.epsilon_factor * spacing;
   RegionGrowingOptions growing;
   growing.radius = p.radius();
@@ -328,16 +282,15 @@ void find_candidates_stage(ShapeState& shape) {
   growing.spacing = spacing;
   growing.max_region = p.max_region;
   growing.max_growth_distance = p.growth_radius_factor * p.radius();
-  const std::vector<GeodesicRow>* rows = &shape.rows;
-  auto tables = std::make_shared<const RegionGrowingTables>(shape.rows);  // one copy for all threads
+  const GeodesicTable* table = &shape.table;
   shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
-      [rows, tables, growing] { return RegionGrowingSolver(*rows, tables, growing); });
+      [table, growing] { return RegionGrowingSolver(*table, growing); });
   SeedCoverageOptions coverage;
   coverage.position_tolerance = p.coverage_spacings * spacing;
-  shape.coverage = std::make_unique<SeedCoverage>(shape.rows, coverage);
+  shape.coverage = std::make_unique<SeedCoverage>(shape.table, coverage);
   // Best seeds first, sources taking turns (kernels/seed_order.h). The map a good seed grows
   // explains the worse seeds of the same symmetry, which are never grown.
-  shape.seed_order = order_seeds(shape.candidates.seeds, rank, p.seeds_per_source_turn);
+  shape.seed_order = order_seeds(shape.candidates.seeds, selection.source_rank, p.seeds_per_source_turn);
   shape.next_seed = 0;
 }
 
@@ -393,16 +346,16 @@ void embed_symmetries_stage(ShapeState& shape) {
   SymmetryFactoredEmbeddingOptions embedding;
   embedding.sigma = p.sfe_sigma;
   embedding.diameter = 2 * p.intrinsic_radius();
-  embedding.num_eigenpairs = std::min<int>(p.sfe_dimensions, static_cast<int>(shape.rows.size()));
+  embedding.num_eigenpairs = std::min<int>(p.sfe_dimensions, shape.table.num_rows());
   // Without pairs C~ is the identity: every sample is its own class and any basis is an
   // embedding, so the embedding stays S x 0 rather than an arbitrary basis, and no /sfe
   // group is written (docs/FORMAT.md).
   if (pairs.empty()) {
-    shape.embedding.coordinates.resize(static_cast<Eigen::Index>(shape.rows.size()), 0);
+    shape.embedding.coordinates.resize(shape.table.num_rows(), 0);
     shape.embedding.eigenvalues.resize(0);
     return;
   }
-  if (embedding.num_eigenpairs > 0) shape.embedding = compute_symmetry_factored_embedding(shape.rows, pairs, embedding);
+  if (embedding.num_eigenpairs > 0) shape.embedding = compute_symmetry_factored_embedding(shape.table, pairs, embedding);
 }
 
 void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
@@ -509,7 +462,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         int num_rows = 0;
         run_stage(*shape, kStageGeodesics, interrupted, [&] {
           num_rows = static_cast<int>(shape->samples.sample_vertex.size());
-          shape->rows.resize(num_rows);
+          shape->table = GeodesicTable(num_rows, shape->job.parameters.rows_per_block,
+                                       shape->job.parameters.table_radius());
           shape->solvers = std::make_unique<tbb::enumerable_thread_specific<LocalGeodesicSolver>>(
               [mesh = shape->halfedge.get()] { return LocalGeodesicSolver(*mesh); });
         });
@@ -523,12 +477,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         ShapeState& shape = *job.shape;
         if (!shape.failed() && !(interrupted && interrupted->load())) {
           try {
-            LocalGeodesicSolver& solver = shape.solvers->local();
-            const double max_distance = shape.job.parameters.table_radius();
-            for (int row = job.begin; row < job.end; ++row) {
-              compute_geodesic_row(solver, shape.samples.sample_vertex, shape.samples.sample_of_vertex,
-                                   row, max_distance, shape.rows[row]);
-            }
+            compute_geodesic_block(shape.solvers->local(), shape.samples.sample_vertex,
+                                   shape.samples.sample_of_vertex, job.block, shape.table);
             shape.rows_done += job.end - job.begin;
           } catch (const std::exception& e) {
             shape.fail(ShapeStatus::kSolverFailed, shape.job.name + ": geodesic tables: " + e.what());
@@ -553,11 +503,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
           SlippageOptions slippage;
           slippage.radius = p.radius();
           slippage.num_eigenvalues = p.slippage_eigenvalues;
-          shape->slippage.eigenvalues.setConstant(num_samples, p.slippage_eigenvalues,
-                                                  std::numeric_limits<double>::quiet_NaN());
-          shape->slippage.mean_eigenvalue.assign(num_samples, 0.0);
-          shape->slippage.disk_size.assign(num_samples, 0);
-          shape->slippage.skipped_pairs.assign(num_samples, 0);
+          shape->slippage = empty_slippage_result(num_samples, slippage);
           shape->slippage_solvers =
               std::make_unique<tbb::enumerable_thread_specific<SlippageSolver>>(slippage);
         });
@@ -572,17 +518,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         ShapeState& shape = *job.shape;
         if (!shape.failed() && !(interrupted && interrupted->load())) {
           try {
-            SlippageSolver& solver = shape.slippage_solvers->local();
-            SlippageResult& result = shape.slippage;
-            std::vector<double> eigenvalues(result.eigenvalues.cols());
-            for (int sample = job.begin; sample < job.end; ++sample) {
-              solver.solve(shape.rows, sample, eigenvalues.data());
-              result.eigenvalues.row(sample) =
-                  Eigen::Map<const Eigen::RowVectorXd>(eigenvalues.data(), eigenvalues.size());
-              result.mean_eigenvalue[sample] = solver.mean_eigenvalue();
-              result.disk_size[sample] = static_cast<int>(solver.disk().size());
-              result.skipped_pairs[sample] = solver.skipped_pairs();
-            }
+            analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, job.begin, job.end,
+                                     shape.slippage);
           } catch (const SolverException& e) {
             shape.fail(ShapeStatus::kSolverFailed, shape.job.name + ": slippage: " + e.what());
           } catch (const std::exception& e) {
@@ -680,7 +617,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
             // Any later message means every row block is computed.
             const bool rows_complete = message.kind != WriterMessage::kGeodesicRows;
             while (slot.rows.next < shape.num_blocks && (rows_complete || slot.rows.ready.count(slot.rows.next))) {
-              write_block(file, shape, slot.rows.next);
+              file.append_geodesic_block(shape.table, slot.rows.next);
               slot.rows.ready.erase(slot.rows.next++);
             }
             shape.table_entries = file.geodesic_entries();
@@ -700,7 +637,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
             if (options.progress) {
               char line[256];
               std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seeds %zu/%zu, maps %lld",
-                            shape.job.name.c_str(), shape.rows_done.load(), shape.rows.size(),
+                            shape.job.name.c_str(), shape.rows_done.load(), shape.samples.sample_vertex.size(),
                             shape.next_seed, shape.seed_order.size(), shape.maps_found);
               options.progress->show(line);
             }
@@ -720,7 +657,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         if (slot.file && shape.failed()) slot.file->abandon();
         writer_state.open.erase(&shape);
         writer_state.closed.insert(&shape);
-        shape.rows = std::vector<GeodesicRow>();  // everything is in the file now
+        shape.table = GeodesicTable();  // everything is in the file now
         shape.mark_done();
         if (options.on_shape_closed) options.on_shape_closed(shape);
         if (options.release_closed_shapes) shape.release_arrays();

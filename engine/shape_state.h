@@ -1,7 +1,7 @@
 // What flows through the detect graph: one ShapeState per shape, shared by pointer between
 // the nodes that work on it in turn. Each stage writes only its own fields, and a later stage
 // starts only after the earlier one has handed the shape on, so no field is written twice
-// concurrently (the row blocks of the geodesic stage write disjoint rows).
+// concurrently (the row blocks of the geodesic stage fill disjoint blocks of the table).
 #pragma once
 
 #include <array>
@@ -17,7 +17,7 @@
 #include "engine/detect_parameters.h"
 #include "io/mesh_preparation.h"
 #include "kernels/halfedge_mesh.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/poisson_sampling.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/discrete_candidates.h"
@@ -70,8 +70,8 @@ struct ShapeState {
   std::unique_ptr<HalfedgeMesh> halfedge;
   // sample_vertices
   PoissonSamplingResult samples;
-  // compute_geodesic_rows: rows[i] is filled by the block that owns row i
-  std::vector<GeodesicRow> rows;
+  // compute_geodesic_rows: block b of the table is filled by the job of block b
+  GeodesicTable table;
   std::unique_ptr<tbb::enumerable_thread_specific<LocalGeodesicSolver>> solvers;
   std::chrono::steady_clock::time_point geodesics_started;
   int num_blocks = 0;
@@ -145,7 +145,7 @@ struct ShapeState {
     prepared = PreparedMesh();
     halfedge.reset();
     samples = PoissonSamplingResult();
-    rows = std::vector<GeodesicRow>();
+    table = GeodesicTable();
     solvers.reset();
     slippage = SlippageResult();
     slippability = std::vector<std::uint8_t>();

@@ -14,7 +14,6 @@ struct ResultFileWriter::Streams {
   AppendableDataset<std::int32_t> neighbor;
   AppendableDataset<float> distance;
   AppendableDataset<float> direction;
-  std::vector<float> direction_buffer;
 };
 
 // The growable /discrete datasets: one row per map and per pair, appended as maps arrive.
@@ -64,25 +63,19 @@ void ResultFileWriter::begin_geodesics(double max_distance) {
   file_->write_attribute("/geodesics", "max_distance", max_distance);
   streams_.reset(new Streams{file_->create_appendable<std::int32_t>("/geodesics/neighbor"),
                              file_->create_appendable<float>("/geodesics/distance"),
-                             file_->create_appendable<float>("/geodesics/direction", 2),
-                             {}});
+                             file_->create_appendable<float>("/geodesics/direction", 2)});
 }
 
-void ResultFileWriter::append_geodesic_rows(const GeodesicRow* rows, int count) {
-  for (int i = 0; i < count; ++i) {
-    const GeodesicRow& row = rows[i];
-    const std::size_t n = row.neighbor.size();
-    streams_->neighbor.append(row.neighbor.data(), n);
-    streams_->distance.append(row.distance.data(), n);
-    // The file stores the unit direction (cos a, sin a): no angle convention to get wrong.
-    streams_->direction_buffer.resize(2 * n);
-    for (std::size_t j = 0; j < n; ++j) {
-      streams_->direction_buffer[2 * j] = std::cos(row.angle[j]);
-      streams_->direction_buffer[2 * j + 1] = std::sin(row.angle[j]);
-    }
-    streams_->direction.append(streams_->direction_buffer.data(), n);
-    offsets_.push_back(offsets_.back() + static_cast<std::int64_t>(n));
-    boundary_distance_.push_back(row.boundary_distance);
+void ResultFileWriter::append_geodesic_block(const GeodesicTable& table, int block) {
+  const GeodesicTable::BlockEntries entries = table.block_entries(block);
+  const std::size_t n = entries.neighbor.size();
+  streams_->neighbor.append(entries.neighbor.data(), n);
+  streams_->distance.append(entries.distance.data(), n);
+  // The file stores the unit direction (cos a, sin a): no angle convention to get wrong.
+  streams_->direction.append(entries.direction, n);
+  for (int i = table.block_begin(block); i < table.block_end(block); ++i) {
+    offsets_.push_back(offsets_.back() + static_cast<std::int64_t>(table.row(i).size()));
+    boundary_distance_.push_back(table.row(i).boundary_distance);
   }
 }
 

@@ -14,7 +14,7 @@
 
 #include "kernels/discrete_candidates.h"
 #include "kernels/isometric_region_growing.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/triangle_mesh.h"
 
 namespace rsym {
@@ -70,9 +70,9 @@ class ResultFileWriter {
                   const std::vector<int>& nearest_processed_vertex);
   // sample_vertex: S; tangent_frames: S x 6 row-major (e1 then e2 of each sample's frame).
   void write_samples(const std::vector<int>& sample_vertex, const std::vector<double>& tangent_frames);
-  // Appends consecutive rows of the geodesic table (row i, i+1, ... in order).
+  // Appends the table's blocks in order (block 0, 1, ...), each as a whole.
   void begin_geodesics(double max_distance);
-  void append_geodesic_rows(const GeodesicRow* rows, int count);
+  void append_geodesic_block(const GeodesicTable& table, int block);
   // Writes /geodesics/offsets and /samples/boundary_distance from the rows appended so far.
   void end_geodesics();
   long long geodesic_entries() const { return static_cast<long long>(offsets_.back()); }

@@ -11,21 +11,13 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "kernels/angles.h"
 #include "kernels/errors.h"
 #include "kernels/geodesic_ring_profile.h"
 
 namespace rsym {
 
 namespace {
-
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-
-double wrap_angle(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0) a += kTwoPi;
-  if (a >= kTwoPi) a -= kTwoPi;
-  return a;
-}
 
 // |a - b| on the circle, in [0, pi].
 double angle_gap(double a, double b) {
@@ -201,11 +193,11 @@ double relative_distance(const RowMatrixXf& a, int ia, float na, const RowMatrix
 }
 
 // Is sample k listed in `row` with distance < limit (limit <= 0: listed at all)?
-bool listed_closer(const GeodesicRow& row, int k, double limit) {
-  auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), k);
-  if (it == row.neighbor.end() || *it != k) return false;
+bool listed_closer(const GeodesicTable::Row& row, int k, double limit) {
+  const int entry = row.find(k);
+  if (entry < 0) return false;
   if (limit <= 0) return true;
-  return row.distance[it - row.neighbor.begin()] < limit;
+  return row.distance[entry] < limit;
 }
 
 struct AngleCandidate {
@@ -216,7 +208,7 @@ struct AngleCandidate {
 }  // namespace
 
 DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
-                                            const std::vector<GeodesicRow>& rows,
+                                            const GeodesicTable& rows,
                                             const std::vector<int>& candidate_samples,
                                             const DiscreteCandidatesOptions& options,
                                             const std::vector<int>& target_samples) {
@@ -229,7 +221,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
       !(options.min_direction_radius >= 0 && options.min_direction_radius < 1) ||
       !(options.context_radius >= 0) || (options.context_radius > 0 && options.context_rings < 1))
     throw InvalidInputException("find_discrete_candidates: invalid threshold");
-  if (rows.size() != sample_vertex.size())
+  if (static_cast<std::size_t>(rows.num_rows()) != sample_vertex.size())
     throw InvalidInputException("find_discrete_candidates: one geodesic row per sample required");
   for (const std::vector<int>* list : {&candidate_samples, &target_samples})
     for (int s : *list)
@@ -291,7 +283,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
     for (int i = range.begin(); i < range.end(); ++i) {
       const int s = candidate_samples[i];
       const Descriptor& source = descriptors[source_index[i]];
-      const GeodesicRow& row = rows[s];
+      const GeodesicTable::Row& row = rows.row(s);
       matches.clear();
       for (int j = 0; j < num_targets; ++j) {
         const int t = described[target_index[j]];
@@ -310,7 +302,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
         bool suppressed = false;
         if (separation > 0)
           for (const auto& k : kept[i])
-            if (described[k.first] == t || listed_closer(rows[t], described[k.first], separation)) {
+            if (described[k.first] == t || listed_closer(rows.row(t), described[k.first], separation)) {
               suppressed = true;
               break;
             }
@@ -353,8 +345,8 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
                         for (std::size_t p = range.begin(); p < range.end(); ++p) {
                           CandidatePair& pair = result.pairs_after_descriptor[p];
                           pair.context_distance = ring_profile_distance(
-                              geodesic_ring_profile(rows[pair.source], options.context_radius, options.context_rings),
-                              geodesic_ring_profile(rows[pair.target], options.context_radius, options.context_rings));
+                              geodesic_ring_profile(rows.row(pair.source), options.context_radius, options.context_rings),
+                              geodesic_ring_profile(rows.row(pair.target), options.context_radius, options.context_rings));
                         }
                       });
   }

@@ -55,7 +55,7 @@
 #include <vector>
 
 #include "kernels/halfedge_mesh.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/wave_kernel.h"
 
 namespace rsym {
@@ -189,12 +189,12 @@ struct DiscreteCandidates {
 // the sample nearest the true image f(s). Candidates thinned to r apart sit at unrelated
 // places on congruent parts (on arms_body the candidate nearest each tip is 0.28 to 0.5 from
 // it, 2-4 spacings), and a seed pairing two of them starts the map off by up to r.
-// rows: the geodesic table rows of ALL samples (GeodesicRow, R_t = 2 r), used for the
+// rows: the geodesic table of ALL samples (R_t = 2 r), used for the
 // "closer than 2 r" test and the suppression. Parallel over samples and pairs with oneTBB;
 // the result is identical for every thread count. Throws InvalidInputException on bad options
 // or indices.
 DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
-                                            const std::vector<GeodesicRow>& rows,
+                                            const GeodesicTable& rows,
                                             const std::vector<int>& candidate_samples,
                                             const DiscreteCandidatesOptions& options,
                                             const std::vector<int>& target_samples = {});

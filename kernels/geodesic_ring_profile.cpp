@@ -8,7 +8,7 @@
 
 namespace rsym {
 
-std::vector<double> geodesic_ring_profile(const GeodesicRow& row, double max_distance, int rings) {
+std::vector<double> geodesic_ring_profile(const GeodesicTable::Row& row, double max_distance, int rings) {
   if (!(max_distance > 0) || rings <= 0)
     throw InvalidInputException("geodesic_ring_profile: max_distance and rings must be > 0");
   std::vector<double> profile(static_cast<std::size_t>(rings), 0.0);

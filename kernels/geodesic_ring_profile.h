@@ -18,7 +18,7 @@
 
 #include <vector>
 
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym {
 
@@ -26,7 +26,7 @@ namespace rsym {
 // max_distance: R_t of the table (mesh units, > 0); rings: number of equal rings (> 0).
 // Returns `rings` counts: entry j counts the neighbours k with
 // j * R_t / rings < d(row, k) <= (j + 1) * R_t / rings (d = 0 falls into ring 0).
-std::vector<double> geodesic_ring_profile(const GeodesicRow& row, double max_distance, int rings);
+std::vector<double> geodesic_ring_profile(const GeodesicTable::Row& row, double max_distance, int rings);
 
 // Scale-free distance ||a - b|| / (||a|| + ||b||) of two profiles of equal size (the WKS's,
 // wave_kernel_signature_distance), in [0, 1]:

@@ -7,15 +7,11 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/angles.h"
 #include "kernels/errors.h"
 #include "kernels/union_find.h"
 
 namespace rsym {
-namespace {
-
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-
-}  // namespace
 
 HalfedgeMesh::HalfedgeMesh(const TriangleMesh& mesh) : mesh_(mesh) {
   const int num_v = num_vertices();
@@ -145,8 +141,7 @@ double HalfedgeMesh::tangent_angle_of_vector(int v, const Eigen::Vector3d& w) co
       best_angle = outgoing_angle_[h] + angle_scale_[v] * std::clamp(alpha, 0.0, corner);
     }
   }
-  best_angle = std::fmod(best_angle, kTwoPi);
-  return best_angle < 0 ? best_angle + kTwoPi : best_angle;
+  return wrap_angle(best_angle);
 }
 
 Eigen::Vector3d HalfedgeMesh::vertex_normal(int v) const {

@@ -5,27 +5,19 @@
 #include <complex>
 #include <numeric>
 
+#include "kernels/angles.h"
+
 namespace rsym {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-double wrap_angle(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0 ? a + kTwoPi : a;
-}
+// Log-map coordinates d (cos a, sin a) of entry j at the row's sample, rounded to float as one
+// product of the stored float distance and direction.
+float log_map_x(const GeodesicTable::Row& row, std::size_t j) { return row.distance[j] * row.direction[2 * j]; }
+float log_map_y(const GeodesicTable::Row& row, std::size_t j) { return row.distance[j] * row.direction[2 * j + 1]; }
 
 }  // namespace
 
-double effective_sample_spacing(const std::vector<GeodesicRow>& rows) {
-  std::vector<float> nearest;
-  for (const GeodesicRow& row : rows)
-    if (!row.distance.empty()) nearest.push_back(*std::min_element(row.distance.begin(), row.distance.end()));
-  if (nearest.empty()) return 0;
-  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
-  return nearest[nearest.size() / 2];
-}
-
-bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegion& grown, int ia, int ib,
+bool image_point_distance(const GeodesicTable& table, const GrownRegion& grown, int ia, int ib,
                           double& distance) {
   const int ya = grown.fitted_image[ia], yb = grown.fitted_image[ib];
   const double ax = grown.image_offset[2 * ia], ay = grown.image_offset[2 * ia + 1];
@@ -34,73 +26,25 @@ bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegio
     distance = std::hypot(ax - bx, ay - by);
     return true;
   }
-  const int ab = find_in_row(rows[ya], yb);
+  const GeodesicTable::Row& row_a = table.row(ya);
+  const int ab = row_a.find(yb);
   if (ab < 0) return false;
   // d(exp_ya(a), exp_yb(b)) ~ d(ya, yb) - u_{ya->yb} . a - u_{yb->ya} . b, as in the growth's fit.
-  distance = rows[ya].distance[ab] - std::cos(rows[ya].angle[ab]) * ax - std::sin(rows[ya].angle[ab]) * ay;
-  const int ba = find_in_row(rows[yb], ya);
-  if (ba >= 0) distance -= std::cos(rows[yb].angle[ba]) * bx + std::sin(rows[yb].angle[ba]) * by;
+  distance = row_a.distance[ab] - row_a.direction[2 * ab] * ax - row_a.direction[2 * ab + 1] * ay;
+  const GeodesicTable::Row& row_b = table.row(yb);
+  const int ba = row_b.find(ya);
+  if (ba >= 0) distance -= row_b.direction[2 * ba] * bx + row_b.direction[2 * ba + 1] * by;
   return true;
 }
 
-int find_in_row(const GeodesicRow& row, int k) {
-  // Branch-free lower bound: growth does two of these per checked pair and candidate image,
-  // and the branches of std::lower_bound mispredict half the time (perf on cat0: the searches
-  // were about 40 % of growth).
-  const std::size_t size = row.neighbor.size();
-  if (size == 0) return -1;
-  const std::int32_t* base = row.neighbor.data();
-  for (std::size_t n = size; n > 1;) {
-    const std::size_t half = n / 2;
-    base = base[half] < k ? base + half : base;
-    n -= half;
-  }
-  const std::int32_t* found = base + (*base < k);
-  return (found != row.neighbor.data() + size && *found == k) ? static_cast<int>(found - row.neighbor.data()) : -1;
-}
-
-RegionGrowingTables::RegionGrowingTables(const std::vector<GeodesicRow>& rows) {
-  row_start.resize(rows.size() + 1, 0);
-  for (std::size_t i = 0; i < rows.size(); ++i) row_start[i + 1] = row_start[i] + rows[i].neighbor.size();
-  const std::size_t nnz = row_start.back();
-  log_xy.resize(2 * nnz);
-  direction_xy.resize(2 * nnz);
-  distance_order.resize(nnz);
-  ordered_distance.resize(nnz);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const GeodesicRow& row = rows[i];
-    for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
-      const std::size_t e = row_start[i] + j;
-      direction_xy[2 * e] = std::cos(row.angle[j]);
-      direction_xy[2 * e + 1] = std::sin(row.angle[j]);
-      log_xy[2 * e] = row.distance[j] * direction_xy[2 * e];
-      log_xy[2 * e + 1] = row.distance[j] * direction_xy[2 * e + 1];
-    }
-    int* order = distance_order.data() + row_start[i];
-    std::iota(order, order + row.neighbor.size(), 0);
-    std::sort(order, order + row.neighbor.size(), [&row](int u, int v) {
-      return row.distance[u] < row.distance[v] ||
-             (row.distance[u] == row.distance[v] && row.neighbor[u] < row.neighbor[v]);
-    });
-    for (std::size_t j = 0; j < row.neighbor.size(); ++j) ordered_distance[row_start[i] + j] = row.distance[order[j]];
-  }
-}
-
-RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
-                                         const RegionGrowingOptions& options)
-    : RegionGrowingSolver(rows, std::make_shared<const RegionGrowingTables>(rows), options) {}
-
-RegionGrowingSolver::RegionGrowingSolver(const std::vector<GeodesicRow>& rows,
-                                         std::shared_ptr<const RegionGrowingTables> tables,
-                                         const RegionGrowingOptions& options)
-    : rows_(rows),
+RegionGrowingSolver::RegionGrowingSolver(const GeodesicTable& table, const RegionGrowingOptions& options)
+    : table_(table),
       options_(options),
-      image_of_(rows.size(), -1),
-      frame_offset_(rows.size(), 0.0),
-      image_offset_(2 * rows.size(), 0.0),
-      tried_(rows.size(), 0),
-      retry_queued_(rows.size(), 0),
-      tables_(std::move(tables)) {
+      image_of_(table.num_rows(), -1),
+      frame_offset_(table.num_rows(), 0.0),
+      image_offset_(2 * static_cast<std::size_t>(table.num_rows()), 0.0),
+      tried_(table.num_rows(), 0),
+      retry_queued_(table.num_rows(), 0) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
 }
 
@@ -137,7 +81,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     result.max_stretch = std::max<double>(result.max_stretch, stretch);
   };
   auto push_neighbours = [&](int x, double key) {
-    const GeodesicRow& row = rows_[x];
+    const GeodesicTable::Row& row = table_.row(x);
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       const int k = row.neighbor[j];
       if (image_of_[k] >= 0) continue;
@@ -184,7 +128,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // whose disk fails is a wrong alignment, and growing on from its fragments only costs time.
     if (!seed_disk_checked && top.key > options_.radius) {
       seed_disk_checked = true;
-      const GeodesicRow& seed_row = rows_[seed.source];
+      const GeodesicTable::Row& seed_row = table_.row(seed.source);
       for (std::size_t j = 0; j < seed_row.neighbor.size(); ++j) {
         if (seed_row.distance[j] <= options_.radius && image_of_[seed_row.neighbor[j]] < 0) return result;
       }
@@ -203,9 +147,9 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // Nearest first (x's row in distance order); then keep an evenly spread subset over the
     // distances: the far checks are what pin the rotation (a twist by dtheta moves a point at
     // distance d by d dtheta), the near ones the position.
-    const GeodesicRow& row_x = rows_[x];
+    const GeodesicTable::Row& row_x = table_.row(x);
     checks.clear();
-    const int* order_x = tables_->distance_order.data() + tables_->row_start[x];
+    const std::int32_t* order_x = row_x.by_distance;
     for (std::size_t i = 0; i < row_x.neighbor.size(); ++i) {
       const int j = order_x[i];
       const int b = row_x.neighbor[j];
@@ -223,15 +167,15 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // anchor is the seed itself, whose frame offset is exact: predictions chained through
     // later anchors accumulate their errors, and on slippable stretches (an arm's tube)
     // the chain could slide.
-    const int seed_entry = find_in_row(rows_[seed.source], x);
+    const int seed_entry = table_.find(seed.source, x);
     const int a = seed_entry >= 0 ? seed.source : checks.front().mapped;
-    const int entry_ax = a == seed.source ? seed_entry : find_in_row(rows_[a], x);
+    const int entry_ax = a == seed.source ? seed_entry : table_.find(a, x);
     if (entry_ax < 0) continue;  // x within R_t of a one way only: the cut-off
-    const double d_ax = rows_[a].distance[entry_ax];
-    const double phi = orientation * rows_[a].angle[entry_ax] + frame_offset_[a];
+    const double d_ax = table_.row(a).distance[entry_ax];
+    const double phi = orientation * table_.row(a).angle[entry_ax] + frame_offset_[a];
     const double px = d_ax * std::cos(phi), py = d_ax * std::sin(phi);
     const int fa = image_of_[a];
-    const GeodesicRow& row_fa = rows_[fa];
+    const GeodesicTable::Row& row_fa = table_.row(fa);
     candidates.clear();
     // f(a) itself is a candidate image when x is very close to a.
     // (Squared planar errors while ranking; the tolerance test below squares too.)
@@ -241,16 +185,15 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // ever tried (below): scan that band of f(a)'s row in distance order. The slack covers
     // the float rounding of the stored coordinates; the top candidates within tolerance are
     // the same as from the whole row.
-    const float* xy = tables_->log_xy.data() + 2 * tables_->row_start[fa];
-    const int* order_fa = tables_->distance_order.data() + tables_->row_start[fa];
-    const float* distance_fa = tables_->ordered_distance.data() + tables_->row_start[fa];
+    const std::int32_t* order_fa = row_fa.by_distance;
     const double band = options_.match_tolerance + 1e-4 * table_radius;
     const std::size_t band_begin =
-        std::lower_bound(distance_fa, distance_fa + row_fa.neighbor.size(), static_cast<float>(d_ax - band)) -
-        distance_fa;
-    for (std::size_t i = band_begin; i < row_fa.neighbor.size() && distance_fa[i] <= d_ax + band; ++i) {
+        std::lower_bound(order_fa, order_fa + row_fa.size(), static_cast<float>(d_ax - band),
+                         [&row_fa](std::int32_t j, float d) { return row_fa.distance[j] < d; }) -
+        order_fa;
+    for (std::size_t i = band_begin; i < row_fa.size() && row_fa.distance[order_fa[i]] <= d_ax + band; ++i) {
       const int j = order_fa[i];
-      const double ex = xy[2 * j] - px, ey = xy[2 * j + 1] - py;
+      const double ex = log_map_x(row_fa, j) - px, ey = log_map_y(row_fa, j) - py;
       candidates.push_back({ex * ex + ey * ey, row_fa.neighbor[j]});
     }
     const std::size_t num_candidates = std::min<std::size_t>(candidates.size(), options_.candidates_per_point);
@@ -276,26 +219,26 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       // at the same y (different delta). Requiring distinct y left pinholes wherever the two
       // samplings differ (the arms' tips: 3 and 7 of 20 tip pairs lost). A fold is still bounded
       // by Eq. 2: two points of V can share an image only if they are within epsilon.
-      const GeodesicRow& row_y = rows_[y];
+      const GeodesicTable::Row& row_y = table_.row(y);
       // Linearized residual of check b: e_b = c_b + u_{y->f(b)} . delta, with
       // c_b = d(x, b) - d(y, y_b) + u_{y_b->y} . delta_b (f(b) = exp_{y_b}(delta_b)).
       fit_.clear();
       bool missing_violation = false;
       for (const Check& check : checks) {
         const int yb = image_of_[check.mapped];
-        const int entry = find_in_row(row_y, yb);
+        const int entry = row_y.find(yb);
         if (entry < 0) {
           // d(y, f(b)) > R_t: a violation unless d(x, b) is within epsilon of R_t.
           if (table_radius - check.distance > epsilon) missing_violation = true;
           continue;
         }
-        const int back = find_in_row(rows_[yb], y);
+        const int back = table_.find(yb, y);
         double c_b = check.distance - row_y.distance[entry];
         if (back >= 0) {
-          const float* u_back = tables_->direction_xy.data() + 2 * (tables_->row_start[yb] + back);
+          const float* u_back = table_.row(yb).direction + 2 * back;
           c_b += u_back[0] * image_offset_[2 * check.mapped] + u_back[1] * image_offset_[2 * check.mapped + 1];
         }
-        const float* u = tables_->direction_xy.data() + 2 * (tables_->row_start[y] + entry);
+        const float* u = row_y.direction + 2 * entry;
         fit_.push_back({u[0], u[1], c_b});
       }
       if (missing_violation || fit_.empty()) continue;
@@ -329,9 +272,9 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     // Frame offset at x from the directions to the checked samples: the circular mean of
     // angle(y -> f(b)) - orientation * angle(x -> b).
     std::complex<double> mean_rotation(0, 0);
-    const GeodesicRow& row_best = rows_[best];
+    const GeodesicTable::Row& row_best = table_.row(best);
     for (const Check& check : checks) {
-      const int from_y = find_in_row(row_best, image_of_[check.mapped]);
+      const int from_y = row_best.find(image_of_[check.mapped]);
       if (from_y < 0) continue;
       mean_rotation += std::polar(1.0, static_cast<double>(row_best.angle[from_y]) - orientation * row_x.angle[check.entry]);
     }
@@ -348,12 +291,12 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     const double ox = result.image_offset[2 * i], oy = result.image_offset[2 * i + 1];
     double nearest = ox * ox + oy * oy;
     int nearest_sample = y;
-    const float* xy = tables_->log_xy.data() + 2 * tables_->row_start[y];
-    for (std::size_t j = 0; j < rows_[y].neighbor.size(); ++j) {
-      const double ex = xy[2 * j] - ox, ey = xy[2 * j + 1] - oy;
+    const GeodesicTable::Row& row_y = table_.row(y);
+    for (std::size_t j = 0; j < row_y.size(); ++j) {
+      const double ex = log_map_x(row_y, j) - ox, ey = log_map_y(row_y, j) - oy;
       if (ex * ex + ey * ey < nearest) {
         nearest = ex * ex + ey * ey;
-        nearest_sample = rows_[y].neighbor[j];
+        nearest_sample = row_y.neighbor[j];
       }
     }
     result.image[i] = nearest_sample;
@@ -362,7 +305,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
 }
 
 std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const GrownRegion& grown) const {
-  const std::size_t num_samples = rows_.size();
+  const std::size_t num_samples = table_.num_rows();
   std::vector<int> index_in_region(num_samples, -1);
   for (std::size_t i = 0; i < grown.region.size(); ++i) index_in_region[grown.region[i]] = static_cast<int>(i);
   const double radius = options_.radius, epsilon = options_.epsilon;
@@ -371,7 +314,7 @@ std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const Grow
   std::vector<char> candidate(num_samples, 0), in_some_disk(num_samples, 0);
   std::vector<int> candidates;
   for (const int s : grown.region) {
-    const GeodesicRow& row = rows_[s];
+    const GeodesicTable::Row& row = table_.row(s);
     bool disk_inside = true;
     for (std::size_t j = 0; j < row.neighbor.size() && disk_inside; ++j)
       if (row.distance[j] <= radius && index_in_region[row.neighbor[j]] < 0) disk_inside = false;
@@ -394,12 +337,12 @@ std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const Grow
     std::vector<std::vector<int>> stretched(num_samples);
     for (const int a : grown.region) {
       if (!in_some_disk[a]) continue;
-      const GeodesicRow& row_a = rows_[a];
+      const GeodesicTable::Row& row_a = table_.row(a);
       for (std::size_t j = 0; j < row_a.neighbor.size(); ++j) {
         const int b = row_a.neighbor[j];
         if (b < a || !in_some_disk[b] || row_a.distance[j] > 2 * radius) continue;
         double d_image = 0;
-        const bool within_table = image_point_distance(rows_, grown, index_in_region[a], index_in_region[b], d_image);
+        const bool within_table = image_point_distance(table_, grown, index_in_region[a], index_in_region[b], d_image);
         const double d_source = row_a.distance[j];
         if (within_table ? std::abs(d_image - d_source) <= epsilon : options_.table_radius - d_source <= epsilon)
           continue;
@@ -412,7 +355,7 @@ std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const Grow
     std::vector<int> disk;
     for (const int s : candidates) {
       disk.assign(1, s);
-      const GeodesicRow& row = rows_[s];
+      const GeodesicTable::Row& row = table_.row(s);
       for (std::size_t j = 0; j < row.neighbor.size(); ++j)
         if (row.distance[j] <= radius) disk.push_back(row.neighbor[j]);
       for (const int a : disk) in_disk[a] = 1;
@@ -431,7 +374,7 @@ std::vector<SymmetricSamplePair> RegionGrowingSolver::symmetric_pairs(const Grow
     if (!candidate[s]) continue;
     const int is = index_in_region[s];
     if (grown.image[is] == s) continue;
-    const GeodesicRow& row = rows_[s];
+    const GeodesicTable::Row& row = table_.row(s);
     float disk_stretch = grown.stretch[is];
     for (std::size_t j = 0; j < row.neighbor.size(); ++j)
       if (row.distance[j] <= radius) disk_stretch = std::max(disk_stretch, grown.stretch[index_in_region[row.neighbor[j]]]);

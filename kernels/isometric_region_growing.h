@@ -18,11 +18,10 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "kernels/discrete_candidates.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym {
 
@@ -66,37 +65,23 @@ struct SymmetricSamplePair {
   float stretch;  // largest stretch recorded over the disk of `sample`
 };
 
-// Per table entry of the rows (nnz entries in all, row after row), computed once per shape
-// because every try of a sample scans whole rows; read-only, so one copy serves every thread's
-// solver.
-struct RegionGrowingTables {
-  explicit RegionGrowingTables(const std::vector<GeodesicRow>& rows);
-  std::vector<std::size_t> row_start;  // S + 1: row i's entries are [row_start[i], row_start[i+1])
-  std::vector<float> log_xy;           // nnz x 2: log-map coordinates d (cos a, sin a)
-  std::vector<float> direction_xy;     // nnz x 2: (cos a, sin a), float as cosf of the float angle
-  std::vector<int> distance_order;     // nnz: each row's entry indices by (distance, neighbour)
-  std::vector<float> ordered_distance; // nnz: each row's distances in that order (ascending)
-};
-
-// Reusable per-thread workspace (sized once for S samples, reset sparsely per seed).
+// Reusable per-thread workspace (sized once for S samples, reset sparsely per seed). It reads
+// the table, which every thread's solver shares, and keeps a reference to it.
 class RegionGrowingSolver {
  public:
-  RegionGrowingSolver(const std::vector<GeodesicRow>& rows, const RegionGrowingOptions& options);
-  // Shares `tables`, which must have been built from `rows` (one copy for all threads).
-  RegionGrowingSolver(const std::vector<GeodesicRow>& rows, std::shared_ptr<const RegionGrowingTables> tables,
-                      const RegionGrowingOptions& options);
+  RegionGrowingSolver(const GeodesicTable& table, const RegionGrowingOptions& options);
 
   GrownRegion grow(const RegionGrowingSeed& seed);
 
   // The pairs (s', f(s')) of `region` whose r-disk around s' lies entirely in V and (with
   // verify_disks) keeps Eq. 2 for every pair of samples in it, and their inverses (f(s'), s'),
-  // sorted by (sample, image). `grown` must come from this solver's rows.
+  // sorted by (sample, image). `grown` must come from this solver's table.
   std::vector<SymmetricSamplePair> symmetric_pairs(const GrownRegion& region) const;
 
  private:
   void reset();
 
-  const std::vector<GeodesicRow>& rows_;
+  const GeodesicTable& table_;
   RegionGrowingOptions options_;
   std::vector<int> image_of_;       // S: f(x) or -1
   std::vector<double> frame_offset_;  // S: rotation from x's frame into f(x)'s frame
@@ -117,21 +102,12 @@ class RegionGrowingSolver {
     double ux, uy, c;  // one linearized distance residual c + (ux, uy) . delta
   };
   std::vector<FitRow> fit_;
-  std::shared_ptr<const RegionGrowingTables> tables_;
 };
-
-// The spacing the samples actually have: the median over rows of the nearest neighbour's
-// distance. It is s where the mesh is finer than s, and about the edge length where every
-// vertex is a sample; the default epsilon is a multiple of it.
-double effective_sample_spacing(const std::vector<GeodesicRow>& rows);
 
 // d(f(x_a), f(x_b)) for the entries ia, ib of grown.region, from the image points
 // exp_y(offset) linearized about their fitted samples (the growth's own distance model);
 // false when the fitted samples are farther apart than the rows reach (R_t).
-bool image_point_distance(const std::vector<GeodesicRow>& rows, const GrownRegion& grown, int ia, int ib,
+bool image_point_distance(const GeodesicTable& table, const GrownRegion& grown, int ia, int ib,
                           double& distance);
-
-// Index of sample k in row i (rows are sorted by k), or -1.
-int find_in_row(const GeodesicRow& row, int k);
 
 }  // namespace rsym

@@ -2,33 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
+#include "kernels/angles.h"
 
 namespace rsym {
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279;
-constexpr double kTwoPi = 2 * kPi;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 enum : char { kFar = 0, kInHeap = 1, kAccepted = 2 };
 // Relative improvement below which an accepted vertex is not reopened (round-off level).
 constexpr double kReopenFactor = 1 - 1e-12;
-
-// Difference b - a of two angles, wrapped into (-pi, pi].
-double angle_difference(double a, double b) {
-  double d = std::fmod(b - a, kTwoPi);
-  if (d > kPi) d -= kTwoPi;
-  if (d <= -kPi) d += kTwoPi;
-  return d;
-}
-
-double wrap_angle(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0 ? a + kTwoPi : a;
-}
 
 }  // namespace
 
@@ -162,72 +147,5 @@ void LocalGeodesicSolver::solve(int source, double max_distance) {
 }
 
 #undef RSYM_OFFER
-
-void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,
-                          const std::vector<int>& sample_of_vertex, int row,
-                          double max_distance, GeodesicRow& out) {
-  solver.solve(sample_vertex[row], max_distance);
-  std::vector<int> neighbors;
-  const HalfedgeMesh& mesh = solver.mesh();
-  out.boundary_distance = std::numeric_limits<float>::infinity();
-  for (int v : solver.reached()) {
-    const int k = sample_of_vertex[v];
-    if (k >= 0 && k != row) neighbors.push_back(k);
-    if (mesh.is_boundary_vertex(v))
-      out.boundary_distance = std::min(out.boundary_distance, static_cast<float>(solver.distance(v)));
-  }
-  std::sort(neighbors.begin(), neighbors.end());
-  out.neighbor.assign(neighbors.begin(), neighbors.end());
-  out.distance.resize(neighbors.size());
-  out.angle.resize(neighbors.size());
-  for (std::size_t j = 0; j < neighbors.size(); ++j) {
-    const int v = sample_vertex[neighbors[j]];
-    out.distance[j] = static_cast<float>(solver.distance(v));
-    out.angle[j] = static_cast<float>(solver.source_angle(v));
-  }
-}
-
-std::vector<GeodesicRow> compute_geodesic_rows(const HalfedgeMesh& mesh,
-                                               const std::vector<int>& sample_vertex,
-                                               double max_distance) {
-  const int num_samples = static_cast<int>(sample_vertex.size());
-  std::vector<int> sample_of_vertex(mesh.num_vertices(), -1);
-  for (int i = 0; i < num_samples; ++i) sample_of_vertex[sample_vertex[i]] = i;
-
-  std::vector<GeodesicRow> rows(num_samples);
-  tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers(
-      [&mesh] { return LocalGeodesicSolver(mesh); });
-  tbb::parallel_for(tbb::blocked_range<int>(0, num_samples, 16),
-                    [&](const tbb::blocked_range<int>& range) {
-                      LocalGeodesicSolver& solver = solvers.local();
-                      for (int i = range.begin(); i < range.end(); ++i) {
-                        compute_geodesic_row(solver, sample_vertex, sample_of_vertex, i,
-                                             max_distance, rows[i]);
-                      }
-                    });
-  return rows;
-}
-
-GeodesicTable compute_geodesic_table(const HalfedgeMesh& mesh,
-                                     const std::vector<int>& sample_vertex,
-                                     const GeodesicTableOptions& options) {
-  const int num_samples = static_cast<int>(sample_vertex.size());
-  std::vector<GeodesicRow> rows = compute_geodesic_rows(mesh, sample_vertex, options.max_distance);
-  GeodesicTable table;
-  table.offsets.resize(num_samples + 1, 0);
-  for (int i = 0; i < num_samples; ++i)
-    table.offsets[i + 1] = table.offsets[i] + static_cast<std::int64_t>(rows[i].neighbor.size());
-  const std::size_t nnz = static_cast<std::size_t>(table.offsets[num_samples]);
-  table.neighbor.reserve(nnz);
-  table.distance.reserve(nnz);
-  table.angle.reserve(nnz);
-  for (int i = 0; i < num_samples; ++i) {
-    table.neighbor.insert(table.neighbor.end(), rows[i].neighbor.begin(), rows[i].neighbor.end());
-    table.distance.insert(table.distance.end(), rows[i].distance.begin(), rows[i].distance.end());
-    table.angle.insert(table.angle.end(), rows[i].angle.begin(), rows[i].angle.end());
-    rows[i] = GeodesicRow();  // release each row once it is packed
-  }
-  return table;
-}
 
 }  // namespace rsym

@@ -1,5 +1,5 @@
-// Local geodesic distances and log-map directions around a source vertex, and the table of
-// them over all samples (the geodesic input of Sections 3 and 4 of the paper).
+// Local geodesic distances and log-map directions around a source vertex (the geodesic input
+// of Sections 3 and 4 of the paper; kernels/geodesic_table.h collects them over all samples).
 //
 // Method: a label-correcting front propagation (Dijkstra order over vertices) whose triangle
 // update unfolds the two known corners of a triangle into the plane and places the virtual
@@ -57,45 +57,5 @@ class LocalGeodesicSolver {
   std::vector<HeapEntry> heap_;
   int source_ = -1;
 };
-
-// The local geodesic table in compressed-row form: row i lists every sample k != i with
-// d(i, k) <= max_distance, in increasing sample index.
-struct GeodesicTable {
-  std::vector<std::int64_t> offsets;   // S + 1
-  std::vector<std::int32_t> neighbor;  // nnz, sample index k
-  std::vector<float> distance;         // nnz, d(i, k) in mesh units
-  std::vector<float> angle;            // nnz, direction at sample i of the geodesic to k,
-                                       // radians in i's tangent frame
-
-  int num_rows() const { return offsets.empty() ? 0 : static_cast<int>(offsets.size()) - 1; }
-};
-
-struct GeodesicTableOptions {
-  double max_distance = 0;  // R_t in mesh units (the engine's default is 2 r)
-};
-
-// One row of the table (for the streaming engine): sample `row` of `sample_vertex`.
-// sample_of_vertex: V entries, the sample index of each vertex or -1.
-struct GeodesicRow {
-  std::vector<std::int32_t> neighbor;  // sample indices k != row with d <= max_distance, sorted
-  std::vector<float> distance;         // d(row, k)
-  std::vector<float> angle;            // direction at the row's sample of the geodesic to k
-  // Geodesic distance from the row's sample to the nearest boundary vertex of the mesh, +inf
-  // when no boundary lies within max_distance (an r-disk touches the boundary iff <= r).
-  float boundary_distance = std::numeric_limits<float>::infinity();
-};
-void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,
-                          const std::vector<int>& sample_of_vertex, int row,
-                          double max_distance, GeodesicRow& out);
-
-// Every row, parallel over samples with oneTBB; bitwise identical for any thread count.
-std::vector<GeodesicRow> compute_geodesic_rows(const HalfedgeMesh& mesh,
-                                               const std::vector<int>& sample_vertex,
-                                               double max_distance);
-
-// The same rows packed into compressed-row form.
-GeodesicTable compute_geodesic_table(const HalfedgeMesh& mesh,
-                                     const std::vector<int>& sample_vertex,
-                                     const GeodesicTableOptions& options);
 
 }  // namespace rsym

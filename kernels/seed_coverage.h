@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "kernels/isometric_region_growing.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym {
 
@@ -31,8 +31,8 @@ struct SeedCoverageOptions {
 
 class SeedCoverage {
  public:
-  // rows: the geodesic table (R_t >= position_tolerance), S rows.
-  SeedCoverage(const std::vector<GeodesicRow>& rows, const SeedCoverageOptions& options);
+  // table: the geodesic table (R_t >= position_tolerance), S rows; kept by reference.
+  SeedCoverage(const GeodesicTable& table, const SeedCoverageOptions& options);
 
   // True when a map added earlier explains `seed` (see the file comment).
   bool covers(const RegionGrowingSeed& seed) const;
@@ -46,7 +46,7 @@ class SeedCoverage {
     float frame_offset;
     int orientation;
   };
-  const std::vector<GeodesicRow>& rows_;
+  const GeodesicTable& table_;
   SeedCoverageOptions options_;
   std::vector<std::vector<MappedSample>> mapped_;  // S: the images of each sample so far
 };

@@ -51,10 +51,10 @@ SlippageSolver::SlippageSolver(const SlippageOptions& options) : options_(option
     throw InvalidInputException("slippage analysis: num_eigenvalues must be >= 1");
 }
 
-int SlippageSolver::assemble(const std::vector<GeodesicRow>& rows, int sample) {
+int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
   const double r = options_.radius;
   // The disk U: the sample plus its row entries within r, in increasing sample index.
-  const GeodesicRow& row_s = rows[sample];
+  const GeodesicTable::Row& row_s = table.row(sample);
   disk_.clear();
   bool inserted = false;
   for (std::size_t j = 0; j < row_s.neighbor.size(); ++j) {
@@ -78,11 +78,11 @@ int SlippageSolver::assemble(const std::vector<GeodesicRow>& rows, int sample) {
     sin_.resize(nn);
     present_.resize(nn);
   }
-  if (position_.size() < rows.size()) position_.assign(rows.size(), -1);
+  if (position_.size() < static_cast<std::size_t>(table.num_rows())) position_.assign(table.num_rows(), -1);
   for (int a = 0; a < n; ++a) position_[disk_[a]] = a;
   std::fill(present_.begin(), present_.begin() + nn, 0);
   for (int a = 0; a < n; ++a) {
-    const GeodesicRow& row = rows[disk_[a]];
+    const GeodesicTable::Row& row = table.row(disk_[a]);
     const std::size_t m = row.neighbor.size();
     const std::size_t base = static_cast<std::size_t>(a) * n;
     for (std::size_t j = 0; j < m; ++j) {
@@ -160,11 +160,11 @@ Eigen::MatrixXd SlippageSolver::assembled_matrix() const {
   return full;
 }
 
-bool SlippageSolver::solve(const std::vector<GeodesicRow>& rows, int sample,
+bool SlippageSolver::solve(const GeodesicTable& table, int sample,
                            double* eigenvalues_out) {
   const int k = options_.num_eigenvalues;
   std::fill(eigenvalues_out, eigenvalues_out + k, kNaN);
-  const int n = assemble(rows, sample);
+  const int n = assemble(table, sample);
   if (n < options_.min_disk_size || n < 2 || !(mean_eigenvalue_ > 0)) {
     last_method_ = -1;
     return false;
@@ -230,20 +230,42 @@ bool SlippageSolver::solve(const std::vector<GeodesicRow>& rows, int sample,
   return true;
 }
 
-SlippageResult compute_slippage_spectra(const std::vector<GeodesicRow>& rows,
-                                        const SlippageOptions& options) {
-  std::vector<int> all(rows.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  return compute_slippage_spectra(rows, options, all);
+SlippageResult empty_slippage_result(int num_samples, const SlippageOptions& options) {
+  SlippageResult result;
+  result.eigenvalues.setConstant(num_samples, options.num_eigenvalues, kNaN);
+  result.mean_eigenvalue.assign(num_samples, 0.0);
+  result.disk_size.assign(num_samples, 0);
+  result.skipped_pairs.assign(num_samples, 0);
+  return result;
 }
 
-SlippageResult compute_slippage_spectra(const std::vector<GeodesicRow>& rows,
-                                        const SlippageOptions& options,
+void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, int begin, int end,
+                              SlippageResult& result) {
+  std::vector<double> eigenvalues(result.eigenvalues.cols());
+  for (int sample = begin; sample < end; ++sample) {
+    solver.solve(table, sample, eigenvalues.data());
+    result.eigenvalues.row(sample) = Eigen::Map<const Eigen::RowVectorXd>(eigenvalues.data(), eigenvalues.size());
+    result.mean_eigenvalue[sample] = solver.mean_eigenvalue();
+    result.disk_size[sample] = static_cast<int>(solver.disk().size());
+    result.skipped_pairs[sample] = solver.skipped_pairs();
+  }
+}
+
+SlippageResult compute_slippage_spectra(const GeodesicTable& table, const SlippageOptions& options) {
+  SlippageSolver check(options);  // validates the options on the calling thread
+  SlippageResult result = empty_slippage_result(table.num_rows(), options);
+  tbb::enumerable_thread_specific<SlippageSolver> solvers([&options] { return SlippageSolver(options); });
+  tbb::parallel_for(tbb::blocked_range<int>(0, table.num_rows(), 1), [&](const tbb::blocked_range<int>& range) {
+    analyse_slippage_samples(solvers.local(), table, range.begin(), range.end(), result);
+  });
+  return result;
+}
+
+SlippageResult compute_slippage_spectra(const GeodesicTable& table, const SlippageOptions& options,
                                         const std::vector<int>& samples) {
   const int num_samples = static_cast<int>(samples.size());
   for (int s : samples)
-    if (s < 0 || s >= static_cast<int>(rows.size()))
-      throw InvalidInputException("slippage analysis: sample index out of range");
+    if (s < 0 || s >= table.num_rows()) throw InvalidInputException("slippage analysis: sample index out of range");
   const int k = options.num_eigenvalues;
   SlippageSolver check(options);  // validates the options on the calling thread
   SlippageResult result;
@@ -257,7 +279,7 @@ SlippageResult compute_slippage_spectra(const std::vector<GeodesicRow>& rows,
                     [&](const tbb::blocked_range<int>& range) {
                       SlippageSolver& solver = solvers.local();
                       for (int s = range.begin(); s < range.end(); ++s) {
-                        solver.solve(rows, samples[s], values.row(s).data());
+                        solver.solve(table, samples[s], values.row(s).data());
                         result.mean_eigenvalue[s] = solver.mean_eigenvalue();
                         result.disk_size[s] = static_cast<int>(solver.disk().size());
                         result.skipped_pairs[s] = solver.skipped_pairs();

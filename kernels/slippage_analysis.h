@@ -37,7 +37,7 @@
 
 #include <Eigen/Core>
 
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym {
 
@@ -84,7 +84,7 @@ class SlippageSolver {
 
   // Analyse the disk of `sample`. eigenvalues_out receives k normalized eigenvalues (NaN where
   // not computed). Returns false when the disk is below min_disk_size.
-  bool solve(const std::vector<GeodesicRow>& rows, int sample, double* eigenvalues_out);
+  bool solve(const GeodesicTable& table, int sample, double* eigenvalues_out);
 
   // After solve(): the disk (sorted sample indices), its statistics, and the assembled A (full
   // symmetric, raw scale including 4/n^2; for tests and benchmarks).
@@ -96,7 +96,7 @@ class SlippageSolver {
   int last_method() const { return last_method_; }
 
   // Builds the disk of `sample` and assembles A (lower triangle) into the workspace; returns n.
-  int assemble(const std::vector<GeodesicRow>& rows, int sample);
+  int assemble(const GeodesicTable& table, int sample);
 
  private:
   SlippageOptions options_;
@@ -115,14 +115,21 @@ class SlippageSolver {
 
 // All samples, parallel over samples (tbb::parallel_for, one SlippageSolver per thread);
 // every sample is computed independently, so results are bitwise identical for any number of
-// threads. rows: the geodesic rows (compute_geodesic_rows) with max_distance >= radius.
-SlippageResult compute_slippage_spectra(const std::vector<GeodesicRow>& rows,
-                                        const SlippageOptions& options);
+// threads. table: the geodesic table with max_distance >= radius.
+SlippageResult compute_slippage_spectra(const GeodesicTable& table, const SlippageOptions& options);
 // The same for a subset of samples only: row j of the result is sample samples[j] (the disks
 // still use every row of the table).
-SlippageResult compute_slippage_spectra(const std::vector<GeodesicRow>& rows,
-                                        const SlippageOptions& options,
+SlippageResult compute_slippage_spectra(const GeodesicTable& table, const SlippageOptions& options,
                                         const std::vector<int>& samples);
+
+// A result for num_samples samples: eigenvalues NaN, statistics 0, ready for
+// analyse_slippage_samples.
+SlippageResult empty_slippage_result(int num_samples, const SlippageOptions& options);
+// Analyses samples [begin, end) with `solver` into rows [begin, end) of `result` (sized by
+// empty_slippage_result for every sample): the unit of work of the parallel drivers, which
+// give each thread its own solver and each call its own range.
+void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, int begin, int end,
+                              SlippageResult& result);
 
 // Default threshold T on the normalized eigenvalues mu for a symmetry radius
 // r = radius_fraction * R (R = sqrt(area / pi)): T = 2e-5 (f / 0.3)^2, ~10x above the

@@ -136,7 +136,7 @@ class SymmetricSparseProduct {
 }  // namespace
 
 SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
-    const std::vector<GeodesicRow>& rows, const std::vector<SymmetricPair>& pairs,
+    const GeodesicTable& geodesics, const std::vector<SymmetricPair>& pairs,
     const SymmetryFactoredEmbeddingOptions& options) {
   if (!(options.diameter > 0) || !std::isfinite(options.diameter))
     throw InvalidInputException("symmetry-factored embedding: diameter must be positive");
@@ -151,7 +151,7 @@ SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
   if (options.max_iterations < 1 || !(options.tolerance > 0))
     throw InvalidInputException("symmetry-factored embedding: bad solver settings");
 
-  const int n = static_cast<int>(rows.size());
+  const int n = geodesics.num_rows();
   SymmetryFactoredEmbedding result;
   if (n == 0) {
     result.coordinates.resize(0, 0);
@@ -175,14 +175,13 @@ SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
   struct NoScratch {};
   tbb::enumerable_thread_specific<NoScratch> no_scratch;
   CompressedRows table = build_rows(n, no_scratch, [&](int i, NoScratch&, auto&& sink, bool) {
-    const GeodesicRow& row = rows[i];
-    for (std::size_t q = 0; q < row.neighbor.size(); ++q) {
+    const GeodesicTable::Row& row = geodesics.row(i);
+    for (std::size_t q = 0; q < row.size(); ++q) {
       const int k = row.neighbor[q];
       if (k < 0 || k >= n || k == i) continue;
-      const GeodesicRow& other = rows[k];
-      const auto it = std::lower_bound(other.neighbor.begin(), other.neighbor.end(), i);
-      if (it == other.neighbor.end() || *it != i) continue;
-      const float d = std::min(row.distance[q], other.distance[it - other.neighbor.begin()]);
+      const int back = geodesics.find(k, i);
+      if (back < 0) continue;
+      const float d = std::min(row.distance[q], geodesics.row(k).distance[back]);
       if (d <= cutoff) sink(k, d);
     }
   });

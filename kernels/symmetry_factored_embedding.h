@@ -74,7 +74,7 @@
 
 #include <Eigen/Core>
 
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym {
 
@@ -116,7 +116,7 @@ struct SymmetryFactoredEmbedding {
   double solve_seconds = 0;     // steps 4-5
 };
 
-// rows: S local geodesic rows (compute_geodesic_rows), row i = samples k != i with d(i,k) <=
+// geodesics: the S-row local geodesic table (kernels/geodesic_table.h), row i = samples k != i with d(i,k) <=
 //       R_t. Distances are symmetrized as min(d(i,k), d(k,i)) over entries present in both
 //       rows (one-sided entries lie at ~R_t, beyond the cutoff).
 // pairs: the detected discrete symmetries (sample, image), indices in [0, S); may be empty
@@ -124,7 +124,7 @@ struct SymmetryFactoredEmbedding {
 // Throws InvalidInputException for bad options or pair indices, SolverException when the
 // eigensolver does not converge after its retries. K is reduced to S when S < K.
 SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
-    const std::vector<GeodesicRow>& rows, const std::vector<SymmetricPair>& pairs,
+    const GeodesicTable& geodesics, const std::vector<SymmetricPair>& pairs,
     const SymmetryFactoredEmbeddingOptions& options);
 
 // SFE distance (Section 4.2) from `sample` to every sample: S values.

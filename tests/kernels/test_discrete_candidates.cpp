@@ -19,7 +19,7 @@
 #include "kernels/discrete_candidates.h"
 #include "kernels/errors.h"
 #include "kernels/geodesic_ring_profile.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/test_meshes.h"
@@ -49,7 +49,7 @@ struct Setup {
   std::vector<double> bends;
   std::vector<int> tips;  // vertex (= sample) of each arm tip
   std::vector<int> sample_vertex;
-  std::vector<GeodesicRow> rows;
+  GeodesicTable rows;
   std::vector<int> candidates;
   double r = 0;
 };
@@ -68,7 +68,7 @@ Setup make_setup(const std::vector<double>& bends) {
   s.r = 0.1 * std::sqrt(100.0 / kPi);
   s.sample_vertex.resize(s.mesh->num_vertices());
   for (int v = 0; v < s.mesh->num_vertices(); ++v) s.sample_vertex[v] = v;
-  s.rows = compute_geodesic_rows(*s.mesh, s.sample_vertex, 2 * s.r);
+  s.rows = compute_geodesic_table(*s.mesh, s.sample_vertex, {2 * s.r});
   LocalGeodesicSolver solver(*s.mesh);
   for (int tip : s.tips) {
     solver.solve(tip, 0.5 * s.r);
@@ -117,7 +117,7 @@ double true_angle(const Setup& s, int sv, int tv, const Eigen::Matrix3d& l, int 
 // Geodesic distance between two samples from the table (0 for equal, +inf beyond 2 r).
 double table_distance(const Setup& s, int a, int b) {
   if (a == b) return 0;
-  const GeodesicRow& row = s.rows[a];
+  const GeodesicTable::Row& row = s.rows.row(a);
   auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), b);
   if (it == row.neighbor.end() || *it != b) return 1e300;
   return row.distance[it - row.neighbor.begin()];

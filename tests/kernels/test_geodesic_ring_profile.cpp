@@ -10,18 +10,18 @@
 #include "kernels/errors.h"
 #include "kernels/geodesic_ring_profile.h"
 #include "kernels/halfedge_mesh.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/shape_generators.h"
 
 using namespace rsym;
 
 namespace {
 
-std::vector<GeodesicRow> every_vertex_rows(const TriangleMesh& mesh, double max_distance) {
+GeodesicTable every_vertex_rows(const TriangleMesh& mesh, double max_distance) {
   const HalfedgeMesh halfedge(mesh);
   std::vector<int> samples(halfedge.num_vertices());
   std::iota(samples.begin(), samples.end(), 0);
-  return compute_geodesic_rows(halfedge, samples, max_distance);
+  return compute_geodesic_table(halfedge, samples, {max_distance});
 }
 
 // The vertex nearest (x, y) in the mesh's parameter plane (x, y of the vertices).
@@ -38,13 +38,16 @@ int vertex_near(const TriangleMesh& mesh, double x, double y) {
 }  // namespace
 
 TEST_CASE("ring profile: ring j holds (j R/n, (j+1) R/n], the ends fall into the end rings", "[ring-profile]") {
-  GeodesicRow row;
-  row.distance = {0.0f, 0.1f, 0.25f, 0.2500001f, 0.5f, 0.99f, 1.0f, 1.0000001f};
-  row.neighbor.resize(row.distance.size());
+  GeodesicRow one_row;
+  one_row.distance = {0.0f, 0.1f, 0.25f, 0.2500001f, 0.5f, 0.99f, 1.0f, 1.0000001f};
+  one_row.angle.resize(one_row.distance.size());
+  for (std::size_t j = 0; j < one_row.distance.size(); ++j) one_row.neighbor.push_back(static_cast<int>(j) + 1);
+  const GeodesicTable table = GeodesicTable::from_rows({one_row, GeodesicRow{}}, 1.0);
+  const GeodesicTable::Row& row = table.row(0);
   const std::vector<double> profile = geodesic_ring_profile(row, 1.0, 4);
   // 0 and 0.1 and 0.25 -> ring 0; 0.2500001 and 0.5 -> ring 1; 0.99, 1.0 and 1.0000001 -> ring 3.
   CHECK(profile == std::vector<double>{3, 2, 0, 3});
-  CHECK(geodesic_ring_profile(GeodesicRow{}, 1.0, 3) == std::vector<double>{0, 0, 0});
+  CHECK(geodesic_ring_profile(table.row(1), 1.0, 3) == std::vector<double>{0, 0, 0});
   CHECK_THROWS_AS(geodesic_ring_profile(row, 0.0, 4), InvalidInputException);
   CHECK_THROWS_AS(geodesic_ring_profile(row, 1.0, 0), InvalidInputException);
 }

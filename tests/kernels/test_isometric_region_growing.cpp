@@ -23,7 +23,7 @@ struct ArmsFixture {
   ArmsBody body;
   std::unique_ptr<HalfedgeMesh> mesh;
   std::vector<int> samples;  // every vertex
-  std::vector<GeodesicRow> rows;
+  GeodesicTable rows;
   double r = 0, table_radius = 0, spacing = 0;
   double epsilon_factor = 2.0;  // rsym detect's default (engine/detect_parameters.h)
   Eigen::Vector3d centre, axis;
@@ -39,7 +39,7 @@ struct ArmsFixture {
     std::iota(samples.begin(), samples.end(), 0);
     r = 0.1 * std::sqrt(100.0 / M_PI);
     table_radius = 2 * r;
-    rows = compute_geodesic_rows(*mesh, samples, table_radius);
+    rows = compute_geodesic_table(*mesh, samples, {table_radius});
     spacing = effective_sample_spacing(rows);
     centre = Eigen::Vector3d::Zero();
     for (const auto& p : body.tip_points) centre += p / 5.0;
@@ -60,12 +60,12 @@ struct ArmsFixture {
     const int s = body.tip_vertices[i], t = body.tip_vertices[j];
     const int steps = ((j - i) % 5 + 5) % 5;
     // Reference: the row entry of s nearest to distance r / 2.
-    const GeodesicRow& row = rows[s];
+    const GeodesicTable::Row& row = rows.row(s);
     std::size_t ref = 0;
     for (std::size_t e = 0; e < row.neighbor.size(); ++e)
       if (std::abs(row.distance[e] - r / 2) < std::abs(row.distance[ref] - r / 2)) ref = e;
     const int image = nearest_vertex(rotate(mesh->position(row.neighbor[ref]), steps));
-    const int entry = find_in_row(rows[t], image);
+    const int entry = rows.find(t, image);
     if (entry < 0) throw std::runtime_error("true image outside the table row of the target");
     return {s, t, std::remainder(rows[t].angle[entry] - row.angle[ref], 2 * M_PI), 1, 0.0};
   }
@@ -129,7 +129,7 @@ struct DiskStretches {
   std::vector<double> stretch;  // per entry of grown.region
   const GrownRegion* grown = nullptr;
 
-  DiskStretches(const ArmsFixture& f, const GrownRegion& g) : index(f.rows.size(), -1), grown(&g) {
+  DiskStretches(const ArmsFixture& f, const GrownRegion& g) : index(f.rows.num_rows(), -1), grown(&g) {
     for (std::size_t i = 0; i < g.region.size(); ++i) index[g.region[i]] = static_cast<int>(i);
     stretch.reserve(g.region.size());
     for (const int source : g.region) stretch.push_back(of_disk(f, source));
@@ -144,7 +144,7 @@ struct DiskStretches {
  private:
   double of_disk(const ArmsFixture& f, int source) const {
     std::vector<int> disk{source};
-    const GeodesicRow& row = f.rows[source];
+    const GeodesicTable::Row& row = f.rows.row(source);
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       if (row.distance[j] > f.r) continue;
       if (index[row.neighbor[j]] < 0) return -1;
@@ -153,7 +153,7 @@ struct DiskStretches {
     double worst = 0;
     for (const int a : disk) {
       for (const int b : disk) {
-        const int entry = find_in_row(f.rows[a], b);
+        const int entry = f.rows.find(a, b);
         if (a >= b || entry < 0) continue;
         double d_image = 0;
         if (!image_point_distance(f.rows, *grown, index[a], index[b], d_image)) {
@@ -233,45 +233,7 @@ TEST_CASE("region growing is deterministic and independent of the thread count",
   CHECK(first.region == fresh.region);
 }
 
-TEST_CASE("solvers sharing one RegionGrowingTables grow what a solver with its own tables grows",
-          "[region-growing][determinism]") {
-  const ArmsFixture& f = straight_arms();
-  const auto tables = std::make_shared<const RegionGrowingTables>(f.rows);
-  RegionGrowingSolver own(f.rows, f.options()), shared_a(f.rows, tables, f.options()), shared_b(f.rows, tables, f.options());
-  for (const auto& [i, j] : {std::pair{0, 2}, std::pair{4, 1}}) {
-    const GrownRegion expected = own.grow(f.true_seed(i, j));
-    const GrownRegion a = shared_a.grow(f.true_seed(i, j)), b = shared_b.grow(f.true_seed(i, j));
-    REQUIRE(expected.region.size() > 100);  // the tip region, not a stalled seed
-    CHECK(a.region == expected.region);
-    CHECK(a.image == expected.image);
-    CHECK(a.image_offset == expected.image_offset);
-    CHECK(b.region == expected.region);
-    CHECK(own.symmetric_pairs(expected).size() == shared_a.symmetric_pairs(a).size());
-  }
-}
 
-TEST_CASE("find_in_row agrees with std::lower_bound on sorted rows", "[region-growing]") {
-  // find_in_row is a branch-free binary search (growth's hot loop); the reference is the
-  // standard library's, on rows of every size from empty to a few hundred entries.
-  std::mt19937 random(7);
-  long checked = 0, found = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    GeodesicRow row;
-    const int size = trial % 300;
-    for (int i = 0; i < size; ++i) row.neighbor.push_back(static_cast<int>(random() % 1000));
-    std::sort(row.neighbor.begin(), row.neighbor.end());
-    row.neighbor.erase(std::unique(row.neighbor.begin(), row.neighbor.end()), row.neighbor.end());
-    for (int k = -1; k <= 1000; k += 1 + trial % 7) {
-      const auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), k);
-      const int expected = (it != row.neighbor.end() && *it == k) ? static_cast<int>(it - row.neighbor.begin()) : -1;
-      REQUIRE(find_in_row(row, k) == expected);
-      ++checked;
-      found += expected >= 0;
-    }
-  }
-  CHECK(found > checked / 10);  // both outcomes are exercised
-  CHECK(found < checked);
-}
 
 TEST_CASE("bent arms: a seed between two bent tips grows a region that pairs them", "[region-growing]") {
   const ArmsFixture f(builtin_arm_bend_angles());

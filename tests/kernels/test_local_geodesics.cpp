@@ -4,6 +4,7 @@
 // geodesics and CGAL's exact Surface_mesh_shortest_path; and determinism of the table.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -13,7 +14,7 @@
 #include <tbb/global_control.h>
 
 #include "io/mesh_reader.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/cgal_reference.h"
@@ -184,17 +185,23 @@ TEST_CASE("the geodesic table is bitwise identical for 1 and 2 threads", "[geode
   GeodesicTable one, two;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = compute_geodesic_table(mesh, samples, {0.5});
+    one = compute_geodesic_table(mesh, samples, {0.5, 64});
   }
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = compute_geodesic_table(mesh, samples, {0.5});
+    two = compute_geodesic_table(mesh, samples, {0.5, 64});
   }
-  REQUIRE(one.neighbor.size() > 10000);
-  CHECK(one.offsets == two.offsets);
-  CHECK(one.neighbor == two.neighbor);
-  CHECK(std::memcmp(one.distance.data(), two.distance.data(), 4 * one.distance.size()) == 0);
-  CHECK(std::memcmp(one.angle.data(), two.angle.data(), 4 * one.angle.size()) == 0);
+  REQUIRE(one.num_entries() > 10000);
+  REQUIRE(one.num_blocks() == two.num_blocks());
+  for (int b = 0; b < one.num_blocks(); ++b) {
+    const GeodesicTable::BlockEntries x = one.block_entries(b), y = two.block_entries(b);
+    REQUIRE(x.neighbor.size() == y.neighbor.size());
+    CHECK(std::equal(x.neighbor.begin(), x.neighbor.end(), y.neighbor.begin()));
+    CHECK(std::memcmp(x.distance.data(), y.distance.data(), 4 * x.distance.size()) == 0);
+    CHECK(std::memcmp(x.direction, y.direction, 8 * x.distance.size()) == 0);
+  }
+  for (int i = 0; i < one.num_rows(); ++i)
+    CHECK(std::memcmp(one.row(i).angle.data(), two.row(i).angle.data(), 4 * one.row(i).size()) == 0);
 }
 
 TEST_CASE("the geodesic table is nearly symmetric and sorted", "[geodesics]") {
@@ -204,30 +211,29 @@ TEST_CASE("the geodesic table is nearly symmetric and sorted", "[geodesics]") {
   const double max_distance = 0.6;
   const GeodesicTable table = compute_geodesic_table(mesh, samples, {max_distance});
   auto lookup = [&](int i, int k) -> double {
-    const auto begin = table.neighbor.begin() + table.offsets[i];
-    const auto end = table.neighbor.begin() + table.offsets[i + 1];
-    const auto it = std::lower_bound(begin, end, k);
-    return (it != end && *it == k) ? table.distance[it - table.neighbor.begin()] : -1.0;
+    const int entry = table.find(i, k);
+    return entry >= 0 ? table.row(i).distance[entry] : -1.0;
   };
   double worst = 0;
   int missing = 0;
   for (int i = 0; i < table.num_rows(); ++i) {
-    REQUIRE(std::is_sorted(table.neighbor.begin() + table.offsets[i], table.neighbor.begin() + table.offsets[i + 1]));
-    for (auto j = table.offsets[i]; j < table.offsets[i + 1]; ++j) {
-      const int k = table.neighbor[j];
+    const GeodesicTable::Row& row = table.row(i);
+    REQUIRE(std::is_sorted(row.neighbor.begin(), row.neighbor.end()));
+    for (std::size_t j = 0; j < row.size(); ++j) {
+      const int k = row.neighbor[j];
       REQUIRE(k != i);
-      REQUIRE(table.distance[j] <= max_distance);
+      REQUIRE(row.distance[j] <= max_distance);
       const double back = lookup(k, i);
       if (back < 0) {
         ++missing;  // only possible right at the cut-off
-        CHECK(table.distance[j] > 0.99 * max_distance);
+        CHECK(row.distance[j] > 0.99 * max_distance);
       } else {
-        worst = std::max(worst, std::abs(back - table.distance[j]) / table.distance[j]);
+        worst = std::max(worst, std::abs(back - row.distance[j]) / row.distance[j]);
       }
     }
   }
-  std::printf("torus table: %zu entries, worst asymmetry %.4f %%, one-sided pairs %d\n",
-              table.neighbor.size(), 100 * worst, missing);
+  std::printf("torus table: %lld entries, worst asymmetry %.4f %%, one-sided pairs %d\n",
+              table.num_entries(), 100 * worst, missing);
   CHECK(worst < 0.01);
 }
 

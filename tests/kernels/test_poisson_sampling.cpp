@@ -1,7 +1,7 @@
 // Poisson-disk sampling: spacing and coverage hold, results depend only on the seed.
 #include <catch2/catch.hpp>
 
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/poisson_sampling.h"
 #include "kernels/shape_generators.h"

@@ -17,7 +17,7 @@
 #include <tbb/global_control.h>
 
 #include "kernels/errors.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/poisson_sampling.h"
 #include "kernels/shape_generators.h"
@@ -33,7 +33,7 @@ const double kR = std::sqrt(100.0 / kPi);
 struct Prepared {
   std::unique_ptr<HalfedgeMesh> mesh;
   std::vector<int> sample_vertex;  // every vertex, or Poisson samples with s = 0.1 r
-  std::vector<GeodesicRow> rows;   // to R_t = 2 r
+  GeodesicTable rows;   // to R_t = 2 r
   double r = 0;
 };
 
@@ -77,14 +77,14 @@ const Prepared& prepared(const std::string& name, int vertices, double f, bool p
     p->sample_vertex.resize(p->mesh->num_vertices());
     for (int v = 0; v < p->mesh->num_vertices(); ++v) p->sample_vertex[v] = v;
   }
-  p->rows = compute_geodesic_rows(*p->mesh, p->sample_vertex, 2 * p->r);
+  p->rows = compute_geodesic_table(*p->mesh, p->sample_vertex, {2 * p->r});
   return *cache.emplace(key, std::move(p)).first->second;
 }
 
 // About `count` samples spread over the mesh whose disk does not touch the boundary.
 std::vector<int> interior_subset(const Prepared& p, int count) {
   std::vector<int> interior;
-  for (int i = 0; i < static_cast<int>(p.rows.size()); ++i)
+  for (int i = 0; i < static_cast<int>(p.rows.num_rows()); ++i)
     if (p.rows[i].boundary_distance > p.r) interior.push_back(i);
   std::vector<int> subset;
   const double step = std::max(1.0, static_cast<double>(interior.size()) / count);
@@ -145,7 +145,7 @@ TEST_CASE("slippage eigenvalues agree with a dense SelfAdjointEigenSolver", "[sl
     SlippageSolver solver(options);
     std::vector<double> mu(options.num_eigenvalues);
     int lanczos = 0, dense = 0;
-    for (int s = 0; s < static_cast<int>(p.rows.size()); s += 250) {
+    for (int s = 0; s < static_cast<int>(p.rows.num_rows()); s += 250) {
       REQUIRE(solver.solve(p.rows, s, mu.data()));
       (solver.last_method() == 1 ? lanczos : dense) += 1;
       const Eigen::MatrixXd A = solver.assembled_matrix();
@@ -270,7 +270,7 @@ TEST_CASE("the wavy sheet and its flat domain get the same class per sample", "[
   const double f = 0.2;
   const Prepared& wavy = prepared("wavy", 4000, f);
   const Prepared& flat = prepared("wavy-flat", 4000, f);
-  REQUIRE(wavy.rows.size() == flat.rows.size());
+  REQUIRE(wavy.rows.num_rows() == flat.rows.num_rows());
   std::vector<int> subset;
   for (int i : interior_subset(wavy, 300))
     if (flat.rows[i].boundary_distance > flat.r) subset.push_back(i);
@@ -283,7 +283,7 @@ TEST_CASE("the wavy sheet and its flat domain get the same class per sample", "[
 TEST_CASE("slippage spectra are bitwise identical for 1 and 2 threads", "[slippage]") {
   const Prepared& p = prepared("torus", 8000, 0.3, true);
   std::vector<int> subset;
-  for (int i = 0; i < static_cast<int>(p.rows.size()); i += 10) subset.push_back(i);
+  for (int i = 0; i < static_cast<int>(p.rows.num_rows()); i += 10) subset.push_back(i);
   SlippageOptions options;
   options.radius = p.r;
   SlippageResult one, two;

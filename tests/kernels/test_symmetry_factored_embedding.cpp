@@ -18,7 +18,7 @@
 #include <tbb/global_control.h>
 
 #include "kernels/errors.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
 #include "kernels/shape_generators.h"
 #include "kernels/symmetry_factored_embedding.h"
@@ -38,7 +38,7 @@ double area_100_scale(const TriangleMesh& m) { return std::sqrt(100.0 / Halfedge
 struct Prepared {
   std::unique_ptr<HalfedgeMesh> mesh;
   std::vector<int> samples;
-  std::vector<GeodesicRow> rows;
+  GeodesicTable rows;
   double scale = 1;
   std::vector<int> original_vertex;
 };
@@ -52,7 +52,7 @@ std::unique_ptr<Prepared> prepare(const TriangleMesh& input) {
   p->mesh = std::make_unique<HalfedgeMesh>(valid.mesh);
   p->samples.resize(p->mesh->num_vertices());
   std::iota(p->samples.begin(), p->samples.end(), 0);
-  p->rows = compute_geodesic_rows(*p->mesh, p->samples, kRt);
+  p->rows = compute_geodesic_table(*p->mesh, p->samples, {kRt});
   return p;
 }
 
@@ -237,7 +237,7 @@ TEST_CASE("SFE: without pairs the embedding distance follows geodesic distance",
   std::vector<double> per_source;
   std::vector<double> all_g, all_s;
   for (int v = 0; v < p.mesh->num_vertices(); v += 29) {
-    const GeodesicRow& row = p.rows[v];
+    const GeodesicTable::Row& row = p.rows.row(v);
     const Eigen::VectorXd sfd = sfe_distance_from(e, v);
     std::vector<double> g, s;
     for (std::size_t q = 0; q < row.neighbor.size(); ++q) {
@@ -287,7 +287,7 @@ TEST_CASE("SFE: the five arm tips of the arms body form one class (paper, Fig. 5
   std::vector<SymmetricPair> pairs;
   for (int i = 0; i < 5; ++i) {
     std::vector<int> region{tip[i]};
-    const GeodesicRow& row = p->rows[tip[i]];
+    const GeodesicTable::Row& row = p->rows.row(tip[i]);
     for (std::size_t q = 0; q < row.neighbor.size(); ++q)
       if (row.distance[q] <= r) region.push_back(row.neighbor[q]);
     for (int v : region)
@@ -385,7 +385,8 @@ TEST_CASE("SFE: several components, isolated samples, bad input", "[sfe]") {
   CHECK(worst < 1e-3 * max_within);
 
   // An isolated sample (no neighbours, no pairs) is a component of its own; nothing breaks.
-  std::vector<GeodesicRow> rows = p->rows;
+  std::vector<GeodesicRow> rows;
+  for (int i = 0; i < p->rows.num_rows(); ++i) rows.push_back(p->rows.copy_row(i));
   const int lone = 7;
   for (GeodesicRow& row : rows) {
     auto it = std::lower_bound(row.neighbor.begin(), row.neighbor.end(), lone);
@@ -397,7 +398,8 @@ TEST_CASE("SFE: several components, isolated samples, bad input", "[sfe]") {
     }
   }
   rows[lone] = GeodesicRow();
-  const SymmetryFactoredEmbedding iso = compute_symmetry_factored_embedding(rows, {}, default_options());
+  const GeodesicTable lone_table = GeodesicTable::from_rows(rows, p->rows.max_distance());
+  const SymmetryFactoredEmbedding iso = compute_symmetry_factored_embedding(lone_table, {}, default_options());
   CHECK(iso.num_components == 3);
   CHECK(iso.coordinates.allFinite());
   CHECK(iso.eigenvalues[2] == Approx(1.0).epsilon(1e-8));  // the lone sample (smallest comes last)
@@ -405,7 +407,7 @@ TEST_CASE("SFE: several components, isolated samples, bad input", "[sfe]") {
   CHECK(iso.coordinates.col(2).cwiseAbs().sum() == Approx(iso.coordinates(lone, 2)));
   // Paired to its old neighbour, the lone sample rejoins the big component.
   const SymmetryFactoredEmbedding rejoined =
-      compute_symmetry_factored_embedding(rows, {{lone, lone + 1}, {lone + 1, lone}}, default_options());
+      compute_symmetry_factored_embedding(lone_table, {{lone, lone + 1}, {lone + 1, lone}}, default_options());
   CHECK(rejoined.num_components == 2);
   CHECK(sfe_distance(rejoined, lone, lone + 1) < 0.1 * sfe_distance(iso, lone, lone + 1));
 
@@ -421,15 +423,16 @@ TEST_CASE("SFE: several components, isolated samples, bad input", "[sfe]") {
       }
     row = kept;
   }
-  const SymmetryFactoredEmbedding tiny = compute_symmetry_factored_embedding(small, {{0, 4}, {4, 0}}, default_options());
+  const SymmetryFactoredEmbedding tiny = compute_symmetry_factored_embedding(
+      GeodesicTable::from_rows(small, p->rows.max_distance()), {{0, 4}, {4, 0}}, default_options());
   CHECK(tiny.coordinates.rows() == 5);
   CHECK(tiny.coordinates.cols() == 5);
   CHECK(tiny.coordinates.allFinite());
 
   SymmetryFactoredEmbeddingOptions bad = default_options();
   bad.diameter = 0;
-  CHECK_THROWS_AS(compute_symmetry_factored_embedding(rows, {}, bad), InvalidInputException);
-  CHECK_THROWS_AS(compute_symmetry_factored_embedding(rows, {{0, n}}, default_options()),
+  CHECK_THROWS_AS(compute_symmetry_factored_embedding(lone_table, {}, bad), InvalidInputException);
+  CHECK_THROWS_AS(compute_symmetry_factored_embedding(lone_table, {{0, n}}, default_options()),
                   InvalidInputException);
 }
 

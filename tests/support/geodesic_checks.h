@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 
 namespace rsym::testing {
 

@@ -1,0 +1,185 @@
+#include "kernels/geodesic_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "kernels/errors.h"
+
+namespace rsym {
+
+int GeodesicTable::Row::find(int k) const {
+  const std::size_t n_entries = neighbor.size();
+  if (n_entries == 0) return -1;
+  const std::int32_t* first = neighbor.data();
+  const std::int32_t* base = first;
+  for (std::size_t n = n_entries; n > 1;) {
+    const std::size_t half = n / 2;
+    base = base[half] < k ? base + half : base;
+    n -= half;
+  }
+  const std::int32_t* found = base + (*base < k);
+  return (found != first + n_entries && *found == k) ? static_cast<int>(found - first) : -1;
+}
+
+GeodesicTable::GeodesicTable(int num_rows, int rows_per_block, double max_distance)
+    : rows_per_block_(std::max(1, rows_per_block)), max_distance_(max_distance) {
+  if (num_rows < 0) throw InvalidInputException("geodesic table: negative row count");
+  blocks_.resize((static_cast<std::size_t>(num_rows) + rows_per_block_ - 1) / rows_per_block_);
+  rows_.resize(static_cast<std::size_t>(num_rows));
+}
+
+GeodesicTable GeodesicTable::from_rows(std::vector<GeodesicRow> rows, double max_distance) {
+  const int n = static_cast<int>(rows.size());
+  GeodesicTable table(n, std::max(1, n), max_distance);
+  if (n > 0) table.set_block(0, rows);
+  return table;
+}
+
+int GeodesicTable::block_end(int block) const {
+  return std::min(num_rows(), (block + 1) * rows_per_block_);
+}
+
+void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
+  const int begin = block_begin(block), end = block_end(block);
+  if (block < 0 || block >= num_blocks() || static_cast<int>(rows.size()) != end - begin)
+    throw InvalidInputException("geodesic table: block " + std::to_string(block) + " has the wrong row count");
+  Block& b = blocks_[block];
+  std::size_t entries = 0;
+  for (const GeodesicRow& row : rows) {
+    if (row.distance.size() != row.neighbor.size() || row.angle.size() != row.neighbor.size())
+      throw InvalidInputException("geodesic table: a row's neighbours, distances and angles differ in count");
+    entries += row.neighbor.size();
+  }
+  b.neighbor.resize(entries);
+  b.distance.resize(entries);
+  b.angle.resize(entries);
+  b.direction.resize(2 * entries);
+  b.by_distance.resize(entries);
+  std::size_t start = 0;
+  for (int r = 0; r < end - begin; ++r) {
+    GeodesicRow& row = rows[r];
+    const std::size_t n = row.neighbor.size();
+    std::copy(row.neighbor.begin(), row.neighbor.end(), b.neighbor.begin() + start);
+    std::copy(row.distance.begin(), row.distance.end(), b.distance.begin() + start);
+    std::copy(row.angle.begin(), row.angle.end(), b.angle.begin() + start);
+    for (std::size_t j = 0; j < n; ++j) {
+      b.direction[2 * (start + j)] = std::cos(row.angle[j]);  // float, from the float angle
+      b.direction[2 * (start + j) + 1] = std::sin(row.angle[j]);
+    }
+    std::int32_t* order = b.by_distance.data() + start;
+    std::iota(order, order + n, 0);
+    std::sort(order, order + n, [&row](int u, int v) {
+      return row.distance[u] < row.distance[v] ||
+             (row.distance[u] == row.distance[v] && row.neighbor[u] < row.neighbor[v]);
+    });
+    Row& view = rows_[begin + r];
+    view.neighbor = ArrayView<std::int32_t>(b.neighbor.data() + start, n);
+    view.distance = ArrayView<float>(b.distance.data() + start, n);
+    view.angle = ArrayView<float>(b.angle.data() + start, n);
+    view.direction = b.direction.data() + 2 * start;
+    view.by_distance = order;
+    view.boundary_distance = row.boundary_distance;
+    start += n;
+    row = GeodesicRow();
+  }
+}
+
+GeodesicRow GeodesicTable::copy_row(int i) const {
+  const Row& view = rows_[i];
+  GeodesicRow row;
+  row.neighbor.assign(view.neighbor.begin(), view.neighbor.end());
+  row.distance.assign(view.distance.begin(), view.distance.end());
+  row.angle.assign(view.angle.begin(), view.angle.end());
+  row.boundary_distance = view.boundary_distance;
+  return row;
+}
+
+GeodesicTable::BlockEntries GeodesicTable::block_entries(int block) const {
+  const Block& b = blocks_[block];
+  return {ArrayView<std::int32_t>(b.neighbor.data(), b.neighbor.size()),
+          ArrayView<float>(b.distance.data(), b.distance.size()), b.direction.data()};
+}
+
+long long GeodesicTable::num_entries() const {
+  long long n = 0;
+  for (const Block& b : blocks_) n += static_cast<long long>(b.neighbor.size());
+  return n;
+}
+
+std::size_t GeodesicTable::entry_bytes() const {
+  std::size_t bytes = 0;
+  for (const Block& b : blocks_)
+    bytes += sizeof(std::int32_t) * (b.neighbor.capacity() + b.by_distance.capacity()) +
+             sizeof(float) * (b.distance.capacity() + b.angle.capacity() + b.direction.capacity());
+  return bytes;
+}
+
+void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,
+                          const std::vector<int>& sample_of_vertex, int row, double max_distance,
+                          GeodesicRow& out) {
+  solver.solve(sample_vertex[row], max_distance);
+  std::vector<int> neighbors;
+  const HalfedgeMesh& mesh = solver.mesh();
+  out.boundary_distance = std::numeric_limits<float>::infinity();
+  for (int v : solver.reached()) {
+    const int k = sample_of_vertex[v];
+    if (k >= 0 && k != row) neighbors.push_back(k);
+    if (mesh.is_boundary_vertex(v))
+      out.boundary_distance = std::min(out.boundary_distance, static_cast<float>(solver.distance(v)));
+  }
+  std::sort(neighbors.begin(), neighbors.end());
+  out.neighbor.assign(neighbors.begin(), neighbors.end());
+  out.distance.resize(neighbors.size());
+  out.angle.resize(neighbors.size());
+  for (std::size_t j = 0; j < neighbors.size(); ++j) {
+    const int v = sample_vertex[neighbors[j]];
+    out.distance[j] = static_cast<float>(solver.distance(v));
+    out.angle[j] = static_cast<float>(solver.source_angle(v));
+  }
+}
+
+void compute_geodesic_block(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,
+                            const std::vector<int>& sample_of_vertex, int block, GeodesicTable& table) {
+  const int begin = table.block_begin(block), end = table.block_end(block);
+  std::vector<GeodesicRow> rows(static_cast<std::size_t>(end - begin));
+  for (int row = begin; row < end; ++row)
+    compute_geodesic_row(solver, sample_vertex, sample_of_vertex, row, table.max_distance(), rows[row - begin]);
+  table.set_block(block, rows);
+}
+
+std::vector<int> sample_of_vertex(int num_vertices, const std::vector<int>& sample_vertex) {
+  std::vector<int> sample_of(static_cast<std::size_t>(num_vertices), -1);
+  for (std::size_t i = 0; i < sample_vertex.size(); ++i) sample_of[sample_vertex[i]] = static_cast<int>(i);
+  return sample_of;
+}
+
+GeodesicTable compute_geodesic_table(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
+                                     const GeodesicTableOptions& options) {
+  const std::vector<int> sample_of = sample_of_vertex(mesh.num_vertices(), sample_vertex);
+  GeodesicTable table(static_cast<int>(sample_vertex.size()), options.rows_per_block, options.max_distance);
+  tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&mesh] { return LocalGeodesicSolver(mesh); });
+  tbb::parallel_for(tbb::blocked_range<int>(0, table.num_blocks(), 1), [&](const tbb::blocked_range<int>& range) {
+    LocalGeodesicSolver& solver = solvers.local();
+    for (int b = range.begin(); b < range.end(); ++b) compute_geodesic_block(solver, sample_vertex, sample_of, b, table);
+  });
+  return table;
+}
+
+double effective_sample_spacing(const GeodesicTable& table) {
+  std::vector<float> nearest;
+  for (int i = 0; i < table.num_rows(); ++i) {
+    const GeodesicTable::Row& row = table.row(i);
+    if (!row.empty()) nearest.push_back(*std::min_element(row.distance.begin(), row.distance.end()));
+  }
+  if (nearest.empty()) return 0;
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return nearest[nearest.size() / 2];
+}
+
+}  // namespace rsym
