@@ -33,9 +33,9 @@ struct MeshReadResult {
 // "solid") and from the extension (.off .obj .ply .stl) only when the content is not
 // conclusive.
 //
-// Polygons are triangulated by ear clipping in their best-fit (Newell) plane, so non-convex
-// planar polygons get triangles inside the polygon; only when no ear can be found is the
-// remaining polygon fanned.
+// Polygons are triangulated by ear clipping in their best-fit (Newell) plane
+// (kernels/polygon_triangulation.h), so non-convex planar polygons get triangles inside the
+// polygon; only when no ear can be found is the remaining polygon fanned.
 //
 // Throws InvalidInputException with a one-line message "<path>: <problem>", for example
 // "bunny.off: line 17: face 12 refers to vertex 5003 but the file has 5000 vertices".
