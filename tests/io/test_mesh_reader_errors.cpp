@@ -1,0 +1,191 @@
+// Tests of read_mesh() on files it must refuse: one test per problem, each checking the
+// "<path>: <problem>" one-line message.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "io/mesh_reader.h"
+#include "test_mesh_reader_support.h"
+
+using namespace mesh_reader_test;
+namespace fs = std::filesystem;
+
+TEST_CASE("mesh_reader error: missing file", "[io][mesh_reader][errors]") {
+  check_error((scratch_directory() / "does_not_exist.off").string(), "no such file");
+}
+
+TEST_CASE("mesh_reader error: a directory", "[io][mesh_reader][errors]") {
+  const fs::path directory = scratch_directory() / "a_directory.off";
+  fs::create_directories(directory);
+  check_error(directory.string(), "is a directory");
+}
+
+TEST_CASE("mesh_reader error: unreadable file", "[io][mesh_reader][errors]") {
+  const std::string path = write_file("no_permission.off", to_off(tetrahedron()));
+  fs::permissions(path, fs::perms::none);
+  if (std::FILE* file = std::fopen(path.c_str(), "rb")) {
+    // root (as in many containers) reads any file: there is nothing to test.
+    std::fclose(file);
+    WARN("skipped: this user can read a file with no permissions");
+    return;
+  }
+  check_error(path, "permission denied");
+}
+
+TEST_CASE("mesh_reader error: empty file", "[io][mesh_reader][errors]") {
+  check_error(write_file("empty.off", ""), "empty file");
+  check_error(write_file("blank.obj", "  \n\n \t\n"), "empty file");
+}
+
+TEST_CASE("mesh_reader error: garbage bytes and unknown formats", "[io][mesh_reader][errors]") {
+  std::string garbage;
+  std::uint32_t state = 12345;
+  for (int i = 0; i < 1000; ++i) {
+    state = state * 1664525u + 1013904223u;
+    garbage += static_cast<char>(state >> 24);
+  }
+  garbage[10] = '\0';  // certainly binary
+  check_error(write_file("garbage.dat", garbage), "unknown format");
+  check_error(write_file("garbage.off", garbage), "unknown format");
+  check_error(write_file("notes.txt", "hello, this is not a mesh\n"), "unknown format");
+  // An extension that promises a format the content does not have.
+  check_error(write_file("text.ply", "hello\n"), "not a PLY file");
+  check_error(write_file("words.off", "OFF\nfour 4 0\n"), "'four' is not a number");
+}
+
+TEST_CASE("mesh_reader error: truncated files", "[io][mesh_reader][errors]") {
+  const Shape cube = quad_cube();
+  SECTION("OFF with fewer vertices than its header") {
+    check_error(write_file("short_vertices.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"),
+                "truncated: the header says 4 vertices but the file ends after 2");
+  }
+  SECTION("OFF with fewer faces than its header") {
+    check_error(write_file("short_faces.off", "OFF\n4 4 0\n" + kTetrahedronVertices + "3 0 1 2\n"),
+                "truncated: the header says 4 faces but the file ends after 1");
+  }
+  SECTION("ASCII PLY") {
+    std::string text = to_ply_ascii(cube);
+    text.resize(text.size() - 20);
+    check_error(write_file("short.ply", text), "truncated");
+  }
+  SECTION("binary PLY cut short, little and big endian") {
+    std::string le = to_ply_binary(cube, false);
+    le.resize(le.size() - 3);
+    check_error(write_file("short_le.ply", le), "truncated: the data ends in face 5");
+    std::string be = to_ply_binary(cube, true);
+    be.resize(be.size() - 200);
+    check_error(write_file("short_be.ply", be), "truncated: the data ends in vertex");
+  }
+  SECTION("PLY header without end_header") {
+    check_error(write_file("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
+                "truncated: the PLY header has no 'end_header' line");
+  }
+  SECTION("binary STL cut short") {
+    std::string stl = to_stl_binary(cube);
+    stl.resize(stl.size() - 10);
+    check_error(write_file("short_binary.stl", stl),
+                "truncated: the binary STL header says 12 triangles");
+    check_error(write_file("tiny.stl", std::string(40, '\x01')), "truncated");
+  }
+  SECTION("ASCII STL cut inside a facet and before endsolid") {
+    const std::string text = to_stl_ascii(cube);
+    check_error(write_file("short_ascii.stl", text.substr(0, text.rfind("    endloop"))),
+                "truncated: the file ends inside facet 11");
+    check_error(write_file("no_endsolid.stl", text.substr(0, text.find("endsolid"))),
+                "truncated: the file ends without 'endsolid'");
+  }
+}
+
+TEST_CASE("mesh_reader error: non-numeric tokens", "[io][mesh_reader][errors]") {
+  const std::string off =
+      write_file("word.off", "OFF\n4 1 0\n0 0 0\n1 zero 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  check_error(off, "line 4: vertex 1: coordinate 'zero' is not a number");
+  check_error(write_file("half_number.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1.5x 0\n0 0 1\n3 0 1 2\n"),
+              "coordinate '1.5x' is not a number");
+  check_error(write_file("word_index.off", "OFF\n4 1 0\n" + kTetrahedronVertices + "3 0 one 2\n"),
+              "face 0: vertex index 'one' is not a number");
+  check_error(write_file("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"),
+              "line 4: face 1: vertex index 'x' is not a number");
+  check_error(write_file("word.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n0 abc 0\n"),
+              "line 8: vertex 0: value 'abc' is not a number");
+}
+
+TEST_CASE("mesh_reader error: NaN and infinite coordinates name the vertex",
+          "[io][mesh_reader][errors]") {
+  check_error(write_file("nan.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 nan 0\n0 0 1\n3 0 1 2\n"),
+              "line 5: vertex 2 has a NaN coordinate");
+  check_error(write_file("inf.off", "OFF\n4 1 0\n0 0 0\n1 0 -inf\n0 1 0\n0 0 1\n3 0 1 2\n"),
+              "vertex 1 has an infinite coordinate");
+  check_error(write_file("overflow.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1e999\n3 0 1 2\n"),
+              "vertex 3 has an infinite coordinate");
+  check_error(write_file("nan.obj", "v 0 0 0\nv NaN 0 0\nv 0 1 0\nf 1 2 3\n"),
+              "line 2: vertex 2 has a NaN coordinate");
+
+  Shape shape = tetrahedron();
+  shape.vertices[3][1] = std::nan("");
+  check_error(write_file("nan_le.ply", to_ply_binary(shape, false)),
+              "vertex 3 has a NaN coordinate");
+  check_error(write_file("nan_binary.stl", to_stl_binary(shape)),
+              "facet 1, vertex 2 has a NaN coordinate");
+  shape.vertices[3][1] = INFINITY;
+  check_error(write_file("inf_ascii.stl", to_stl_ascii(shape)),
+              "facet 1, vertex 2 has an infinite coordinate");
+}
+
+TEST_CASE("mesh_reader error: face indices out of range or negative", "[io][mesh_reader][errors]") {
+  check_error(write_file("range.off", "OFF\n4 2 0\n" + kTetrahedronVertices + "3 0 1 2\n3 0 1 4\n"),
+              "line 8: face 1 refers to vertex 4 but the file has 4 vertices");
+  check_error(write_file("negative.off", "OFF\n4 1 0\n" + kTetrahedronVertices + "3 0 -1 2\n"),
+              "line 7: face 0 has negative vertex index -1");
+  check_error(write_file("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 5\n"),
+              "line 5: face 2 refers to vertex 5 but the file has 3 vertices");
+  check_error(write_file("relative_too_far.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n"),
+              "face 1 has relative vertex index -4 but only 3 vertices precede it");
+  check_error(write_file("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "vertex index 0");
+
+  Shape shape = tetrahedron();
+  shape.faces[2][1] = 7;
+  check_error(write_file("range_be.ply", to_ply_binary(shape, true)),
+              "face 2 refers to vertex 7 but the file has 4 vertices");
+  check_error(write_file("range.ply", to_ply_ascii(shape)), "face 2 refers to vertex 7");
+  shape.faces[2][1] = -2;
+  check_error(write_file("negative_le.ply", to_ply_binary(shape, false)),
+              "face 2 has negative vertex index -2");
+}
+
+TEST_CASE("mesh_reader error: faces with fewer than 3 corners", "[io][mesh_reader][errors]") {
+  check_error(write_file("two.off", "OFF\n4 2 0\n" + kTetrahedronVertices + "3 0 1 2\n2 0 1\n"),
+              "line 8: face 1 has 2 corners; a face needs at least 3");
+  check_error(write_file("missing_corner.off", "OFF\n4 1 0\n" + kTetrahedronVertices + "4 0 1 2\n"),
+              "face 0 declares 4 corners but lists only 3");
+  check_error(write_file("two.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"),
+              "line 4: face 1 has 2 corners; a face needs at least 3");
+  Shape shape = tetrahedron();
+  shape.faces[1] = {0, 1};
+  check_error(write_file("two_le.ply", to_ply_binary(shape, false)), "face 1 has 2 corners");
+  check_error(write_file("two.ply", to_ply_ascii(shape)), "face 1 has 2 corners");
+  const std::string stl =
+      "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+      "endloop\nendfacet\nendsolid s\n";
+  check_error(write_file("two.stl", stl), "facet 0 has 2 corners");
+}
+
+TEST_CASE("mesh_reader error: vertices but no faces", "[io][mesh_reader][errors]") {
+  check_error(write_file("points.off", "OFF\n4 0 0\n" + kTetrahedronVertices),
+              "the file has 4 vertices but no faces");
+  check_error(write_file("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\n"),
+              "the file has 3 vertices but no faces");
+  check_error(write_file("points.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n"),
+              "the file has 3 vertices but no faces");
+  check_error(write_file("nothing.off", "OFF\n0 0 0\n"), "no vertices");
+  check_error(write_file("empty_solid.stl", "solid s\nendsolid s\n"), "no vertices");
+}
