@@ -1,7 +1,7 @@
-// The detect parameters (engine/detect_parameters.h) as command-line options and as the
-// `key=value` overrides of a batch manifest: one table, so `rsym detect`, `rsym batch` and
-// datasets.txt accept the same parameters, by the names DetectParameters::to_json() uses,
-// with the same ranges.
+// The settable entries of the parameter table (engine/detect_parameters.h) as command-line
+// options and as the `key=value` overrides of a batch manifest, so `rsym detect`, `rsym batch`
+// and datasets.txt accept the same parameters, by the names of the stored JSON, with the same
+// ranges.
 #pragma once
 
 #include <string>
@@ -15,9 +15,9 @@ class App;
 
 namespace rsym {
 
-// Adds --radius-fraction, --spacing-fraction, --table-radius-factor, --seed,
-// --remesh-edge-length, --max-faces, --rows-per-block and --slippage-threshold to `command`, bound to the fields of `parameters` (which must
-// outlive parsing). Defaults shown in --help are the current field values.
+// Adds one option per settable table entry (--radius-fraction, --seed, ...) to `command`, in
+// table order and grouped as the table groups them, bound to the fields of `parameters` (which
+// must outlive parsing). Defaults shown in --help are the current field values.
 void add_detect_parameter_options(CLI::App& command, DetectParameters& parameters);
 
 // Sets the field named `key` (a to_json() name, e.g. "radius_fraction") from `value`.

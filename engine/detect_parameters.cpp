@@ -1,35 +1,261 @@
 #include "engine/detect_parameters.h"
 
-#include <cstdio>
+#include <charconv>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
 
 #include "kernels/slippage_analysis.h"
 
 namespace rsym {
+namespace {
 
-std::string DetectParameters::to_json() const {
-  char buffer[2048];
-  std::snprintf(buffer, sizeof buffer,
-                "{\"target_area\": %.17g, \"radius_fraction\": %.17g, \"spacing_fraction\": %.17g, "
-                "\"table_radius_factor\": %.17g, \"seed\": %llu, \"remesh_edge_length\": %.17g, "
-                "\"max_faces\": %d, \"rows_per_block\": %d, \"R\": %.17g, \"r\": %.17g, "
-                "\"sample_spacing\": %.17g, \"table_radius\": %.17g, "
-                "\"slippage_threshold\": %.17g, \"slippage_eigenvalues\": %d, "
-                "\"epsilon_factor\": %.17g, \"candidate_spacing_fraction\": %.17g, "
-                "\"max_candidates\": %d, \"target_spacing_fraction\": %.17g, \"wks_tolerance\": %.17g, \"best_matches\": %d, \"context_rings\": %d, \"wks_max_energy_factor\": %.17g, \"alignments_per_pair\": %d, \"growth_radius_factor\": %.17g, \"max_region\": %d, \"seeds_per_wave\": %d, "
-                "\"coverage_spacings\": %.17g, \"seeds_per_source_turn\": %d, \"max_seeds_grown\": %d, \"max_grown_samples\": %d, "
-                "\"sfe_sigma\": %.17g, \"sfe_dimensions\": %d}",
-                target_area, radius_fraction, spacing_fraction, table_radius_factor,
-                static_cast<unsigned long long>(seed), remesh_edge_length, max_faces,
-                rows_per_block, intrinsic_radius(), radius(), spacing(), table_radius(),
-                effective_slippage_threshold(), slippage_eigenvalues, epsilon_factor,
-                candidate_spacing_fraction, max_candidates, target_spacing_fraction, wks_tolerance, best_matches, context_rings, wks_max_energy_factor, alignments_per_pair, growth_radius_factor, max_region, seeds_per_wave, coverage_spacings,
-                seeds_per_source_turn, max_seeds_grown, max_grown_samples, sfe_sigma,
-                sfe_dimensions);
-  return buffer;
+using Field = DetectParameterField;
+
+constexpr const char* kScales = "Scales and sampling";
+constexpr const char* kMesh = "Mesh preparation";
+constexpr const char* kBlocks = "Parallel blocks";
+constexpr const char* kDerived = "Derived scales";
+constexpr const char* kSlippage = "Slippage";
+constexpr const char* kCandidates = "Discrete candidates";
+constexpr const char* kGrowing = "Region growing";
+constexpr const char* kEmbedding = "Symmetry-factored embedding";
+
+Field real(const char* key, const char* flag, const char* group, const char* help, double min, double max,
+           double DetectParameters::*member) {
+  Field field{key, flag, group, help, min, max};
+  field.real = member;
+  return field;
+}
+
+Field integer(const char* key, const char* flag, const char* group, const char* help, double min, double max,
+              int DetectParameters::*member) {
+  Field field{key, flag, group, help, min, max};
+  field.integer = member;
+  return field;
+}
+
+Field unsigned_integer(const char* key, const char* flag, const char* group, const char* help,
+                       std::uint64_t DetectParameters::*member) {
+  Field field{key, flag, group, help, 0, static_cast<double>(std::numeric_limits<std::uint64_t>::max())};
+  field.unsigned_integer = member;
+  return field;
+}
+
+// A field whose default is a sentinel for a rule: the JSON holds the value in force.
+Field with_rule(Field field, double (DetectParameters::*value_in_force)() const) {
+  field.show_default = false;
+  field.json_value = value_in_force;
+  return field;
+}
+
+Field derived(const char* key, const char* help, double (DetectParameters::*value)() const) {
+  Field field{key, nullptr, kDerived, help};
+  field.json_value = value;
+  return field;
+}
+
+std::vector<Field> make_table() {
+  using P = DetectParameters;
+  return {
+      real("target_area", nullptr, kScales, "surface area after scaling (Section 5)", 0, 0, &P::target_area),
+      real("radius_fraction", "--radius-fraction", kScales, "r as a fraction of R = sqrt(area/pi)", 1e-4, 1.0,
+           &P::radius_fraction),
+      real("spacing_fraction", "--spacing-fraction", kScales, "sample spacing s as a fraction of r", 1e-3, 10.0,
+           &P::spacing_fraction),
+      real("table_radius_factor", "--table-radius-factor", kScales, "geodesic table radius R_t as a multiple of r",
+           0.1, 10.0, &P::table_radius_factor),
+      unsigned_integer("seed", "--seed", kScales, "seed of the Poisson-disk sampling", &P::seed),
+      real("remesh_edge_length", "--remesh-edge-length", kMesh,
+           "isotropic remeshing to this edge length (area-100 units; 0 = off)", 0.0, 100.0, &P::remesh_edge_length),
+      integer("max_faces", "--max-faces", kMesh, "cap on the remeshed face count", 100, 100000000, &P::max_faces),
+      integer("rows_per_block", "--rows-per-block", kBlocks,
+              "geodesic rows / slippage disks per parallel block (memory vs. scheduling overhead)", 1, 1000000,
+              &P::rows_per_block),
+      derived("R", "R = sqrt(area / pi)", &P::intrinsic_radius),
+      derived("r", "r = radius_fraction * R", &P::radius),
+      derived("sample_spacing", "s = spacing_fraction * r", &P::spacing),
+      derived("table_radius", "R_t = table_radius_factor * r", &P::table_radius),
+      with_rule(real("slippage_threshold", "--slippage-threshold", kSlippage,
+                     "threshold on the normalized slippage eigenvalues (default: the r-dependent rule)", 0.0, 1e6,
+                     &P::slippage_threshold),
+                &P::effective_slippage_threshold),
+      integer("slippage_eigenvalues", nullptr, kSlippage, "smallest eigenvalues kept per sample", 0, 0,
+              &P::slippage_eigenvalues),
+      real("epsilon_factor", "--epsilon-factor", kGrowing,
+           "epsilon of Eq. 2 as a multiple of the samples' actual spacing", 0.01, 100.0, &P::epsilon_factor),
+      real("candidate_spacing_fraction", "--candidate-spacing-fraction", kCandidates,
+           "non-slippable samples enter the pairwise search this far apart (fraction of r)", 0.0, 10.0,
+           &P::candidate_spacing_fraction),
+      integer("max_candidates", "--max-candidates", kCandidates, "cap on the candidate samples per shape", 0,
+              100000000, &P::max_candidates),
+      real("target_spacing_fraction", "--target-spacing-fraction", kCandidates,
+           "the candidates' matches are sought among non-slippable samples this far apart (fraction of r)", 0.0,
+           10.0, &P::target_spacing_fraction),
+      real("wks_tolerance", "--wks-tolerance", kCandidates,
+           "tau: largest scale-free WKS distance of a kept point pair (Section 4.1)", 0.0, 2.0, &P::wks_tolerance),
+      integer("best_matches", "--best-matches", kCandidates,
+              "k: each candidate keeps its k best targets by WKS distance (within tau)", 1, 100000, &P::best_matches),
+      integer("context_rings", "--context-rings", kCandidates,
+              "seed order: a source's kept targets are ranked by geodesic ring profiles over R_t in this many "
+              "rings, then WKS (0 = WKS only)",
+              0, 1000, &P::context_rings),
+      real("wks_max_energy_factor", "--wks-max-energy-factor", kCandidates,
+           "top of the local WKS energy grid, E_max = min(f / h^2, (8 / r)^2) (kernels/wave_kernel.h)", 0.01, 1000.0,
+           &P::wks_max_energy_factor),
+      integer("alignments_per_pair", "--alignments-per-pair", kCandidates,
+              "seeds per candidate pair and orientation (the best distinct WKM alignments)", 1, 1000,
+              &P::alignments_per_pair),
+      real("growth_radius_factor", "--growth-radius-factor", kGrowing,
+           "a region grows at most this multiple of r from its seed (0 = unlimited)", 0.0, 1000.0,
+           &P::growth_radius_factor),
+      integer("max_region", "--max-region", kGrowing, "a region stops at this many samples (0 = unlimited)", 0,
+              100000000, &P::max_region),
+      integer("seeds_per_wave", "--seeds-per-wave", kGrowing, "seeds grown in parallel between coverage updates", 1,
+              100000, &P::seeds_per_wave),
+      real("coverage_spacings", "--coverage-spacings", kGrowing,
+           "a kept map explains seeds whose target is within this many spacings of its image", 0.01, 100.0,
+           &P::coverage_spacings),
+      integer("seeds_per_source_turn", "--seeds-per-source-turn", kGrowing,
+              "seed order: each source offers this many of its best seeds per turn (0 = all of one source's first)",
+              0, 100000000, &P::seeds_per_source_turn),
+      integer("max_seeds_grown", "--max-seeds-grown", kGrowing, "cap on the seeds grown per shape (0 = no cap)", 0,
+              100000000, &P::max_seeds_grown),
+      integer("max_grown_samples", "--max-grown-samples", kGrowing,
+              "no new wave of seeds once the grown regions hold this many samples in all (0 = no cap)", 0,
+              2000000000, &P::max_grown_samples),
+      real("sfe_sigma", "--sfe-sigma", kEmbedding, "sigma of C~ = exp(-(S / (sigma diam))^2) (Section 4.2)", 1e-6,
+           100.0, &P::sfe_sigma),
+      integer("sfe_dimensions", "--sfe-dimensions", kEmbedding, "eigenpairs of the symmetry-factored embedding", 1,
+              1000, &P::sfe_dimensions),
+  };
+}
+
+template <typename Number>
+void append_number(std::string& out, Number value) {
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, value);
+  out.append(text, written.ptr);
+}
+
+// A cursor over a to_json() text; every problem throws std::invalid_argument.
+class JsonReader {
+ public:
+  explicit JsonReader(const std::string& text) : text_(text) {}
+
+  void expect(char c) {
+    skip_space();
+    if (at_ < text_.size() && text_[at_] == c) {
+      ++at_;
+      return;
+    }
+    fail(std::string("expected '") + c + "'");
+  }
+  void expect_key(const char* key) {
+    expect('"');
+    const std::size_t length = std::strlen(key);
+    if (text_.compare(at_, length, key) != 0 || at_ + length >= text_.size() || text_[at_ + length] != '"')
+      fail(std::string("expected key \"") + key + "\"");
+    at_ += length + 1;
+    expect(':');
+  }
+  template <typename Number>
+  Number number(const char* key) {
+    skip_space();
+    const char* begin = text_.data() + at_;
+    const char* end = text_.data() + text_.size();
+    Number value{};
+    const std::from_chars_result read = std::from_chars(begin, end, value);
+    if (read.ec != std::errc() || (read.ptr < end && std::strchr(",} \t\n\r", *read.ptr) == nullptr))
+      fail(std::string("\"") + key + "\": not a number of its type");
+    at_ = static_cast<std::size_t>(read.ptr - text_.data());
+    return value;
+  }
+  void expect_end() {
+    skip_space();
+    if (at_ != text_.size()) fail("text after the object");
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::invalid_argument("parameters: " + what + " at offset " + std::to_string(at_));
+  }
+
+ private:
+  void skip_space() {
+    while (at_ < text_.size() && std::strchr(" \t\n\r", text_[at_]) && text_[at_] != '\0') ++at_;
+  }
+  const std::string& text_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+const std::vector<DetectParameterField>& detect_parameter_table() {
+  static const std::vector<DetectParameterField> table = make_table();
+  return table;
+}
+
+const std::vector<std::string>& detect_parameter_groups() {
+  static const std::vector<std::string> groups = {kScales,     kMesh,     kBlocks,   kSlippage,
+                                                  kCandidates, kGrowing, kEmbedding};
+  return groups;
 }
 
 double DetectParameters::effective_slippage_threshold() const {
   return slippage_threshold >= 0 ? slippage_threshold : default_slippage_threshold(radius_fraction);
+}
+
+std::string DetectParameters::to_json() const {
+  std::string json = "{";
+  for (const Field& field : detect_parameter_table()) {
+    if (json.size() > 1) json += ", ";
+    json += '"';
+    json += field.key;
+    json += "\": ";
+    if (field.json_value) append_number(json, (this->*field.json_value)());
+    else if (field.real) append_number(json, this->*field.real);
+    else if (field.integer) append_number(json, this->*field.integer);
+    else append_number(json, this->*field.unsigned_integer);
+  }
+  return json + "}";
+}
+
+DetectParameters parameters_from_json(const std::string& json) {
+  DetectParameters parameters;
+  JsonReader reader(json);
+  reader.expect('{');
+  bool first = true;
+  for (const Field& field : detect_parameter_table()) {
+    if (!first) reader.expect(',');
+    first = false;
+    reader.expect_key(field.key);
+    if (field.integer) {
+      const long long value = reader.number<long long>(field.key);
+      if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+        reader.fail(std::string("\"") + field.key + "\": out of range");
+      parameters.*field.integer = static_cast<int>(value);
+    } else if (field.unsigned_integer) {
+      parameters.*field.unsigned_integer = reader.number<std::uint64_t>(field.key);
+    } else {
+      const double value = reader.number<double>(field.key);
+      if (field.real) {
+        parameters.*field.real = value;
+      } else if (value != (parameters.*field.json_value)()) {
+        reader.fail(std::string("\"") + field.key + "\" does not follow from the parameters before it");
+      }
+    }
+  }
+  reader.expect('}');
+  reader.expect_end();
+  return parameters;
+}
+
+bool same_parameters(const std::string& json, const DetectParameters& parameters) {
+  try {
+    return parameters_from_json(json).to_json() == parameters.to_json();
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
 }
 
 }  // namespace rsym

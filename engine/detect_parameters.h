@@ -1,9 +1,13 @@
-// Parameters of one `rsym detect` run; every field is echoed and stored (as JSON) in the file.
+// Parameters of one `rsym detect` run, and the one table that names them: the command-line
+// options and the manifest overrides (engine/detect_options.h), the `parameters` JSON stored
+// in every results file (docs/FORMAT.md) and echoed at start-up, and its parser (used by
+// `rsym batch --resume`) all walk detect_parameter_table().
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rsym {
 
@@ -18,26 +22,28 @@ struct DetectParameters {
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)
   double slippage_threshold = -1;  // < 0: default_slippage_threshold(radius_fraction)
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
-  double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; with
-                                   // every disk checked pair by pair, 1 loses the posed shapes'
-                                   // maps (docs/DISCRETE.md, "Region growing")
+  double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; every
+                                   // disk is checked pair by pair, and a tighter epsilon loses the
+                                   // maps of posed shapes (docs/DISCRETE.md, "Region growing")
   double candidate_spacing_fraction = 1.0;  // non-slippable samples are thinned to r apart ...
   int max_candidates = 400;        // ... and at most this many enter the pairwise search
   double target_spacing_fraction = 0.25;  // their matches are sought among the non-slippable
                                    // samples thinned to r / 4 apart (kernels/discrete_candidates.h:
                                    // a seed's target must be the sample nearest the true image)
-  double wks_tolerance = 0.15;      // tau: scale-free WKS distance of kept point pairs (0.07 until
-                                   // sources took turns in the seed order: docs/DISCRETE.md)
+  double wks_tolerance = 0.15;     // tau: scale-free WKS distance of kept point pairs; chosen with
+                                   // sources taking turns in the seed order (docs/DISCRETE.md,
+                                   // "Seed order and tau")
   int best_matches = 8;            // k: each candidate keeps its k best targets within tau
   double wks_max_energy_factor = 1.0;  // top of the WKS energy grid, E_max = min(f / h^2, (8 / r)^2)
-                                   // (kernels/wave_kernel.h; 2 helps TOSCA, hurts the arms: docs/DISCRETE.md)
+                                   // (kernels/wave_kernel.h; the trade-off between shape sets is
+                                   // in docs/DISCRETE.md)
   int context_rings = 8;           // a source's kept targets are ranked by their geodesic ring
                                    // profiles over R_t, in this many rings, before WKS (0: by WKS
-                                   // alone, the order before; kernels/geodesic_ring_profile.h)
+                                   // alone; kernels/geodesic_ring_profile.h)
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
-  double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed (cost bound;
-                                   // pairs need their whole r-disk inside, so >= 2 r; TOSCA's
-                                   // mirror maps reach farther: recall 0.109 at 2.5 r, 0.162 at 5 r)
+  double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed: a cost bound;
+                                   // pairs need their whole r-disk inside, so >= 2 r, and mirror
+                                   // maps reach farther than that (docs/DISCRETE.md)
   int max_region = 4000;           // a grown region stops at this many samples (cost bound)
   int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
                                    // depend on it, never on the thread count)
@@ -45,12 +51,11 @@ struct DetectParameters {
                                    // sample spacings of its image (kernels/seed_coverage.h)
   int seeds_per_source_turn = 1;   // seed order: each source offers this many of its best seeds per
                                    // turn, sources in rigidity order (0: all of a source's seeds
-                                   // before the next source's, the order before; docs/DISCRETE.md)
+                                   // before the next source's; docs/DISCRETE.md)
   int max_seeds_grown = 0;         // cost bound per shape: seeds grown at most, best first (0: no bound)
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
-                                   // work, not on the seeds; it binds on every benchmark set
-                                   // (TOSCA grows a median of 1,392 of 9,975 seeds; README).
+                                   // work, not on the seeds; it binds on every benchmark set (README).
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 
@@ -61,8 +66,47 @@ struct DetectParameters {
   // The slippage threshold in force: the override, or the documented default rule.
   double effective_slippage_threshold() const;
 
-  // All fields as one JSON object (stable key order), for the `parameters` attribute.
+  // Every entry of detect_parameter_table() as one JSON object, in table order, numbers in
+  // shortest round-trip form (std::to_chars): {"target_area": 100, "radius_fraction": 0.1, ...}.
+  // Stored as the `parameters` attribute and printed at start-up.
   std::string to_json() const;
 };
+
+// One entry of the parameter table. A settable entry (flag set) is a command-line option and a
+// manifest override; a fixed one (target_area, slippage_eigenvalues) and a derived one (R, r,
+// sample_spacing, table_radius) only appear in the JSON.
+struct DetectParameterField {
+  const char* key;    // name in the JSON and in manifest overrides ("radius_fraction")
+  const char* flag;   // command-line option ("--radius-fraction"); nullptr: not settable
+  const char* group;  // --help section
+  const char* help;
+  double min = 0, max = 0;    // accepted range of a settable entry (inclusive)
+  bool show_default = true;   // false when the default is a sentinel ("use the rule")
+  // The stored field (exactly one of these, or none for a derived entry).
+  double DetectParameters::*real = nullptr;
+  int DetectParameters::*integer = nullptr;
+  std::uint64_t DetectParameters::*unsigned_integer = nullptr;
+  // The JSON value when it is not the stored field: derived values, and the slippage threshold
+  // in force (the field's sentinel -1 is never stored).
+  double (DetectParameters::*json_value)() const = nullptr;
+
+  bool settable() const { return flag != nullptr; }
+};
+
+// Every parameter, in JSON order.
+const std::vector<DetectParameterField>& detect_parameter_table();
+
+// The groups of the settable entries, in the order of the stages they tune (--help sections).
+const std::vector<std::string>& detect_parameter_groups();
+
+// Parses a to_json() text (any number form that reads back as the same value, so files written
+// with 17 significant digits read as well): every key of the table, in table order. Fixed and
+// settable fields are set (slippage_threshold to the threshold in force); each derived value must
+// equal the one the parsed fields give. Throws std::invalid_argument with a one-line message.
+DetectParameters parameters_from_json(const std::string& json);
+
+// Whether a stored `parameters` text holds exactly the values of `parameters` (same keys in the
+// same order, every number equal); false when the text does not parse.
+bool same_parameters(const std::string& json, const DetectParameters& parameters);
 
 }  // namespace rsym

@@ -247,7 +247,7 @@ TEST_CASE("detect remeshes on request and records the vertex maps", "[engine][re
   const auto input_vertex = file.read<std::int32_t>("/mesh/input_vertex");
   const auto vertices = file.read<double>("/mesh/vertices");
   CHECK(input_vertex.size() == vertices.size() / 3);
-  CHECK(file.read_string_attribute("/", "parameters").find("\"remesh_edge_length\": 0.29999") != std::string::npos);
+  CHECK(file.read_string_attribute("/", "parameters").find("\"remesh_edge_length\": 0.3, ") != std::string::npos);
 }
 
 TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without recomputing", "[engine][slippage]") {
