@@ -43,14 +43,14 @@ bool parse_shard(const std::string& text, int& shard, int& num_shards) {
 
 // Why the results file at `output` cannot be reused for this input and these parameters;
 // empty when it can (docs/BATCH.md, "Resume").
-std::string stale_reason(const std::string& output, const std::string& input, const std::string& parameters_json) {
+std::string stale_reason(const std::string& output, const std::string& input, const DetectParameters& parameters) {
   std::error_code error;
   if (!fs::exists(output, error)) return "no results file";
   try {
     Hdf5Reader file(output);
     const std::string version = file.read_string_attribute("/", "rsym_version");
     if (version != RSYM_VERSION) return "written by rsym " + version;
-    if (file.read_string_attribute("/", "parameters") != parameters_json) return "parameters changed";
+    if (!same_parameters(file.read_string_attribute("/", "parameters"), parameters)) return "parameters changed";
     if (file.read_string_attribute("/", "input_sha256") != sha256_file_hex(input)) return "input changed";
   } catch (const InvalidInputException& e) {
     return e.what();
@@ -255,7 +255,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
       fs::create_directories(results / entry->set);
       fs::remove(shape.job.output_path + ".tmp");  // left by a killed run
       if (batch.resume) {
-        const std::string reason = stale_reason(shape.job.output_path, shape.job.input, shape.job.parameters.to_json());
+        const std::string reason = stale_reason(shape.job.output_path, shape.job.input, shape.job.parameters);
         shape.up_to_date = reason.empty();
         if (!shape.up_to_date && reason != "no results file") redo_reasons.push_back(entry->key() + ": " + reason);
       }
