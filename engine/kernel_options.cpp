@@ -1,0 +1,66 @@
+#include "engine/kernel_options.h"
+
+#include <algorithm>
+
+namespace rsym {
+
+MeshPreparationOptions mesh_preparation_options(const DetectParameters& p) {
+  MeshPreparationOptions options;
+  options.target_area = p.target_area;
+  options.remesh_edge_length = p.remesh_edge_length;
+  options.max_faces = p.max_faces;
+  return options;
+}
+
+PoissonSamplingOptions poisson_sampling_options(const DetectParameters& p) {
+  PoissonSamplingOptions options;
+  options.spacing = p.spacing();
+  options.seed = p.seed;
+  return options;
+}
+
+SlippageOptions slippage_options(const DetectParameters& p) {
+  SlippageOptions options;
+  options.radius = p.radius();
+  options.num_eigenvalues = p.slippage_eigenvalues;
+  return options;
+}
+
+DiscreteCandidatesOptions discrete_candidates_options(const DetectParameters& p) {
+  DiscreteCandidatesOptions options;
+  options.radius = p.radius();
+  options.max_directions_per_pair = p.alignments_per_pair;
+  options.max_descriptor_distance = p.wks_tolerance;
+  options.best_matches_per_sample = p.best_matches;
+  options.context_radius = p.context_rings > 0 ? p.table_radius() : 0.0;
+  options.context_rings = p.context_rings;  // checked by the kernel only when the radius is > 0
+  options.wave_kernel.max_energy_factor = p.wks_max_energy_factor;
+  return options;
+}
+
+RegionGrowingOptions region_growing_options(const DetectParameters& p, double spacing, double epsilon) {
+  RegionGrowingOptions options;
+  options.radius = p.radius();
+  options.table_radius = p.table_radius();
+  options.epsilon = epsilon;
+  options.spacing = spacing;
+  options.max_region = p.max_region;
+  options.max_growth_distance = p.growth_radius_factor * p.radius();
+  return options;
+}
+
+SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spacing) {
+  SeedCoverageOptions options;
+  options.position_tolerance = p.coverage_spacings * spacing;
+  return options;
+}
+
+SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples) {
+  SymmetryFactoredEmbeddingOptions options;
+  options.sigma = p.sfe_sigma;
+  options.diameter = 2 * p.intrinsic_radius();
+  options.num_eigenpairs = std::min<int>(p.sfe_dimensions, num_samples);
+  return options;
+}
+
+}  // namespace rsym
