@@ -95,9 +95,9 @@ struct DiscreteCandidatesOptions {
   // so k must exceed the number of copies; 8 leaves room for near-ties between neighbours.
   int best_matches_per_sample = 8;
   // ... that are also within tau (scale-free WKS distance, wave_kernel_signature_distance).
-  // 0.07: measured on arms_body at r = 0.1 R (r / h = 4), straight and bent, tip-tip distances
-  // are <= 0.03 and tip-other >= 0.14 (wave_kernel.h); 0.07 is the geometric middle.
-  double max_descriptor_distance = 0.07;
+  // 0.15, rsym detect's --wks-tolerance: chosen with sources taking turns in the seed order
+  // (kernels/seed_order.h; docs/DISCRETE.md, "Seed order and tau").
+  double max_descriptor_distance = 0.15;
   // Non-maximum suppression radius, in units of r: a target is skipped when a better target of
   // the same source lies within match_separation * r of it (table rows, sample-level). 0
   // disables it. 0.5: the k matches of a sample spread over distinct places (copies) instead
@@ -140,10 +140,10 @@ struct DiscreteCandidatesOptions {
   // start angles are clustered with it too); 10 degrees.
   double angle_cluster_tolerance = 10.0 * 3.14159265358979323846 / 180.0;
   // Cap per (pair, orientation): the distinct alignments (farther apart than
-  // angle_cluster_tolerance) with the smallest alignment mismatch E. 4: near-isotropic parts
-  // (arm tips) have several near-equal minima of E; with 4 the true one is kept for 2/3 of the
-  // true pairs (file comment), and seeds stay <= 8 per kept pair.
-  int max_directions_per_pair = 4;
+  // angle_cluster_tolerance) with the smallest alignment mismatch E. 2, rsym detect's
+  // --alignments-per-pair: near-isotropic parts (arm tips) have several near-equal minima of E,
+  // and the seed order tries every source's best seeds before any source's worse ones.
+  int max_directions_per_pair = 2;
   // Energies used in the WKM vectors of direction pruning: every stride-th of the grid. The
   // WKS bands overlap (sigma = 7 grid steps), so a stride of 4 loses nothing measurable and
   // cuts the stored WKM rows (float) by 4x.

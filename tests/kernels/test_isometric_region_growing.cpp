@@ -75,6 +75,7 @@ struct ArmsFixture {
     o.table_radius = table_radius;
     o.epsilon = epsilon_factor * spacing;
     o.spacing = spacing;
+    o.max_region = 0;  // unlimited: a region may cover the whole body
     return o;
   }
 };
