@@ -55,6 +55,15 @@ SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spac
   return options;
 }
 
+CandidateSelectionOptions candidate_selection_options(const DetectParameters& p) {
+  CandidateSelectionOptions options;
+  options.candidate_spacing = p.candidate_spacing_fraction * p.radius();
+  options.max_candidates = p.max_candidates;
+  options.target_spacing = p.target_spacing_fraction * p.radius();
+  options.rank_every_source = p.seeds_per_source_turn > 0;
+  return options;
+}
+
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples) {
   SymmetryFactoredEmbeddingOptions options;
   options.sigma = p.sfe_sigma;

@@ -6,6 +6,7 @@
 
 #include "engine/detect_parameters.h"
 #include "io/mesh_preparation.h"
+#include "kernels/candidate_selection.h"
 #include "kernels/discrete_candidates.h"
 #include "kernels/isometric_region_growing.h"
 #include "kernels/poisson_sampling.h"
@@ -14,6 +15,10 @@
 #include "kernels/symmetry_factored_embedding.h"
 
 namespace rsym {
+
+// Sources thinned to candidate_spacing_fraction * r (at most max_candidates), targets to
+// target_spacing_fraction * r; every source ranked when sources take turns in the seed order.
+CandidateSelectionOptions candidate_selection_options(const DetectParameters& p);
 
 // Scaling to target_area, optional remeshing to remesh_edge_length under max_faces.
 MeshPreparationOptions mesh_preparation_options(const DetectParameters& p);

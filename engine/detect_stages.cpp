@@ -1,0 +1,189 @@
+#include "engine/detect_stages.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "engine/kernel_options.h"
+#include "io/mesh_reader.h"
+#include "io/sha256.h"
+#include "kernels/candidate_selection.h"
+#include "kernels/seed_coverage.h"
+#include "kernels/seed_order.h"
+#include "kernels/shape_generators.h"
+
+namespace rsym {
+namespace {
+
+constexpr const char* kBuiltinPrefix = "builtin:";
+
+}  // namespace
+
+void fail_from_current_exception(ShapeState& shape, int stage) {
+  const std::string where = shape.job.name + ": " + stage_name(stage) + ": ";
+  try {
+    throw;
+  } catch (const InvalidInputException& e) {
+    shape.fail(ShapeStatus::kInvalidInput, e.what());
+  } catch (const OutputException& e) {
+    shape.fail(ShapeStatus::kOutputFailed, e.what());
+  } catch (const std::bad_alloc&) {
+    shape.fail(ShapeStatus::kSolverFailed, where + "out of memory");
+  } catch (const std::exception& e) {
+    shape.fail(ShapeStatus::kSolverFailed, where + e.what());
+  } catch (...) {
+    shape.fail(ShapeStatus::kSolverFailed, where + "unknown error");
+  }
+}
+
+void warn(ShapeState& shape, const DetectGraphOptions& options, const std::string& message) {
+  shape.warnings.push_back(message);
+  if (options.print_warnings) {
+    if (options.progress) options.progress->clear();
+    std::fprintf(stderr, "rsym: warning: %s\n", message.c_str());
+  }
+}
+
+void read_mesh_stage(ShapeState& shape) {
+  const std::string& input = shape.job.input;
+  if (input.rfind(kBuiltinPrefix, 0) == 0) {
+    const std::string name = input.substr(std::string(kBuiltinPrefix).size());
+    try {
+      shape.input_mesh = make_builtin_shape(name);
+    } catch (const std::invalid_argument& e) {
+      throw InvalidInputException(input + ": " + e.what());
+    }
+    shape.input_format = "builtin";
+    // Hash of the generated arrays: identifies the shape as a file hash would.
+    std::string bytes(reinterpret_cast<const char*>(shape.input_mesh.vertices.data()),
+                      sizeof(double) * shape.input_mesh.vertices.size());
+    bytes.append(reinterpret_cast<const char*>(shape.input_mesh.faces.data()),
+                 sizeof(int) * shape.input_mesh.faces.size());
+    shape.input_sha256 = sha256_hex(bytes.data(), bytes.size());
+    return;
+  }
+  MeshReadResult read = read_mesh(input);
+  shape.input_mesh = std::move(read.mesh);
+  shape.input_format = read.format;
+  shape.polygons_triangulated = read.polygons_triangulated;
+  shape.input_sha256 = sha256_file_hex(input);
+}
+
+void prepare_mesh_stage(ShapeState& shape, const DetectGraphOptions& options) {
+  const DetectParameters& p = shape.job.parameters;
+  const MeshPreparationOptions preparation = mesh_preparation_options(p);
+  try {
+    shape.prepared = prepare_mesh(shape.input_mesh, preparation);
+    shape.halfedge = std::make_unique<HalfedgeMesh>(shape.prepared.mesh);
+  } catch (const InvalidInputException& e) {
+    throw InvalidInputException(shape.job.input + ": " + e.what());
+  }
+  if (shape.prepared.isolated_vertices_dropped > 0) {
+    warn(shape, options, shape.job.input + ": dropped " +
+                             std::to_string(shape.prepared.isolated_vertices_dropped) +
+                             " isolated vertices");
+  }
+  if (shape.prepared.non_manifold_vertices_split > 0) {
+    warn(shape, options, shape.job.input + ": split " + std::to_string(shape.prepared.non_manifold_vertices_split) +
+                             " non-manifold vertices (surfaces touching at a point) into one copy per fan");
+  }
+  shape.input_mesh = TriangleMesh();  // the prepared mesh and the vertex maps replace it
+}
+
+void sample_vertices_stage(ShapeState& shape, const DetectGraphOptions& options) {
+  const DetectParameters& p = shape.job.parameters;
+  shape.samples = poisson_disk_sample_vertices(*shape.halfedge, poisson_sampling_options(p));
+  if (shape.samples.every_vertex_is_sample) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "the mesh is coarser than the sample spacing s = %.4g (mean edge length %.4g): "
+                  "every vertex is a sample",
+                  p.spacing(), shape.halfedge->mean_edge_length());
+    warn(shape, options, shape.job.input + ": " + message);
+  }
+}
+
+// Section 4.1: the non-slippable samples thinned into sources and targets
+// (kernels/candidate_selection.h), then point and direction pruning into seeds.
+void find_candidates_stage(ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  const CandidateSelection selection = select_candidates(shape.table, shape.slippability, shape.slippage.eigenvalues,
+                                                         candidate_selection_options(p));
+  shape.non_slippable_samples = static_cast<int>(selection.non_slippable.size());
+  shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,
+                                              selection.candidates, discrete_candidates_options(p),
+                                              selection.targets);
+  const double spacing = effective_sample_spacing(shape.table);
+  shape.epsilon = p.epsilon_factor * spacing;
+  const RegionGrowingOptions growing = region_growing_options(p, spacing, shape.epsilon);
+  const GeodesicTable* table = &shape.table;
+  shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(
+      [table, growing] { return RegionGrowingSolver(*table, growing); });
+  shape.coverage = std::make_unique<SeedCoverage>(shape.table, seed_coverage_options(p, spacing));
+  // Best seeds first, sources taking turns (kernels/seed_order.h). The map a good seed grows
+  // explains the worse seeds of the same symmetry, which are never grown.
+  shape.seed_order = order_seeds(shape.candidates.seeds, selection.source_rank, p.seeds_per_source_turn);
+  shape.next_seed = 0;
+}
+
+// After a wave: its grown maps in seed order, each kept unless a map kept before it (in this
+// or an earlier wave) explains its seed. Returns the kept maps for the writer.
+std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
+  auto kept = std::make_shared<std::vector<GrownMap>>();
+  for (ShapeState::WaveSlot& slot : shape.wave) {
+    shape.samples_grown += static_cast<long long>(slot.grown.region.size());
+    if (slot.pairs.empty()) continue;
+    if (shape.coverage->covers(slot.grown.seed)) {
+      ++shape.maps_redundant;
+      continue;
+    }
+    shape.coverage->add(slot.grown);
+    for (const SymmetricSamplePair& pair : slot.pairs) shape.symmetric_pairs.push_back({pair.sample, pair.image});
+    kept->push_back({slot.grown.seed, static_cast<int>(slot.grown.region.size()), slot.grown.max_stretch,
+                     std::move(slot.pairs)});
+  }
+  shape.wave.clear();
+  return kept;
+}
+
+// The next wave: up to seeds_per_wave seeds, in seed order, that no kept map explains.
+void choose_next_wave(ShapeState& shape) {
+  const std::vector<RegionGrowingSeed>& seeds = shape.candidates.seeds;
+  const std::size_t wave_size = static_cast<std::size_t>(std::max(1, shape.job.parameters.seeds_per_wave));
+  while (shape.next_seed < shape.seed_order.size() && shape.wave.size() < wave_size) {
+    const RegionGrowingSeed& seed = seeds[shape.seed_order[shape.next_seed++]];
+    if (shape.coverage->covers(seed)) {
+      ++shape.seeds_explained;
+      continue;
+    }
+    const DetectParameters& p = shape.job.parameters;
+    if ((p.max_seeds_grown > 0 && shape.seeds_grown >= p.max_seeds_grown) ||
+        (p.max_grown_samples > 0 && shape.samples_grown >= p.max_grown_samples)) {
+      shape.seeds_over_cap = static_cast<long long>(shape.seed_order.size() - shape.next_seed + 1);
+      shape.next_seed = shape.seed_order.size();
+      break;
+    }
+    ShapeState::WaveSlot slot;
+    slot.grown.seed = seed;
+    shape.wave.push_back(std::move(slot));
+    ++shape.seeds_grown;
+  }
+}
+
+// Section 4.2: approximate equivalence classes from every detected pair.
+void embed_symmetries_stage(ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  // Pairs found by several maps repeat; the kernel deduplicates them (its image lists).
+  const std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
+  const SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, shape.table.num_rows());
+  // Without pairs C~ is the identity: every sample is its own class and any basis is an
+  // embedding, so the embedding stays S x 0 rather than an arbitrary basis, and no /sfe
+  // group is written (docs/FORMAT.md).
+  if (pairs.empty()) {
+    shape.embedding.coordinates.resize(shape.table.num_rows(), 0);
+    shape.embedding.eigenvalues.resize(0);
+    return;
+  }
+  if (embedding.num_eigenpairs > 0) shape.embedding = compute_symmetry_factored_embedding(shape.table, pairs, embedding);
+}
+
+}  // namespace rsym

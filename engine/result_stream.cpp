@@ -1,0 +1,156 @@
+#include "engine/result_stream.h"
+
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "engine/detect_stages.h"
+#include "kernels/errors.h"
+
+namespace rsym {
+namespace {
+
+std::vector<double> tangent_frames(const HalfedgeMesh& mesh, const std::vector<int>& samples) {
+  std::vector<double> frames(6 * samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    Eigen::Vector3d e1, e2;
+    mesh.tangent_axes(samples[i], e1, e2);
+    for (int c = 0; c < 3; ++c) {
+      frames[6 * i + c] = e1[c];
+      frames[6 * i + 3 + c] = e2[c];
+    }
+  }
+  return frames;
+}
+
+std::unique_ptr<ResultFileWriter> open_results(const ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  auto file = std::make_unique<ResultFileWriter>(shape.job.output_path);
+  ResultHeader header;
+  header.rsym_version = RSYM_VERSION;
+  header.command_line = shape.job.command_line;
+  header.created_utc = utc_timestamp();
+  header.input_path = shape.job.input;
+  header.input_sha256 = shape.input_sha256;
+  header.parameters_json = p.to_json();
+  header.area_scale = shape.prepared.area_scale;
+  header.intrinsic_radius = p.intrinsic_radius();
+  header.radius = p.radius();
+  header.sample_spacing = p.spacing();
+  file->write_header(header);
+  file->write_mesh(shape.prepared.mesh, shape.prepared.input_vertex,
+                        shape.prepared.nearest_processed_vertex);
+  file->write_samples(shape.samples.sample_vertex,
+                           tangent_frames(*shape.halfedge, shape.samples.sample_vertex));
+  file->begin_geodesics(p.table_radius());
+  return file;
+}
+
+void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  SlippageRecord record;
+  record.eigenvalues = &shape.slippage.eigenvalues;
+  record.slippability = &shape.slippability;
+  record.disk_size = &shape.slippage.disk_size;
+  record.mean_eigenvalue = &shape.slippage.mean_eigenvalue;
+  record.threshold = p.effective_slippage_threshold();
+  record.threshold_rule = p.slippage_threshold >= 0 ? "user override (--slippage-threshold)"
+                                                    : slippage_threshold_rule_description();
+  record.radius = p.radius();
+  file.write_slippage(record);
+}
+
+void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
+  DiscreteRecord record;
+  record.candidates = &shape.candidates;
+  record.epsilon = shape.epsilon;
+  file.begin_discrete(record);
+}
+
+void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vector<GrownMap>& maps) {
+  for (const GrownMap& map : maps) file.append_grown_map(map.seed, map.region_size, map.max_stretch, map.pairs);
+  shape.maps_found = file.maps_written();
+  shape.pairs_found = file.pairs_written();
+}
+
+void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
+  file.end_discrete();
+  file.write_counts("/discrete", discrete_counts(shape));
+  // No pairs: no embedding (C~ would be the identity), so no /sfe group (docs/FORMAT.md).
+  if (shape.embedding.coordinates.cols() > 0)
+    file.write_embedding(shape.embedding.coordinates, shape.embedding.eigenvalues,
+                         shape.job.parameters.sfe_sigma);
+}
+
+// Stage wall times so far; the write stage includes this message's work up to now.
+void write_timing(ResultFileWriter& file, const ShapeState& shape, double current_write_seconds) {
+  std::vector<std::pair<std::string, double>> seconds;
+  for (int stage = 0; stage < kNumStages; ++stage)
+    seconds.emplace_back(stage_name(stage), shape.stage_seconds[stage] +
+                                                (stage == kStageWrite ? current_write_seconds : 0.0));
+  file.write_timing(seconds);
+}
+
+}  // namespace
+
+bool ResultStreams::write(const WriterMessage& message, ProgressLine* progress) {
+  ShapeState& shape = *message.shape;
+  if (closed_.count(&shape)) return false;  // a late block of a closed shape
+  OpenFile& slot = open_[&shape];
+  const auto start = DetectClock::now();
+  const bool finishing = message.kind == WriterMessage::kShapeFinished;
+  if (finishing) shape.current_stage = kStageWrite;
+  if (!shape.failed()) {
+    try {
+      if (!slot.file) slot.file = open_results(shape);
+      ResultFileWriter& file = *slot.file;
+      if (message.kind == WriterMessage::kGeodesicRows) slot.rows.ready.insert(message.block);
+      if (message.kind == WriterMessage::kGrownMaps) slot.pending_maps[message.block] = message.maps;
+      // Blocks go to the file in order, as soon as their predecessors are there. Any later
+      // message means every row block is computed, so the rest is written from memory.
+      const bool rows_complete = message.kind != WriterMessage::kGeodesicRows;
+      while (slot.rows.next < shape.num_blocks && (rows_complete || slot.rows.ready.count(slot.rows.next))) {
+        file.append_geodesic_block(shape.table, slot.rows.next);
+        slot.rows.ready.erase(slot.rows.next++);
+      }
+      shape.table_entries = file.geodesic_entries();
+      if (message.kind != WriterMessage::kGeodesicRows && !slot.discrete_started) {
+        file.end_geodesics();
+        write_slippage(file, shape);
+        write_candidates(file, shape);
+        slot.discrete_started = true;
+      }
+      // Waves reach the file in order (a wave's maps are sent before the next wave grows).
+      for (auto next = slot.pending_maps.find(slot.next_wave); next != slot.pending_maps.end();
+           next = slot.pending_maps.find(slot.next_wave)) {
+        write_grown_maps(file, shape, *next->second);
+        slot.pending_maps.erase(next);
+        ++slot.next_wave;
+      }
+      if (progress) {
+        char line[256];
+        std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seeds %zu/%zu, maps %lld",
+                      shape.job.name.c_str(), shape.rows_done.load(), shape.samples.sample_vertex.size(),
+                      shape.next_seed, shape.seed_order.size(), shape.maps_found);
+        progress->show(line);
+      }
+      if (finishing) {
+        write_embedding(file, shape);
+        write_timing(file, shape, seconds_since(start));
+        file.commit();
+      }
+    } catch (const OutputException& e) {
+      shape.fail(ShapeStatus::kOutputFailed, e.what());
+    } catch (const std::exception& e) {
+      shape.fail(ShapeStatus::kOutputFailed, shape.job.output_path + ": " + e.what());
+    }
+  }
+  shape.stage_seconds[kStageWrite] += seconds_since(start);
+  if (!finishing) return false;
+  if (slot.file && shape.failed()) slot.file->abandon();
+  open_.erase(&shape);
+  closed_.insert(&shape);
+  return true;
+}
+
+}  // namespace rsym

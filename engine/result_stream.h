@@ -1,0 +1,53 @@
+// The detect graph's serial writer (engine/detect_graph.cpp, node write_results): one open
+// results file per shape in flight, fed by messages from the stages. Geodesic blocks and the
+// maps of each wave reach the file in order whatever order the parallel jobs finish in, so
+// the file is the same for every thread count.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "engine/progress.h"
+#include "engine/shape_state.h"
+#include "io/result_file.h"
+
+namespace rsym {
+
+// To the writer: a block of geodesic rows or the new maps of a wave are ready, or the shape
+// is finished.
+struct WriterMessage {
+  enum Kind { kGeodesicRows, kGrownMaps, kShapeFinished };
+  ShapePtr shape;
+  Kind kind = kShapeFinished;
+  int block = -1;  // row block, or wave
+  std::shared_ptr<const std::vector<GrownMap>> maps;  // kGrownMaps
+};
+
+class ResultStreams {
+ public:
+  // Writes what the message makes writable; with kShapeFinished also the rest of the shape,
+  // then commits its file, or abandons it (removes the temporary) when the shape has failed.
+  // A write failure marks the shape failed. Returns true when the message closed the shape;
+  // messages for a closed shape are ignored. Not thread-safe: one serial node calls it.
+  bool write(const WriterMessage& message, ProgressLine* progress);
+
+ private:
+  // Blocks of one stream (geodesic rows, grown maps) reach the file in block order.
+  struct BlockOrder {
+    std::set<int> ready;
+    int next = 0;
+  };
+  struct OpenFile {
+    std::unique_ptr<ResultFileWriter> file;
+    BlockOrder rows;
+    std::map<int, std::shared_ptr<const std::vector<GrownMap>>> pending_maps;  // by wave
+    int next_wave = 0;
+    bool discrete_started = false;
+  };
+  std::map<const ShapeState*, OpenFile> open_;
+  std::set<const ShapeState*> closed_;
+};
+
+}  // namespace rsym
