@@ -38,3 +38,7 @@ set_tests_properties(dockerfile_packages dockerfile_lint slurm_scripts PROPERTIE
 set_tests_properties(slurm_array PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 add_test(NAME docker_runtime COMMAND ${RSYM_BASH} ${RSYM_TOOL_TESTS}/test_docker_runtime.sh $<TARGET_FILE:rsym>)
 set_tests_properties(docker_runtime PROPERTIES LABELS delivery SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# tools/hash-results.py, the bitwise check of result files, on a built-in shape at 1 and 2 threads.
+add_test(NAME hash_results COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_hash_results.sh $<TARGET_FILE:rsym>)
+set_tests_properties(hash_results PROPERTIES TIMEOUT 300)
