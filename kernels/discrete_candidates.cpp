@@ -21,7 +21,7 @@ namespace {
 
 // |a - b| on the circle, in [0, pi].
 double angle_gap(double a, double b) {
-  const double d = std::fabs(wrap_angle(a - b));
+  const double d = std::fabs(wrap_angle_below_two_pi(a - b));
   return std::min(d, kTwoPi - d);
 }
 
@@ -395,7 +395,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
         // Start angles from Eq. 13: one per cluster of direction-pair angles (best first).
         angles.clear();
         for (std::size_t k = 0; k < directions.size(); ++k)
-          angles.push_back({wrap_angle(directions[k].second - orientation * directions[k].first), mismatches[k]});
+          angles.push_back({wrap_angle_below_two_pi(directions[k].second - orientation * directions[k].first), mismatches[k]});
         std::sort(angles.begin(), angles.end(), [](const AngleCandidate& a, const AngleCandidate& b) {
           return a.mismatch != b.mismatch ? a.mismatch < b.mismatch : a.angle < b.angle;
         });
@@ -428,7 +428,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
               e = hi;
             }
           }
-          minima.push_back({wrap_angle(a), e});
+          minima.push_back({wrap_angle_below_two_pi(a), e});
         }
         std::sort(minima.begin(), minima.end(), [](const AngleCandidate& a, const AngleCandidate& b) {
           return a.mismatch != b.mismatch ? a.mismatch < b.mismatch : a.angle < b.angle;
