@@ -62,8 +62,8 @@ using rsym::ShapeState;
 // The default subset: 8 Watertight shapes (six classes) and 6 TOSCA 5k-vertex poses (six
 // classes), ordered most expensive first (1-thread seconds measured on the project machine,
 // docs/SCALING.md), so that the batch does not end on one big shape running alone. About
-// 2.5 min at 1 thread. SCAPE is left out: every SCAPE mesh of datasets.txt is rejected at read
-// time at the default parameters ("vertex 419 is non-manifold"), so it would time an error path.
+// 2.5 min at 1 thread. The subset is fixed, without SCAPE, so that runs stay comparable with
+// the measurements in docs/SCALING.md ("What it measures").
 const std::vector<std::string> kDefaultSubset = {
     "watertight/octopus127",  "watertight/ant82",        "watertight/ant89",
     "watertight/plier210",    "watertight/human4",       "watertight/plier203",

@@ -51,8 +51,9 @@ DatasetManifest read_dataset_manifest(const std::string& path);
 // `base` with the entry's overrides applied (they were checked by read_dataset_manifest).
 DetectParameters entry_parameters(const ManifestEntry& entry, const DetectParameters& base);
 
-// ../shared/datasets relative to the manifest's directory when that directory exists, else the
-// manifest's directory itself.
+// The data root when --data-root is not given: the default directory docs/BATCH.md names
+// (`--data-root`), relative to the manifest's directory, when it exists; else the manifest's
+// directory itself.
 std::string default_data_root(const std::string& manifest_path);
 
 // `path` when absolute, else data_root/path.

@@ -1,5 +1,5 @@
-// Readers of the ground-truth symmetry files of the benchmark sets (formats in
-// /work/shared/datasets/README.md and the header of datasets.txt), turned into one list of
+// Readers of the ground-truth symmetry files of the benchmark sets (formats in the data root's
+// README.md and the header of datasets.txt), turned into one list of
 // symmetric vertex pairs (x, T(x)) of the INPUT mesh (0-based input vertex indices).
 //
 //   tosca-sym        files {X.vts, X.sym.vts}: line k of each holds a 1-based vertex id, and

@@ -30,22 +30,21 @@
 //  * s_max is searched at distance >= min_direction_radius * r from the centre (the WKM of the
 //    centre with itself is trivially maximal near the centre, and a direction to a point close
 //    to the centre is poorly resolved on the mesh).
-//  * Why step 3. Measured on arms_body (r = 0.1 R, r / h = 4): the single-point test of Eq. 13
-//    does not determine the alignment. WKM(s, .) couples the centre only to eigenfunctions
-//    that do not vanish there (the radial ones on a near-isotropic disk), so it is nearly
-//    rotation invariant around s and its anisotropy is below the mesh noise: of the kept pairs
-//    whose target is the true image of the source (within one edge), the Eq. 13 alignments
-//    (clustered, best 4 by the point mismatch) contain the true alignment (within 15 deg) for
-//    only 32 % (orientation +1; tau_d 0.15; 13 % rank first). Step 3 compares the WHOLE disk:
+//  * Why step 3. On coarse disks (arms_body at r = 0.1 R, r / h = 4) the single-point test of
+//    Eq. 13 does not determine the alignment. WKM(s, .) couples the centre only to
+//    eigenfunctions that do not vanish there (the radial ones on a near-isotropic disk), so it
+//    is nearly rotation invariant around s and its anisotropy is below the mesh noise: for
+//    most kept pairs whose target is the true image of the source, none of the clustered
+//    Eq. 13 alignments is the true one. Step 3 compares the WHOLE disk:
 //        E(o, a) = sqrt( sum_x ||W_s(x) - W_t(y)||^2 / sum_x (||W_s(x)||^2 + ||W_t(y)||^2) ),
 //    x over the disk points of s (log-map coordinates (d, theta)), y = the log-map point
 //    (d, o theta + a) of t, W the WKM vectors interpolated over one cell (max(h, r / 8)) on
 //    both sides. Starts: the Eq. 13 alignments plus the local minima of a sweep of a (every
-//    alignment_sweep_step); each is refined by step halving to 0.5 deg. With it the true
-//    alignment is among the 4 seeds for 67 % (+1) / 65 % (-1) of those pairs, first for
-//    36 % / 30 %, and every ordered tip pair has seeds within 7.1 deg (straight) / 2.7 deg
-//    (bent) of the true alignment (tests/kernels/test_discrete_candidates.cpp). On such
-//    coarse, near-isotropic disks the remaining ambiguity is left to the region growing.
+//    alignment_sweep_step); each is refined by step halving to 0.5 deg. With it every ordered
+//    tip pair of arms_body keeps a seed near the true alignment
+//    (tests/kernels/test_discrete_candidates.cpp; the measured shares are in docs/DISCRETE.md,
+//    "Alignment scoring"). On such coarse, near-isotropic disks the remaining ambiguity is
+//    left to the region growing.
 //  * The k-best rule of the point pruning is applied after a non-maximum suppression: a target
 //    t is taken only if no better-matching target of s lies within match_separation * r of t.
 //    Otherwise, on a shape with m congruent parts, the k best matches of a sample may all be
@@ -118,8 +117,8 @@ struct DiscreteCandidatesOptions {
   double context_radius = 0;
   // Rings of the profile. 8: rings r/4 wide at R_t = 2 r (2.5 s; one to one and a half edges
   // on the benchmark meshes, where every vertex is a sample), so a ring holds tens of samples
-  // and one sample's placement barely moves it. Only 8 was measured on TOSCA. On SCAPE mesh000,
-  // 16 rings put the true target first for 4 of 7 sources, 8 rings for 3.
+  // and one sample's placement barely moves it (docs/DISCRETE.md, "Ranking a source's targets
+  // by their context").
   int context_rings = 8;
 
   // --- Direction pruning (Eq. 12-13).
@@ -130,7 +129,7 @@ struct DiscreteCandidatesOptions {
   // time, not seeds).
   double direction_tolerance = 0.15;
   // s_max, t_max and the direction partners are patch vertices at geodesic distance in
-  // [min_direction_radius * r, r] from the centre. 1/3 as in the brief: closer, the direction
+  // [min_direction_radius * r, r] from the centre. 1/3: closer, the direction
   // to a vertex is resolved to no better than h / d radians.
   double min_direction_radius = 1.0 / 3.0;
   // |d(t, t_dir) - d(s, s_max)| <= direction_distance_tolerance * h (h = mean edge length):

@@ -6,11 +6,11 @@
 // Why. An isometry preserves geodesic distances, so a source and its true image have the same
 // profile up to the sampling, and the profile sees twice as far as the local WKS of the r-disk
 // (wave_kernel.h). Under the growth budget only the best seeds of each source are grown
-// (seed_order.h), so what matters is which of a source's k kept targets comes first. Measured
-// on the kept targets of the 8 TOSCA subset shapes and 2 SCAPE meshes (the 65614ba defaults;
-// sources whose true mirror image has a kept target within r/2): the true target is the
-// source's first by WKS distance for 30-62 % of the sources (TOSCA) and 0 / 25 % (SCAPE), by
-// this profile for 76-86 % and 43 / 62 % (docs/DISCRETE.md, "Ranking a source's targets by their context").
+// (seed_order.h), so what matters is which of a source's k kept targets comes first. On the
+// benchmark shapes (TOSCA, SCAPE, KIDS) the true target of a source comes first by this
+// profile far more often than by WKS distance, because the r-disks of similar parts (a
+// human's limbs) look alike and what tells them apart lies farther out (docs/DISCRETE.md,
+// "Ranking a source's targets by their context").
 //
 // Counts stand for areas: the samples are about one spacing apart everywhere (Poisson disk
 // sampling, or every vertex of a uniform mesh), so a ring's count is its area over s^2.

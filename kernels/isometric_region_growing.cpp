@@ -86,10 +86,10 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       const int k = row.neighbor[j];
       if (image_of_[k] >= 0) continue;
       if (tried_[k]) {
-        // k was rejected before. Now x, within R_t of it, is in V, so k's checks (spread over
-        // the mapped samples within R_t) and anchor differ: try k again. No cap: with 3 tries
-        // V kept pinholes, and one pinhole removes every pair whose r-disk contains it (docs/DISCRETE.md,
-        // "Where TOSCA's true seeds were lost": TOSCA subset recall at 0.2 from 0.16 to 0.41). One queued retry
+        // k has been rejected. x, within R_t of it, has just joined V, so k's checks (spread
+        // over the mapped samples within R_t) and anchor differ: try k again. No cap on the
+        // retries: a capped sample stays a pinhole of V, and one pinhole removes every pair
+        // whose r-disk contains it (docs/DISCRETE.md, "Region growing"). One queued retry
         // covers all the joins until it is popped.
         if (retry_queued_[k]) continue;
         retry_queued_[k] = 1;
@@ -216,9 +216,9 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       const int y = candidate.sample;
       // No sample-level injectivity: f(x) = exp_y(delta) is a point of the surface, and where
       // the target is sampled more sparsely than the source two points of V legitimately fit
-      // at the same y (different delta). Requiring distinct y left pinholes wherever the two
-      // samplings differ (the arms' tips: 3 and 7 of 20 tip pairs lost). A fold is still bounded
-      // by Eq. 2: two points of V can share an image only if they are within epsilon.
+      // at the same y (different delta). Requiring distinct y would leave pinholes wherever the
+      // two samplings differ (on the arms' tips, for one). A fold is still bounded by Eq. 2:
+      // two points of V can share an image only if they are within epsilon.
       const GeodesicTable::Row& row_y = table_.row(y);
       // Linearized residual of check b: e_b = c_b + u_{y->f(b)} . delta, with
       // c_b = d(x, b) - d(y, y_b) + u_{y_b->y} . delta_b (f(b) = exp_{y_b}(delta_b)).

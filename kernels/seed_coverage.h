@@ -6,9 +6,10 @@
 // seed (s', t', angle', orientation') with the same orientation, t' within position_tolerance
 // of f(s') and angle' within angle_tolerance of f's rotation at s' fixes (to within the
 // tolerances) the same map, so growing it again finds the same region and the same pairs.
-// Skipping such seeds is what makes region growing affordable: on the arms body, 77 % of the
-// ~23k seeds that survive pruning are accepted, and each takes ~0.3 s to grow, almost all of
-// them copies of a few dozen distinct maps (measured on the arms body when coverage was added).
+// Skipping such seeds is what makes region growing affordable: on a shape with congruent parts
+// (the arms body) most of the seeds that survive pruning grow, each growth is costly, and
+// almost all of them are copies of a few dozen distinct maps (docs/DISCRETE.md, "Seed
+// coverage").
 #pragma once
 
 #include <vector>
@@ -20,7 +21,7 @@ namespace rsym {
 
 struct SeedCoverageOptions {
   // Geodesic distance (mesh units) between t' and f(s') under which the targets agree.
-  // Required (> 0); the engine uses 2 sample spacings (the accuracy the issue asks of images).
+  // Required (> 0); the engine uses 2 sample spacings (the accuracy the tests ask of an image).
   double position_tolerance = 0;
   // Largest difference (radians) between angle' and f's frame rotation at s'. 30 degrees: the
   // seeds' alignments are refined to a few degrees (discrete_candidates.h), and distinct

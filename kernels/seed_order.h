@@ -9,9 +9,9 @@
 //
 // Sources take turns: each offers its `seeds_per_turn` best seeds not offered yet, every
 // source in rigidity order, before any source offers more. With seeds_per_turn 0 a source
-// offers all of its seeds in its one turn (the order rsym used before). Taking turns spends
-// the budget over the whole shape: on SCAPE mesh000 all seeds of one source first grew 1,296
-// seeds from 13 of its 225 sources before the budget ran out (docs/DISCRETE.md, "Seed order and tau").
+// offers all of its seeds in its one turn. Taking turns spends the budget over the whole
+// shape; with all of a source's seeds first, the budget runs out on the few most rigid
+// sources (docs/DISCRETE.md, "Seed order and tau").
 #pragma once
 
 #include <vector>

@@ -292,8 +292,8 @@ SlippageResult compute_slippage_spectra(const GeodesicTable& table, const Slippa
 // T(r) = 2e-5 * (f / 0.3)^2 with f = r / R, on the normalized spectrum mu.
 //
 // Derived from spectra measured with rsym's own geodesics (Poisson samples s = 0.1 r or every
-// vertex, 20k-vertex generated meshes of area 100, n ~ 160-240 per disk; report of the
-// slippage kernel):
+// vertex, 20k-vertex generated meshes of area 100, n ~ 160-240 per disk; README, "Slippage
+// analysis (Section 3)"):
 //   * true-isometry floor (mu_3 on sphere, mu_1 on the torus; flat and developable shapes sit
 //     at 1e-14..1e-11): 95th percentile 1.8e-7 (0.1 R), 1.0e-6 (0.2 R), 2.2e-6 (0.3 R). It
 //     grows like ~ (r/R)^2.4 (direction errors accumulate over longer geodesics).
@@ -304,7 +304,7 @@ SlippageResult compute_slippage_spectra(const GeodesicTable& table, const Slippa
 // flat, spherical and developable disks are 3-slippable at all r, and at 0.3 R it is 6x below
 // the torus's approximate translations. The quadratic growth follows the floor (a little
 // slower than its r^2.4, which the coarser meshes of the tests need). The paper's rule
-// (0.03 A_M at 0.1 R, DEcreasing quadratically) was for an unnormalized 3n form; with the
+// (0.03 A_M at 0.1 R, DEcreasing quadratically) is for an unnormalized 3n form; with the
 // normalization here both the floor and the approximate-isometry level INcrease with r, so
 // the measurements do not support a decreasing threshold.
 const char* slippage_threshold_rule_description() {

@@ -14,14 +14,14 @@
 // d(x_i, x_k) with respect to x_i is -u_ik; the common sign cancels in J^T J.)
 // We do NOT use the paper's implementation variant (Section 5.1: 3n x 3n in a global R^3 frame
 // plus quadratic normal constraints) because: (1) the matrix is 2n instead of 3n (a dense
-// factorization is (3/2)^3 = 3.4x cheaper, measured 19 ms vs 53 ms at n = 363); (2) there is
+// factorization is (3/2)^3 = 3.4x cheaper; docs/SCALING.md, "Kernel timings"); (2) there is
 // no normal-penalty weight to tune, whose value would mix into the small eigenvalues we
 // threshold; (3) no tangential leakage: a finite penalty lets normal motion appear as
 // spurious near-zero modes, while here the space is tangent by construction. It is the
 // paper's own Section 3.1 definition.
 //
 // Normalization. The raw eigenvalues scale like 1/n (the 4/n^2 prefactor against O(n) pair
-// terms per row; see shared/notes/measurements.md). Since ||u|| = 1, trace(A) =
+// terms per row). Since ||u|| = 1, trace(A) =
 // (4/n^2) * 2 * (number of pairs used), so the mean eigenvalue is trace(A) / (2n) ~ 2/n. We
 // report
 //     mu = lambda / (trace(A) / (2n))            (mean normalized eigenvalue = 1),

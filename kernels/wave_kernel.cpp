@@ -1,6 +1,5 @@
-// Local WKS / WKM; see wave_kernel.h, where the defaults are justified by measurements
-// (arms_body tip-tip vs tip-other distances, timings); tests/kernels/test_wave_kernel.cpp
-// prints the distance table.
+// Local WKS / WKM; see wave_kernel.h for the defaults and why (arms_body tip-tip vs tip-other
+// distances, solver crossover); tests/kernels/test_wave_kernel.cpp prints the distance table.
 #include "kernels/wave_kernel.h"
 
 #include <algorithm>

@@ -9,7 +9,7 @@
 // Laplace-Beltrami with Neumann boundary) -> wave_kernel_signature / wave_kernel_map on the
 // energy grid that wave_kernel_energies derives ONCE per shape from r and the mesh resolution.
 //
-// Conventions (see wave_kernel.cpp for the measurements behind the defaults):
+// Conventions (the Options comments below give the reasons for the defaults):
 //  * Laplacian: L phi = lambda M phi, L = cotangent stiffness (positive semi-definite, rows sum
 //    to 0), M = diagonal mixed Voronoi areas (Meyer, Desbrun, Schroeder, Barr 2003). Open
 //    patches get the natural (Neumann) boundary condition of the FEM stiffness matrix.
@@ -98,7 +98,7 @@ struct LaplaceSpectrumOptions {
   // Patches of fewer vertices always use the dense solver (Eigen::SelfAdjointEigenSolver on
   // M^-1/2 L M^-1/2, which equals the generalized problem because M is diagonal). Measured
   // crossover against Lanczos with max_eigenvalue from the default grid: ~100 vertices
-  // (n = 105: dense 1.3 ms, Lanczos 0.7 ms; n = 178: 7.8 vs 1.9 ms; n = 309: 45 vs 19 ms).
+  // (docs/SCALING.md, "Kernel timings").
   int dense_below = 100;
   // Lanczos: Krylov dimension max(ncv, 2k + 1) (capped at n), relative tolerance, iteration cap.
   int ncv = 0;
@@ -131,16 +131,14 @@ struct WaveKernelOptions {
   //    (regular triangulation), but its upper part depends on the triangulation, not the
   //    geometry: the relative eigenvalue error grows like (k h)^2 / 12 and at k h = 1 it is
   //    already ~8 %, comparable to the band width sigma (~0.1-0.2 in log E), so two congruent
-  //    disks meshed differently get different WKS there. Measured on arms_body tips (r / h = 4
-  //    and 7.3), max tip-tip / min tip-other distance ratio: factor 2 -> 3-7x, 1.5 -> 6-21x,
-  //    1 -> 13-23x, 0.75 -> 9-38x (relative L2 distance, see
-  //    wave_kernel_signature_distance).
-  //    On TOSCA cat0 (5k vertices, r / h ~ 4) the same cap leaves about one radial eigenfunction
-  //    in the grid, and the true mirror image of a candidate ranks at the 3rd percentile of all
-  //    farther-than-2r samples by WKS distance (median; distance 0.23 against 0.67 for a
-  //    random pair); at factor 4 it ranks at the 0.1th (0.06 against 0.21) but the arms tips no
-  //    longer separate (ratio 1.2). The factor stays 1; rsym detect --wks-max-energy-factor
-  //    overrides it (measured in docs/DISCRETE.md).
+  //    disks meshed differently get different WKS there. On the arms_body tips (r / h = 4 and
+  //    7.3) factor 1 separates the tip-tip from the tip-other distances (relative L2 distance,
+  //    see wave_kernel_signature_distance) by the widest worst-case margin of the factors
+  //    measured. On TOSCA cat0 (5k vertices, r / h ~ 4) the same cap leaves about one radial
+  //    eigenfunction in the grid; a larger factor ranks the true mirror images of such shapes
+  //    higher by WKS distance, but the arms' tips no longer separate from the rest. So the
+  //    factor is 1, and rsym detect --wks-max-energy-factor overrides it (the measurements:
+  //    docs/DISCRETE.md, "The WKS energy grid").
   //  * (8 / r)^2: on fine meshes (r / h > 8) the grid stops at a fixed multiple of the disk's
   //    own frequency (Weyl: ~20 interior eigenvalues below it), so the number of eigenpairs a
   //    patch needs -- hence the cost -- stays bounded (~50) however fine the mesh, and the
@@ -186,9 +184,9 @@ Eigen::MatrixXd wave_kernel_map(const LaplaceSpectrum& spectrum, int center,
 // the octopus, 1e-18 for the ballet) is model-specific while a tau on d is not. Bands weigh by
 // their magnitude: at the centre of a disk only the (near-)radial eigenfunctions are large,
 // the others vanish up to discretization noise. Aubry's per-energy relative difference
-// sum |a_e - b_e| / (a_e + b_e) weighs those noise-level bands fully; measured on arms_body
-// tips it does not separate tips from other disks (ratio ~1.2) while d does (13-23x; tip-tip
-// d <= 0.03, tip-other d >= 0.14 at r = 0.1 R; see tests/kernels/test_wave_kernel.cpp).
+// sum |a_e - b_e| / (a_e + b_e) weighs those noise-level bands fully: on the arms_body tips it
+// does not separate tips from other disks, while d does (tip-tip d <= 0.03, tip-other
+// d >= 0.14 at r = 0.1 R; tests/kernels/test_wave_kernel.cpp checks a factor 10 and prints them).
 double wave_kernel_signature_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 }  // namespace rsym

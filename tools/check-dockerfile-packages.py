@@ -123,7 +123,7 @@ def paths_the_build_reads(repo):
                 with open(path) as f:
                     text = f.read()
                 for match in re.finditer(r"\$\{CMAKE_SOURCE_DIR\}/([\w.-]+)/", text):
-                    if match.group(1) != "..":  # ../shared/datasets: data, never in the image
+                    if match.group(1) != "..":  # above the source tree (the data root): data, never in the image
                         needed.setdefault(match.group(1), f"named in {relative}")
                 if os.path.dirname(relative) == "":
                     for match in re.finditer(r"^\s*add_subdirectory\s*\(\s*([\w.-]+)", text, re.M):

@@ -2,10 +2,10 @@
 # Regenerates every figure under docs/figures/ with `rsym detect`, `rsym reclassify` and
 # `rsym render` (docs/RENDER.md says which threshold and view each one uses).
 #   tools/make-figures.sh [RSYM_BINARY]       (default: build/rsym)
-# Needs the benchmark data under /work/shared/datasets (or DATASETS=...), and /usr/bin/python3
-# with h5py to pick the marked vertices of the SFE / pairs figures. Figures of fields a results
-# file does not hold yet (/sfe/embedding, /discrete/pairs: written by the discrete stages of
-# `rsym detect`) are reported as pending, not faked.
+# Needs the benchmark data under the data root $DATASETS (default set below), and
+# /usr/bin/python3 with h5py to pick the marked vertices of the SFE / pairs figures. Figures of
+# fields a results file does not hold (/sfe/embedding, /discrete/pairs: written by the discrete
+# stages of `rsym detect`) are reported as pending, not faked.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RSYM=${1:-build/rsym}

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes datasets.txt, the manifest of the benchmark under a data root (../shared/datasets).
+"""Writes datasets.txt, the manifest of the benchmark under a data root (default: the one the
+README's "Data" section names).
 
 Usage: tools/make_datasets_manifest.py [DATA_ROOT] > datasets.txt
 The meshes themselves are never copied into the project: the manifest names paths relative

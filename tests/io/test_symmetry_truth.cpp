@@ -1,5 +1,5 @@
 // Ground-truth symmetry files of the benchmark sets (io/symmetry_truth.h), written here in the
-// layouts of /work/shared/datasets: pairs, orbits, fixed points, and one-line errors naming
+// layouts of the data root's sets: pairs, orbits, fixed points, and one-line errors naming
 // the file and line.
 #include <catch2/catch.hpp>
 

@@ -129,7 +129,7 @@ const Setup& straight_setup() {
   return s;
 }
 
-// The options these cases were tuned with: tau 0.07 (the straight and bent tips' tip-tip WKS
+// The options of these cases: tau 0.07 (the straight and bent tips' tip-tip WKS
 // distances are <= 0.03, tip-other >= 0.14; 0.07 is the geometric middle) and 4 alignments
 // per pair and orientation.
 DiscreteCandidatesOptions default_options(const Setup& s) {

@@ -1,4 +1,4 @@
-// Accuracy of rsym's local geodesic distances and log-map directions (issue: median relative
+// Accuracy of rsym's local geodesic distances and log-map directions (required: median relative
 // distance error <= 0.5 %, 95th percentile <= 2 %; direction median <= 0.5 degree, 95th
 // percentile <= 3 degrees, for pairs at least 3 edge lengths apart), against analytic
 // geodesics and CGAL's exact Surface_mesh_shortest_path; and determinism of the table.

@@ -134,7 +134,7 @@ TEST_CASE("defective meshes are rejected with a one-line reason", "[validation]"
     REQUIRE(r.mesh.num_vertices() == 6);
     CHECK(r.original_vertex[5] == 0);  // the copy maps back to the input vertex
     CHECK(r.mesh.vertices.row(5) == r.mesh.vertices.row(0));
-    // Each face now has its own copy of the tip: no vertex is shared between the faces.
+    // After the split each face has its own copy of the tip: no vertex is shared between the faces.
     std::set<int> first(r.mesh.faces.row(0).data(), r.mesh.faces.row(0).data() + 3);
     for (int c = 0; c < 3; ++c) CHECK(first.count(r.mesh.faces(1, c)) == 0);
     CHECK(r.num_components == 2);

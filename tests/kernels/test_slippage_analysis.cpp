@@ -53,7 +53,7 @@ TriangleMesh make_shape(const std::string& name, int vertices) {
   if (name == "torus") return torus(1.0, 0.35, vertices);
   if (name == "ellipsoid-revolution") return ellipsoid(1.0, 1.0, 0.6, vertices);
   if (name == "ellipsoid-triaxial") return ellipsoid(1.2, 0.9, 0.6, vertices);
-  // The built-in bumpy sphere: 120 bumps finer than r (kernels/shape_generators.cpp).
+  // The built-in bumpy sphere: 120 bumps finer than r (kernels/builtin_shapes.cpp).
   if (name == "bumpy-sphere") return bumpy_sphere(1.0, 120, 0.05, 1, vertices, 0.12);
   if (name == "cube") return cube(1.0, vertices);
   FAIL("unknown shape " << name);

@@ -32,7 +32,7 @@ struct ExactGeodesics {
 
 // Exact shortest paths (CGAL::Surface_mesh_shortest_path) from vertex `source` to each vertex
 // of `targets` on `mesh`. Cost: one whole-mesh sequence-tree build per call (about 1 s at
-// 10k vertices, see shared/notes/measurements.md), then one path walk per target.
+// 10k vertices), then one path walk per target.
 ExactGeodesics exact_geodesics_from_vertex(const TriangleMesh& mesh, int source,
                                            const std::vector<int>& targets);
 

@@ -33,7 +33,7 @@ for program in slurmctld slurmd sbatch squeue scontrol munged mungekey; do
   command -v "$program" >/dev/null || skip "$program not installed (apt-get install slurmctld slurmd slurm-client munge)"
 done
 # The help texts are captured first: with pipefail, `rsym --help | grep -q` fails whenever grep
-# exits before rsym has written everything (SIGPIPE), which made this check flaky.
+# exits before rsym has written everything (SIGPIPE), which would make this check flaky.
 help_text=$("$rsym" --help)
 batch_help=$("$rsym" batch --help)
 for subcommand in batch merge; do
