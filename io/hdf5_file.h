@@ -1,8 +1,10 @@
 // A small RAII layer over the HDF5 1.10 C library (serial build), used for the rsym output
 // file (format described in docs/FORMAT.md).
 //
-// This header does not include <hdf5.h>: HDF5 identifiers are held as opaque std::int64_t
-// (hid_t is int64_t in HDF5 1.10), and only io/hdf5_file.cpp sees the HDF5 API.
+// Implemented by io/hdf5_common.cpp (shared helpers), io/hdf5_writer.cpp (Hdf5Writer,
+// AppendableDataset) and io/hdf5_reader.cpp (Hdf5Reader). This header does not include
+// <hdf5.h>: HDF5 identifiers are held as opaque std::int64_t (hid_t is int64_t in HDF5 1.10),
+// and only io/hdf5_internal.h and those three .cpp files see the HDF5 API.
 //
 // Errors:
 //   * Hdf5Writer (create, write, close) throws rsym::OutputException;
@@ -52,8 +54,8 @@ struct ElementTypeOf<std::int64_t> { static constexpr ElementType value = Elemen
 template <>
 struct ElementTypeOf<std::uint8_t> { static constexpr ElementType value = ElementType::UInt8; };
 
-struct FileState;    // shared by a writer and its appendable datasets (defined in the .cpp)
-struct AppendState;  // one growable dataset (defined in the .cpp)
+struct FileState;    // shared by a writer and its appendable datasets (io/hdf5_writer.cpp)
+struct AppendState;  // one growable dataset (io/hdf5_writer.cpp)
 
 // Untyped core of AppendableDataset<T>.
 class AppendableBase {

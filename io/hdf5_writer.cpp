@@ -1,218 +1,26 @@
-// RAII layer over the HDF5 1.10 C library; see io/hdf5_file.h and docs/FORMAT.md.
-// The only translation unit of rsym that includes <hdf5.h>.
+// Writing side of io/hdf5_file.h: Hdf5Writer, and the growable datasets (AppendableBase over
+// AppendState) that share the writer's FileState.
 #include "io/hdf5_file.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <system_error>
 #include <utility>
+#include <vector>
 
+#include "io/hdf5_internal.h"
 #include "kernels/errors.h"
-
-static_assert(std::is_same<hid_t, std::int64_t>::value,
-              "io/hdf5_file.h stores hid_t as std::int64_t (HDF5 >= 1.10)");
 
 namespace rsym {
 
-namespace {
+using namespace hdf5_internal;
 
-constexpr std::size_t kMaxChunkRows = 65536;
-constexpr std::size_t kMaxChunkBytes = std::size_t(4) << 20;  // 4 MiB
-constexpr unsigned kDeflateLevel = 1;  // level 4 took 3x longer for 5 % smaller geodesic tables
-
-using hdf5_detail::ElementType;
-
-void init_hdf5() {
-  static const bool done = [] {
-    H5open();
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we build our own one-line messages
-    return true;
-  }();
-  (void)done;
-}
-
-// Innermost error on HDF5's default error stack, as " (HDF5: ...)", or "" if none. Clears it.
-herr_t walk_innermost(unsigned n, const H5E_error2_t* err, void* data) {
-  if (n == 0 && err != nullptr) {
-    auto* out = static_cast<std::string*>(data);
-    char minor[160] = {0};
-    H5E_type_t type;
-    if (H5Eget_msg(err->min_num, &type, minor, sizeof minor) > 0) *out = minor;
-    std::string desc = err->desc != nullptr ? err->desc : "";
-    // System errors: keep only the OS message ("No such file or directory").
-    const std::string tag = "error message = '";
-    const std::size_t at = desc.find(tag);
-    if (at != std::string::npos) {
-      const std::size_t begin = at + tag.size();
-      desc = desc.substr(begin, desc.find('\'', begin) - begin);
-    }
-    auto lower = [](std::string t) {
-      for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      return t;
-    };
-    if (!desc.empty() && lower(desc).rfind(lower(*out), 0) != 0) {
-      if (!out->empty()) *out += ": ";
-      *out += desc;
-    } else if (!desc.empty()) {
-      *out = desc;
-    }
-  }
-  return 0;
-}
-
-std::string hdf5_reason() {
-  std::string s;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walk_innermost, &s);
-  H5Eclear2(H5E_DEFAULT);
-  for (char& c : s)
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  if (s.size() > 240) s = s.substr(0, 237) + "...";
-  if (s.empty()) return "";
-  s[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(s[0])));
-  return " (HDF5: " + s + ")";
-}
-
-// Owns one HDF5 identifier.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, -1)), closer_(o.closer_) {}
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, -1);
-      closer_ = o.closer_;
-    }
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { reset(); }
-
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  void reset() {
-    if (id_ >= 0 && closer_ != nullptr) closer_(id_);
-    id_ = -1;
-  }
-  // Closes and reports whether closing succeeded.
-  bool close() {
-    if (id_ < 0) return true;
-    const herr_t r = closer_(id_);
-    id_ = -1;
-    return r >= 0;
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer closer_ = nullptr;
-};
-
-std::string normalize(const std::string& path) {
-  std::string s = (path.empty() || path[0] != '/') ? "/" + path : path;
-  while (s.size() > 1 && s.back() == '/') s.pop_back();
-  return s;
-}
-
-// True if every component of the absolute path `p` exists (H5Lexists needs the parents).
-bool link_exists(hid_t file, const std::string& p) {
-  if (p == "/") return true;
-  std::size_t pos = 0;
-  while (true) {
-    pos = p.find('/', pos + 1);
-    const std::string prefix = p.substr(0, pos);
-    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) {
-      H5Eclear2(H5E_DEFAULT);
-      return false;
-    }
-    if (pos == std::string::npos) return true;
-  }
-}
-
-H5I_type_t object_type(hid_t file, const std::string& p) {
-  Handle obj(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!obj.valid()) {
-    H5Eclear2(H5E_DEFAULT);
-    return H5I_BADID;
-  }
-  return H5Iget_type(obj.get());
-}
-
-hid_t file_type(ElementType t) {
-  switch (t) {
-    case ElementType::Float64: return H5T_IEEE_F64LE;
-    case ElementType::Float32: return H5T_IEEE_F32LE;
-    case ElementType::Int32: return H5T_STD_I32LE;
-    case ElementType::Int64: return H5T_STD_I64LE;
-    case ElementType::UInt8: return H5T_STD_U8LE;
-  }
-  return -1;
-}
-
-hid_t memory_type(ElementType t) {
-  switch (t) {
-    case ElementType::Float64: return H5T_NATIVE_DOUBLE;
-    case ElementType::Float32: return H5T_NATIVE_FLOAT;
-    case ElementType::Int32: return H5T_NATIVE_INT32;
-    case ElementType::Int64: return H5T_NATIVE_INT64;
-    case ElementType::UInt8: return H5T_NATIVE_UINT8;
-  }
-  return -1;
-}
-
-std::size_t element_size(ElementType t) {
-  switch (t) {
-    case ElementType::Float64: return 8;
-    case ElementType::Float32: return 4;
-    case ElementType::Int32: return 4;
-    case ElementType::Int64: return 8;
-    case ElementType::UInt8: return 1;
-  }
-  return 0;
-}
-
-Handle file_access_plist() {
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  // Files readable by HDF5 >= 1.8; the 1.8 object format also stores attributes > 64 KiB.
-  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
-  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
-#if H5_VERSION_GE(1, 10, 7)
-  H5Pset_file_locking(fapl.get(), true, true);  // lock, but work on file systems without locks
-#endif
-  return fapl;
-}
-
-Handle link_create_plist() {
-  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8);
-  return lcpl;
-}
-
-// Chunked, shuffle + deflate.
-Handle dataset_create_plist(int rank, const hsize_t* chunk) {
-  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!dcpl.valid() || H5Pset_chunk(dcpl.get(), rank, chunk) < 0 || H5Pset_shuffle(dcpl.get()) < 0 ||
-      H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0)
-    return Handle();
-  return dcpl;
-}
-
-std::string attribute_name(const std::string& object, const std::string& name) {
-  return "attribute " + name + " of " + object;
-}
-
-}  // namespace
-
-// ---- shared state ---------------------------------------------------------------------------
+// ---- FileState, AppendState, AppendableBase -------------------------------------------------
 
 namespace hdf5_detail {
 
@@ -493,6 +301,21 @@ void prepare_replace(hid_t file, const std::string& display, const std::string& 
     throw OutputException(display + ": cannot replace dataset " + p + hdf5_reason());
 }
 
+// Creates dataset p of `type` (rank 1 or 2; dims, maxdims and chunk hold `rank` values),
+// chunked with shuffle + deflate. `where` names the dataset in messages.
+Handle create_dataset(hid_t file, const std::string& where, const std::string& p, ElementType type, int rank,
+                      const hsize_t* dims, const hsize_t* maxdims, const hsize_t* chunk) {
+  Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
+  Handle dcpl = dataset_create_plist(rank, chunk);
+  Handle lcpl = link_create_plist();
+  if (!space.valid() || !dcpl.valid() || !lcpl.valid())
+    throw OutputException(where + ": cannot set up the dataset" + hdf5_reason());
+  Handle dset(H5Dcreate2(file, p.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+              H5Dclose);
+  if (!dset.valid()) throw OutputException(where + ": cannot create" + hdf5_reason());
+  return dset;
+}
+
 }  // namespace
 
 void Hdf5Writer::write_dataset_raw(const std::string& path, ElementType type, const void* data, std::size_t rows,
@@ -514,14 +337,7 @@ void Hdf5Writer::write_dataset_raw(const std::string& path, ElementType type, co
       std::max<std::size_t>(1, std::min({rows, kMaxChunkRows, kMaxChunkBytes / row_bytes}));
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(cols)};
 
-  Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
-  Handle dcpl = dataset_create_plist(rank, chunk);
-  Handle lcpl = link_create_plist();
-  if (!space.valid() || !dcpl.valid() || !lcpl.valid())
-    throw OutputException(where + ": cannot set up the dataset" + hdf5_reason());
-  Handle dset(H5Dcreate2(file, p.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
-              H5Dclose);
-  if (!dset.valid()) throw OutputException(where + ": cannot create" + hdf5_reason());
+  Handle dset = create_dataset(file, where, p, type, rank, dims, maxdims, chunk);
   if (rows > 0 && H5Dwrite(dset.get(), memory_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     throw OutputException(where + ": cannot write" + hdf5_reason());
   if (!dset.close()) throw OutputException(where + ": cannot close" + hdf5_reason());
@@ -542,13 +358,7 @@ hdf5_detail::AppendableBase Hdf5Writer::create_appendable_raw(const std::string&
   const hsize_t dims[2] = {0, static_cast<hsize_t>(cols)};
   const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(cols)};
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(cols)};
-  Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
-  Handle dcpl = dataset_create_plist(rank, chunk);
-  Handle lcpl = link_create_plist();
-  if (!space.valid() || !dcpl.valid() || !lcpl.valid())
-    throw OutputException(where + ": cannot set up the dataset" + hdf5_reason());
-  const hid_t dset = H5Dcreate2(file, p.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT);
-  if (dset < 0) throw OutputException(where + ": cannot create" + hdf5_reason());
+  const hid_t dset = create_dataset(file, where, p, type, rank, dims, maxdims, chunk).release();
 
   auto st = std::make_shared<hdf5_detail::AppendState>();
   st->file = state_;
@@ -645,165 +455,6 @@ void Hdf5Writer::write_external_link(const std::string& link_path, const std::st
   if (H5Lcreate_external(target_file.c_str(), normalize(target_object).c_str(), state_->file, p.c_str(),
                          lcpl.get(), H5P_DEFAULT) < 0)
     throw OutputException(path_ + ": cannot create link " + p + " -> " + target_file + hdf5_reason());
-}
-
-// ---- Hdf5Reader -----------------------------------------------------------------------------
-
-Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
-  init_hdf5();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InvalidInputException(path + ": file not found");
-  if (std::filesystem::is_directory(path, ec)) throw InvalidInputException(path + ": is a directory, not an HDF5 file");
-  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-  if (is_hdf5 == 0) throw InvalidInputException(path + ": not an HDF5 file");
-  if (is_hdf5 < 0) throw InvalidInputException(path + ": cannot open file" + hdf5_reason());
-  Handle fapl = file_access_plist();
-  // Reading does not need the version bounds; they only constrain objects we create.
-  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_EARLIEST, H5F_LIBVER_LATEST);
-  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
-  if (file_ < 0) throw InvalidInputException(path + ": cannot open file" + hdf5_reason());
-}
-
-Hdf5Reader::~Hdf5Reader() {
-  if (file_ >= 0) H5Fclose(file_);
-}
-
-Hdf5Reader::Hdf5Reader(Hdf5Reader&& o) noexcept : path_(std::move(o.path_)), file_(std::exchange(o.file_, -1)) {}
-
-Hdf5Reader& Hdf5Reader::operator=(Hdf5Reader&& o) noexcept {
-  if (this != &o) {
-    if (file_ >= 0) H5Fclose(file_);
-    path_ = std::move(o.path_);
-    file_ = std::exchange(o.file_, -1);
-  }
-  return *this;
-}
-
-namespace {
-
-Handle open_dataset(hid_t file, const std::string& display, const std::string& p) {
-  if (file < 0) throw InvalidInputException(display + ": file is not open");
-  if (!link_exists(file, p)) throw InvalidInputException(display + ": dataset " + p + " not found");
-  if (object_type(file, p) != H5I_DATASET) throw InvalidInputException(display + ": " + p + " is not a dataset");
-  Handle d(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!d.valid()) throw InvalidInputException(display + ": cannot open dataset " + p + hdf5_reason());
-  return d;
-}
-
-Handle open_attribute(hid_t file, const std::string& display, const std::string& o, const std::string& name) {
-  if (file < 0) throw InvalidInputException(display + ": file is not open");
-  if (!link_exists(file, o)) throw InvalidInputException(display + ": object " + o + " not found");
-  Handle obj(H5Oopen(file, o.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!obj.valid()) throw InvalidInputException(display + ": cannot open " + o + hdf5_reason());
-  if (H5Aexists(obj.get(), name.c_str()) <= 0)
-    throw InvalidInputException(display + ": " + attribute_name(o, name) + " not found");
-  Handle attr(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attr.valid()) throw InvalidInputException(display + ": cannot open " + attribute_name(o, name) + hdf5_reason());
-  Handle space(H5Aget_space(attr.get()), H5Sclose);
-  if (H5Sget_simple_extent_npoints(space.get()) != 1)
-    throw InvalidInputException(display + ": " + attribute_name(o, name) + " is not a scalar");
-  return attr;
-}
-
-H5T_class_t attribute_class(const Handle& attr) {
-  Handle type(H5Aget_type(attr.get()), H5Tclose);
-  return H5Tget_class(type.get());
-}
-
-}  // namespace
-
-bool Hdf5Reader::has(const std::string& path) const { return file_ >= 0 && link_exists(file_, normalize(path)); }
-
-bool Hdf5Reader::has_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
-  if (file_ < 0 || !link_exists(file_, o)) return false;
-  Handle obj(H5Oopen(file_, o.c_str(), H5P_DEFAULT), H5Oclose);
-  return obj.valid() && H5Aexists(obj.get(), name.c_str()) > 0;
-}
-
-std::vector<std::size_t> Hdf5Reader::shape(const std::string& path) const {
-  const std::string p = normalize(path);
-  Handle d = open_dataset(file_, path_, p);
-  Handle space(H5Dget_space(d.get()), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-  if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
-    throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
-  return std::vector<std::size_t>(dims.begin(), dims.end());
-}
-
-std::size_t Hdf5Reader::element_count(const std::string& path) const {
-  const std::string p = normalize(path);
-  Handle d = open_dataset(file_, path_, p);
-  Handle space(H5Dget_space(d.get()), H5Sclose);
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
-  return static_cast<std::size_t>(n);
-}
-
-void Hdf5Reader::read_raw(const std::string& path, ElementType type, void* out, std::size_t count) const {
-  const std::string p = normalize(path);
-  Handle d = open_dataset(file_, path_, p);
-  Handle stored(H5Dget_type(d.get()), H5Tclose);
-  const H5T_class_t cls = H5Tget_class(stored.get());
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-    throw InvalidInputException(path_ + ": dataset " + p + " is not numeric");
-  Handle space(H5Dget_space(d.get()), H5Sclose);
-  if (static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())) != count)
-    throw InvalidInputException(path_ + ": dataset " + p + " changed size while being read");
-  if (count == 0) return;
-  if (H5Dread(d.get(), memory_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-    throw InvalidInputException(path_ + ": cannot read dataset " + p + hdf5_reason());
-}
-
-std::string Hdf5Reader::read_string_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
-  Handle attr = open_attribute(file_, path_, o, name);
-  Handle type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING)
-    throw InvalidInputException(path_ + ": " + attribute_name(o, name) + " is not a string");
-  const std::string fail = path_ + ": cannot read " + attribute_name(o, name);
-  if (H5Tis_variable_str(type.get()) > 0) {
-    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    char* buf = nullptr;
-    if (H5Aread(attr.get(), mem.get(), &buf) < 0) throw InvalidInputException(fail + hdf5_reason());
-    std::string s = buf != nullptr ? std::string(buf) : std::string();
-    if (buf != nullptr) H5free_memory(buf);
-    return s;
-  }
-  const std::size_t size = H5Tget_size(type.get());
-  std::vector<char> buf(size + 1, '\0');
-  if (H5Aread(attr.get(), type.get(), buf.data()) < 0) throw InvalidInputException(fail + hdf5_reason());
-  std::string s(buf.data(), strnlen(buf.data(), size));
-  if (H5Tget_strpad(type.get()) == H5T_STR_SPACEPAD)
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-
-double Hdf5Reader::read_double_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
-  Handle attr = open_attribute(file_, path_, o, name);
-  const H5T_class_t cls = attribute_class(attr);
-  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
-    throw InvalidInputException(path_ + ": " + attribute_name(o, name) + " is not a number");
-  double v = 0;
-  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0)
-    throw InvalidInputException(path_ + ": cannot read " + attribute_name(o, name) + hdf5_reason());
-  return v;
-}
-
-std::int64_t Hdf5Reader::read_int_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
-  Handle attr = open_attribute(file_, path_, o, name);
-  if (attribute_class(attr) != H5T_INTEGER)
-    throw InvalidInputException(path_ + ": " + attribute_name(o, name) + " is not an integer");
-  std::int64_t v = 0;
-  if (H5Aread(attr.get(), H5T_NATIVE_INT64, &v) < 0)
-    throw InvalidInputException(path_ + ": cannot read " + attribute_name(o, name) + hdf5_reason());
-  return v;
 }
 
 }  // namespace rsym
