@@ -161,7 +161,7 @@ class Hdf5Writer {
   // A whole dataset of rows x cols values, row-major; cols == 1 makes a 1-D dataset of
   // `rows` values. T is one of double, float, int32_t, int64_t, uint8_t. Chunked (chunk rows =
   // min(rows, 65536), at least 1, fewer if a chunk would exceed 4 MiB), shuffle + deflate
-  // level 4. rows == 0 is allowed (an empty dataset; its maximum rows are unlimited).
+  // level 1. rows == 0 is allowed (an empty dataset; its maximum rows are unlimited).
   template <class T>
   void write_dataset(const std::string& path, const T* data, std::size_t rows, std::size_t cols = 1) {
     write_dataset_raw(path, hdf5_detail::ElementTypeOf<T>::value, data, rows, cols);
@@ -171,7 +171,7 @@ class Hdf5Writer {
   void write_dataset(const std::string& path, const std::vector<T>& data, std::size_t cols = 1);
 
   // A growable dataset of 0 x cols values (1-D if cols == 1), maximum rows unlimited, chunks of
-  // chunk_rows rows (at least 1), shuffle + deflate level 4.
+  // chunk_rows rows (at least 1), shuffle + deflate level 1.
   template <class T>
   AppendableDataset<T> create_appendable(const std::string& path, std::size_t cols = 1,
                                          std::size_t chunk_rows = 65536);
