@@ -1,8 +1,10 @@
 // A small RAII layer over the HDF5 1.10 C library (serial build), used for the rsym output
 // file (format described in docs/FORMAT.md).
 //
-// This header does not include <hdf5.h>: HDF5 identifiers are held as opaque std::int64_t
-// (hid_t is int64_t in HDF5 1.10), and only io/hdf5_file.cpp sees the HDF5 API.
+// Implemented by io/hdf5_common.cpp (shared helpers), io/hdf5_writer.cpp (Hdf5Writer,
+// AppendableDataset) and io/hdf5_reader.cpp (Hdf5Reader). This header does not include
+// <hdf5.h>: HDF5 identifiers are held as opaque std::int64_t (hid_t is int64_t in HDF5 1.10),
+// and only io/hdf5_internal.h and those three .cpp files see the HDF5 API.
 //
 // Errors:
 //   * Hdf5Writer (create, write, close) throws rsym::OutputException;
@@ -52,8 +54,8 @@ struct ElementTypeOf<std::int64_t> { static constexpr ElementType value = Elemen
 template <>
 struct ElementTypeOf<std::uint8_t> { static constexpr ElementType value = ElementType::UInt8; };
 
-struct FileState;    // shared by a writer and its appendable datasets (defined in the .cpp)
-struct AppendState;  // one growable dataset (defined in the .cpp)
+struct FileState;    // shared by a writer and its appendable datasets (io/hdf5_writer.cpp)
+struct AppendState;  // one growable dataset (io/hdf5_writer.cpp)
 
 // Untyped core of AppendableDataset<T>.
 class AppendableBase {
@@ -159,7 +161,7 @@ class Hdf5Writer {
   // A whole dataset of rows x cols values, row-major; cols == 1 makes a 1-D dataset of
   // `rows` values. T is one of double, float, int32_t, int64_t, uint8_t. Chunked (chunk rows =
   // min(rows, 65536), at least 1, fewer if a chunk would exceed 4 MiB), shuffle + deflate
-  // level 4. rows == 0 is allowed (an empty dataset; its maximum rows are unlimited).
+  // level 1. rows == 0 is allowed (an empty dataset; its maximum rows are unlimited).
   template <class T>
   void write_dataset(const std::string& path, const T* data, std::size_t rows, std::size_t cols = 1) {
     write_dataset_raw(path, hdf5_detail::ElementTypeOf<T>::value, data, rows, cols);
@@ -169,7 +171,7 @@ class Hdf5Writer {
   void write_dataset(const std::string& path, const std::vector<T>& data, std::size_t cols = 1);
 
   // A growable dataset of 0 x cols values (1-D if cols == 1), maximum rows unlimited, chunks of
-  // chunk_rows rows (at least 1), shuffle + deflate level 4.
+  // chunk_rows rows (at least 1), shuffle + deflate level 1.
   template <class T>
   AppendableDataset<T> create_appendable(const std::string& path, std::size_t cols = 1,
                                          std::size_t chunk_rows = 65536);
