@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/angles.h"
 #include "kernels/implicit_surface.h"
 #include "kernels/isotropic_remeshing.h"
 #include "kernels/marching_tetrahedra.h"
@@ -19,7 +20,6 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 using Tri = SoupTriangle;
-constexpr double kPi = 3.14159265358979323846;
 
 // The arms body's field (negative inside): the body ellipsoid, smooth-unioned with each arm.
 struct ArmsField : ImplicitSurface {

@@ -358,7 +358,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   const double distance_window = options.direction_distance_tolerance * h;
   const double sweep_step = options.alignment_sweep_step;
   const int sweep_count = sweep_step > 0 ? std::max(1, static_cast<int>(std::ceil(kTwoPi / sweep_step - 1e-9))) : 0;
-  const double final_step = 0.5 * 3.14159265358979323846 / 180.0;
+  const double final_step = 0.5 * kPi / 180.0;
   tbb::parallel_for(tbb::blocked_range<int>(0, num_pairs, 4), [&](const tbb::blocked_range<int>& range) {
     std::vector<std::pair<double, double>> directions;  // (theta_s, theta_t) per direction pair
     std::vector<double> mismatches;

@@ -53,8 +53,9 @@
 
 #include <vector>
 
-#include "kernels/halfedge_mesh.h"
+#include "kernels/angles.h"
 #include "kernels/geodesic_table.h"
+#include "kernels/halfedge_mesh.h"
 #include "kernels/wave_kernel.h"
 
 namespace rsym {
@@ -137,7 +138,7 @@ struct DiscreteCandidatesOptions {
   double direction_distance_tolerance = 1.0;
   // Alignments of one (pair, orientation) closer than this (radians) are one (the Eq. 13
   // start angles are clustered with it too); 10 degrees.
-  double angle_cluster_tolerance = 10.0 * 3.14159265358979323846 / 180.0;
+  double angle_cluster_tolerance = 10.0 * kPi / 180.0;
   // Cap per (pair, orientation): the distinct alignments (farther apart than
   // angle_cluster_tolerance) with the smallest alignment mismatch E. 2, rsym detect's
   // --alignments-per-pair: near-isotropic parts (arm tips) have several near-equal minima of E,
@@ -151,7 +152,7 @@ struct DiscreteCandidatesOptions {
   // --- Alignment scoring (beyond Eq. 13, see the file comment).
   // Sweep step of the alignment angle (radians), 10 deg (the refinement starts at half of it);
   // 0 disables the sweep (Eq. 13 starts only).
-  double alignment_sweep_step = 10.0 * 3.14159265358979323846 / 180.0;
+  double alignment_sweep_step = 10.0 * kPi / 180.0;
   // Seeds need a disk-wide WKM mismatch E <= this (1 = no limit).
   double max_alignment_mismatch = 1.0;
   // At most this many disk points (every k-th in patch order) enter E: bounds the cost per

@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/angles.h"
 #include "kernels/portable_random.h"
 #include "kernels/triangle_soup.h"
 
@@ -20,7 +21,6 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 using Tri = SoupTriangle;
-constexpr double kPi = 3.14159265358979323846;
 
 // Projects p onto a surface in place and returns the unit normal there.
 using Projector = std::function<Vec3(Vec3& p)>;

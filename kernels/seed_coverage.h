@@ -14,8 +14,9 @@
 
 #include <vector>
 
-#include "kernels/isometric_region_growing.h"
+#include "kernels/angles.h"
 #include "kernels/geodesic_table.h"
+#include "kernels/isometric_region_growing.h"
 
 namespace rsym {
 
@@ -27,7 +28,7 @@ struct SeedCoverageOptions {
   // seeds' alignments are refined to a few degrees (discrete_candidates.h), and distinct
   // alignments of one pair are at least angle_cluster_tolerance (10 degrees) apart, so a
   // twist that differs by more than 30 degrees is a different map.
-  double angle_tolerance = 30.0 * 3.14159265358979323846 / 180.0;
+  double angle_tolerance = 30.0 * kPi / 180.0;
 };
 
 class SeedCoverage {

@@ -14,6 +14,7 @@
 #include <Eigen/SparseCholesky>
 #include <Spectra/SymEigsShiftSolver.h>
 
+#include "kernels/angles.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -334,7 +335,7 @@ LaplaceSpectrum laplace_spectrum(const TriangleMesh& patch, const LaplaceSpectru
   } else if (n >= options.dense_below && options.max_eigenpairs <= 0 && options.max_eigenvalue > 0) {
     // Weyl's law with the Neumann boundary term: N(lambda) ~ A lambda / (4 pi) + P sqrt(lambda) / (4 pi).
     const double area = op.mass.sum(), perimeter = rim_length(patch);
-    const double weyl = (area * options.max_eigenvalue + perimeter * std::sqrt(options.max_eigenvalue)) / (4 * M_PI);
+    const double weyl = (area * options.max_eigenvalue + perimeter * std::sqrt(options.max_eigenvalue)) / (4 * kPi);
     int k = static_cast<int>(std::ceil(1.25 * weyl)) + 8;
     while (k < n - 1) {
       if (!lanczos(a, k, options, values, vectors))
