@@ -9,6 +9,21 @@
 
 namespace rsym {
 
+namespace {
+namespace schema = result_schema;
+constexpr const char* kRoot = schema::root::kGroup;
+
+// The /sfe group (Section 4.2): S x K coordinates (a 1-D dataset when K = 1), K eigenvalues.
+void write_embedding_group(Hdf5Writer& file, const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,
+                           double sigma) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = coordinates;
+  file.write_dataset(schema::sfe::kEmbedding, rows.data(), rows.rows(), rows.cols());
+  file.write_dataset(schema::sfe::kEigenvalues, eigenvalues.data(), eigenvalues.size());
+  file.write_attribute(schema::sfe::kGroup, schema::sfe::kSigma, sigma);
+}
+
+}  // namespace
+
 // The growable geodesic datasets, fed block by block.
 struct ResultFileWriter::Streams {
   AppendableDataset<std::int32_t> neighbor;
@@ -32,38 +47,38 @@ ResultFileWriter::~ResultFileWriter() {
 
 void ResultFileWriter::write_header(const ResultHeader& header) {
   Hdf5Writer& f = *file_;
-  f.write_attribute("/", "format_version", static_cast<std::int64_t>(kResultFormatVersion));
-  f.write_attribute("/", "rsym_version", header.rsym_version);
-  f.write_attribute("/", "command_line", header.command_line);
-  f.write_attribute("/", "created_utc", header.created_utc);
-  f.write_attribute("/", "input_path", header.input_path);
-  f.write_attribute("/", "input_sha256", header.input_sha256);
-  f.write_attribute("/", "parameters", header.parameters_json);
-  f.write_attribute("/", "area_scale", header.area_scale);
-  f.write_attribute("/", "R", header.intrinsic_radius);
-  f.write_attribute("/", "r", header.radius);
-  f.write_attribute("/", "sample_spacing", header.sample_spacing);
+  f.write_attribute(kRoot, schema::root::kFormatVersion, static_cast<std::int64_t>(kResultFormatVersion));
+  f.write_attribute(kRoot, schema::root::kRsymVersion, header.rsym_version);
+  f.write_attribute(kRoot, schema::root::kCommandLine, header.command_line);
+  f.write_attribute(kRoot, schema::root::kCreatedUtc, header.created_utc);
+  f.write_attribute(kRoot, schema::root::kInputPath, header.input_path);
+  f.write_attribute(kRoot, schema::root::kInputSha256, header.input_sha256);
+  f.write_attribute(kRoot, schema::root::kParameters, header.parameters_json);
+  f.write_attribute(kRoot, schema::root::kAreaScale, header.area_scale);
+  f.write_attribute(kRoot, schema::root::kIntrinsicRadius, header.intrinsic_radius);
+  f.write_attribute(kRoot, schema::root::kRadius, header.radius);
+  f.write_attribute(kRoot, schema::root::kSampleSpacing, header.sample_spacing);
 }
 
 void ResultFileWriter::write_mesh(const TriangleMesh& mesh, const std::vector<int>& input_vertex,
                                   const std::vector<int>& nearest_processed_vertex) {
-  file_->write_dataset("/mesh/vertices", mesh.vertices.data(), mesh.vertices.rows(), 3);
-  file_->write_dataset("/mesh/faces", mesh.faces.data(), mesh.faces.rows(), 3);
-  file_->write_dataset("/mesh/input_vertex", input_vertex);
-  file_->write_dataset("/mesh/nearest_processed_vertex", nearest_processed_vertex);
+  file_->write_dataset(schema::mesh::kVertices, mesh.vertices.data(), mesh.vertices.rows(), 3);
+  file_->write_dataset(schema::mesh::kFaces, mesh.faces.data(), mesh.faces.rows(), 3);
+  file_->write_dataset(schema::mesh::kInputVertex, input_vertex);
+  file_->write_dataset(schema::mesh::kNearestProcessedVertex, nearest_processed_vertex);
 }
 
 void ResultFileWriter::write_samples(const std::vector<int>& sample_vertex,
                                      const std::vector<double>& tangent_frames) {
-  file_->write_dataset("/samples/vertex", sample_vertex);
-  file_->write_dataset("/samples/tangent_frame", tangent_frames, 6);
+  file_->write_dataset(schema::samples::kVertex, sample_vertex);
+  file_->write_dataset(schema::samples::kTangentFrame, tangent_frames, 6);
 }
 
 void ResultFileWriter::begin_geodesics(double max_distance) {
-  file_->write_attribute("/geodesics", "max_distance", max_distance);
-  streams_.reset(new Streams{file_->create_appendable<std::int32_t>("/geodesics/neighbor"),
-                             file_->create_appendable<float>("/geodesics/distance"),
-                             file_->create_appendable<float>("/geodesics/direction", 2)});
+  file_->write_attribute(schema::geodesics::kGroup, schema::geodesics::kMaxDistance, max_distance);
+  streams_.reset(new Streams{file_->create_appendable<std::int32_t>(schema::geodesics::kNeighbor),
+                             file_->create_appendable<float>(schema::geodesics::kDistance),
+                             file_->create_appendable<float>(schema::geodesics::kDirection, 2)});
 }
 
 void ResultFileWriter::append_geodesic_block(const GeodesicTable& table, int block) {
@@ -83,23 +98,23 @@ void ResultFileWriter::end_geodesics() {
   streams_->neighbor.close();
   streams_->distance.close();
   streams_->direction.close();
-  file_->write_dataset("/geodesics/offsets", offsets_);
-  file_->write_dataset("/samples/boundary_distance", boundary_distance_);
+  file_->write_dataset(schema::geodesics::kOffsets, offsets_);
+  file_->write_dataset(schema::samples::kBoundaryDistance, boundary_distance_);
 }
 
 void ResultFileWriter::write_slippage(const SlippageRecord& record) {
   // Row-major copy: HDF5 rows are samples.
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> eigenvalues =
       *record.eigenvalues;
-  file_->write_dataset("/slippage/eigenvalues", eigenvalues.data(), eigenvalues.rows(),
+  file_->write_dataset(schema::slippage::kEigenvalues, eigenvalues.data(), eigenvalues.rows(),
                        eigenvalues.cols());
-  file_->write_dataset("/slippage/slippability", *record.slippability);
-  file_->write_dataset("/slippage/disk_size", *record.disk_size);
-  file_->write_dataset("/slippage/mean_eigenvalue", *record.mean_eigenvalue);
-  file_->write_attribute("/slippage", "threshold", record.threshold);
-  file_->write_attribute("/slippage", "threshold_rule", record.threshold_rule);
-  file_->write_attribute("/slippage", "normalization", kSlippageNormalization);
-  file_->write_attribute("/slippage", "radius", record.radius);
+  file_->write_dataset(schema::slippage::kSlippability, *record.slippability);
+  file_->write_dataset(schema::slippage::kDiskSize, *record.disk_size);
+  file_->write_dataset(schema::slippage::kMeanEigenvalue, *record.mean_eigenvalue);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThreshold, record.threshold);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThresholdRule, record.threshold_rule);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kNormalization, kSlippageNormalization);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kRadius, record.radius);
   const std::vector<int>& n = *record.disk_size;
   long long total = 0;
   int smallest = n.empty() ? 0 : n.front(), largest = smallest;
@@ -108,9 +123,10 @@ void ResultFileWriter::write_slippage(const SlippageRecord& record) {
     smallest = std::min(smallest, size);
     largest = std::max(largest, size);
   }
-  file_->write_attribute("/slippage", "disk_size_min", static_cast<std::int64_t>(smallest));
-  file_->write_attribute("/slippage", "disk_size_max", static_cast<std::int64_t>(largest));
-  file_->write_attribute("/slippage", "disk_size_mean", n.empty() ? 0.0 : double(total) / n.size());
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kDiskSizeMin, static_cast<std::int64_t>(smallest));
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kDiskSizeMax, static_cast<std::int64_t>(largest));
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kDiskSizeMean,
+                         n.empty() ? 0.0 : double(total) / n.size());
 }
 
 void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
@@ -123,12 +139,12 @@ void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
     candidates.push_back(pair.descriptor_distance);
     candidates.push_back(pair.context_distance);
   }
-  file_->write_dataset("/discrete/candidates", candidates, 4);
+  file_->write_dataset(schema::discrete::kCandidates, candidates, 4);
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
-  file_->write_dataset("/discrete/candidate_samples", candidate_samples);
-  file_->write_attribute("/discrete", "epsilon", record.epsilon);
-  discrete_.reset(new DiscreteStreams{file_->create_appendable<double>("/discrete/maps", 6),
-                                      file_->create_appendable<double>("/discrete/pairs", 4), {}});
+  file_->write_dataset(schema::discrete::kCandidateSamples, candidate_samples);
+  file_->write_attribute(schema::discrete::kGroup, schema::discrete::kEpsilon, record.epsilon);
+  discrete_.reset(new DiscreteStreams{file_->create_appendable<double>(schema::discrete::kMaps, 6),
+                                      file_->create_appendable<double>(schema::discrete::kPairs, 4), {}});
 }
 
 void ResultFileWriter::append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
@@ -160,16 +176,18 @@ void ResultFileWriter::write_counts(const std::string& group,
   for (const auto& [name, value] : counts) file_->write_attribute(group, name, static_cast<std::int64_t>(value));
 }
 
+void ResultFileWriter::write_discrete_counts(const std::vector<std::pair<std::string, long long>>& counts) {
+  write_counts(schema::discrete::kGroup, counts);
+}
+
 void ResultFileWriter::write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,
                                        double sigma) {
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = coordinates;
-  file_->write_dataset("/sfe/embedding", rows.data(), rows.rows(), rows.cols());
-  file_->write_dataset("/sfe/eigenvalues", eigenvalues.data(), eigenvalues.size());
-  file_->write_attribute("/sfe", "sigma", sigma);
+  write_embedding_group(*file_, coordinates, eigenvalues, sigma);
 }
 
 void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds) {
-  for (const auto& [stage, seconds] : stage_seconds) file_->write_attribute("/timing", stage + "_seconds", seconds);
+  for (const auto& [stage, seconds] : stage_seconds)
+    file_->write_attribute(schema::timing::kGroup, stage + schema::timing::kSecondsSuffix, seconds);
 }
 
 void ResultFileWriter::commit() {
@@ -183,6 +201,32 @@ void ResultFileWriter::abandon() {
   file_.reset();  // the writer removes PATH.tmp when destroyed unclosed
   finished_ = true;
 }
+
+ResultFileUpdater::ResultFileUpdater(const std::string& path)
+    : file_(std::make_unique<Hdf5Writer>(path, Hdf5Writer::Mode::Edit)) {}
+
+ResultFileUpdater::~ResultFileUpdater() = default;
+
+void ResultFileUpdater::write_slippability(const std::vector<std::uint8_t>& classes, double threshold,
+                                           const std::string& rule) {
+  file_->write_dataset(schema::slippage::kSlippability, classes);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThreshold, threshold);
+  file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThresholdRule, rule);
+}
+
+void ResultFileUpdater::write_discrete_pairs(const std::vector<double>& rows) {
+  file_->write_dataset(schema::discrete::kPairs, rows, 4);
+}
+
+void ResultFileUpdater::write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,
+                                        double sigma) {
+  write_embedding_group(*file_, coordinates, eigenvalues, sigma);
+}
+
+void ResultFileUpdater::remove_discrete() { file_->remove(schema::discrete::kGroup); }
+void ResultFileUpdater::remove_embedding() { file_->remove(schema::sfe::kGroup); }
+
+void ResultFileUpdater::close() { file_->close(); }
 
 std::string utc_timestamp() {
   const std::time_t now = std::time(nullptr);

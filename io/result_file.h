@@ -12,14 +12,13 @@
 
 #include <Eigen/Core>
 
+#include "io/result_schema.h"
 #include "kernels/discrete_candidates.h"
 #include "kernels/isometric_region_growing.h"
 #include "kernels/geodesic_table.h"
 #include "kernels/triangle_mesh.h"
 
 namespace rsym {
-
-constexpr int kResultFormatVersion = 1;
 
 struct ResultHeader {
   std::string rsym_version;
@@ -53,11 +52,6 @@ struct DiscreteRecord {
   double epsilon = 0;
 };
 
-// The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
-constexpr const char* kSlippageNormalization =
-    "mu = lambda / (trace(A) / 2n): eigenvalues of the 2n x 2n tangent-frame Hessian of Eq. 9 "
-    "divided by their mean";
-
 class ResultFileWriter {
  public:
   // Creates final_path + ".tmp"; throws OutputException when it cannot.
@@ -87,8 +81,10 @@ class ResultFileWriter {
   void append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
                         const std::vector<SymmetricSamplePair>& pairs);
   void end_discrete();
-  // int64 attributes `name` = value on `group` (the /discrete counts).
+  // int64 attributes `name` = value on `group`.
   void write_counts(const std::string& group, const std::vector<std::pair<std::string, long long>>& counts);
+  // The /discrete counts (write_counts on /discrete).
+  void write_discrete_counts(const std::vector<std::pair<std::string, long long>>& counts);
   long long maps_written() const { return maps_written_; }
   long long pairs_written() const { return pairs_written_; }
   // The /sfe group (Section 4.2): S x K coordinates, K eigenvalues.
@@ -116,6 +112,31 @@ class ResultFileWriter {
   std::vector<std::int64_t> offsets_{0};
   std::vector<float> boundary_distance_;  // per row, written with the offsets
   bool finished_ = false;
+};
+
+// Edits an existing results file in place (Hdf5Writer::Mode::Edit: not atomic). Opening a
+// missing or non-HDF5 file throws InvalidInputException naming it; writes throw
+// OutputException. Changes are on disk after close() (or the destructor, quietly).
+class ResultFileUpdater {
+ public:
+  explicit ResultFileUpdater(const std::string& path);
+  ~ResultFileUpdater();
+
+  // Replaces /slippage/slippability (S classes) and the threshold and threshold_rule attributes
+  // (`rsym reclassify`); nothing else changes.
+  void write_slippability(const std::vector<std::uint8_t>& classes, double threshold, const std::string& rule);
+  // Replaces /discrete/pairs with rows of (sample, image, map id, stretch): rows.size() / 4 pairs.
+  void write_discrete_pairs(const std::vector<double>& rows);
+  // Replaces the /sfe group's embedding (S x K), eigenvalues (K) and sigma.
+  void write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues, double sigma);
+  // Removes the /discrete or /sfe group (no-op if absent).
+  void remove_discrete();
+  void remove_embedding();
+
+  void close();
+
+ private:
+  std::unique_ptr<Hdf5Writer> file_;
 };
 
 // Current UTC time as ISO 8601 ("2026-12-13T10:00:00Z").

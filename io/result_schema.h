@@ -1,0 +1,96 @@
+// The names of the rsym results file (docs/FORMAT.md): every group, dataset and attribute the
+// writer (io/result_file.h) writes and the reader (io/result_reader.h) reads, in one place.
+// Dataset constants are absolute HDF5 paths; attribute constants are names on their group.
+#pragma once
+
+namespace rsym {
+
+constexpr int kResultFormatVersion = 1;
+
+// The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
+constexpr const char* kSlippageNormalization =
+    "mu = lambda / (trace(A) / 2n): eigenvalues of the 2n x 2n tangent-frame Hessian of Eq. 9 "
+    "divided by their mean";
+
+namespace result_schema {
+
+// Root group attributes.
+namespace root {
+constexpr const char* kGroup = "/";
+constexpr const char* kFormatVersion = "format_version";
+constexpr const char* kRsymVersion = "rsym_version";
+constexpr const char* kCommandLine = "command_line";
+constexpr const char* kCreatedUtc = "created_utc";
+constexpr const char* kInputPath = "input_path";
+constexpr const char* kInputSha256 = "input_sha256";
+constexpr const char* kParameters = "parameters";
+constexpr const char* kAreaScale = "area_scale";
+constexpr const char* kIntrinsicRadius = "R";
+constexpr const char* kRadius = "r";
+constexpr const char* kSampleSpacing = "sample_spacing";
+}  // namespace root
+
+namespace mesh {
+constexpr const char* kGroup = "/mesh";
+constexpr const char* kVertices = "/mesh/vertices";
+constexpr const char* kFaces = "/mesh/faces";
+constexpr const char* kInputVertex = "/mesh/input_vertex";
+constexpr const char* kNearestProcessedVertex = "/mesh/nearest_processed_vertex";
+}  // namespace mesh
+
+namespace samples {
+constexpr const char* kGroup = "/samples";
+constexpr const char* kVertex = "/samples/vertex";
+constexpr const char* kTangentFrame = "/samples/tangent_frame";
+constexpr const char* kBoundaryDistance = "/samples/boundary_distance";
+}  // namespace samples
+
+namespace geodesics {
+constexpr const char* kGroup = "/geodesics";
+constexpr const char* kOffsets = "/geodesics/offsets";
+constexpr const char* kNeighbor = "/geodesics/neighbor";
+constexpr const char* kDistance = "/geodesics/distance";
+constexpr const char* kDirection = "/geodesics/direction";
+constexpr const char* kMaxDistance = "max_distance";  // attribute
+}  // namespace geodesics
+
+namespace slippage {
+constexpr const char* kGroup = "/slippage";
+constexpr const char* kEigenvalues = "/slippage/eigenvalues";
+constexpr const char* kSlippability = "/slippage/slippability";
+constexpr const char* kDiskSize = "/slippage/disk_size";
+constexpr const char* kMeanEigenvalue = "/slippage/mean_eigenvalue";
+// Attributes.
+constexpr const char* kThreshold = "threshold";
+constexpr const char* kThresholdRule = "threshold_rule";
+constexpr const char* kNormalization = "normalization";
+constexpr const char* kRadius = "radius";
+constexpr const char* kDiskSizeMin = "disk_size_min";
+constexpr const char* kDiskSizeMax = "disk_size_max";
+constexpr const char* kDiskSizeMean = "disk_size_mean";
+}  // namespace slippage
+
+namespace discrete {
+constexpr const char* kGroup = "/discrete";
+constexpr const char* kCandidates = "/discrete/candidates";
+constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
+constexpr const char* kMaps = "/discrete/maps";
+constexpr const char* kPairs = "/discrete/pairs";
+constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
+}  // namespace discrete
+
+namespace sfe {
+constexpr const char* kGroup = "/sfe";
+constexpr const char* kEmbedding = "/sfe/embedding";
+constexpr const char* kEigenvalues = "/sfe/eigenvalues";
+constexpr const char* kSigma = "sigma";  // attribute
+}  // namespace sfe
+
+// float64 attributes "<stage>" + kSecondsSuffix.
+namespace timing {
+constexpr const char* kGroup = "/timing";
+constexpr const char* kSecondsSuffix = "_seconds";
+}  // namespace timing
+
+}  // namespace result_schema
+}  // namespace rsym
