@@ -1,0 +1,264 @@
+#include "io/result_reader.h"
+
+#include <cmath>
+
+#include "io/hdf5_file.h"
+#include "io/result_schema.h"
+#include "kernels/errors.h"
+
+namespace rsym {
+namespace {
+
+namespace schema = result_schema;
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::vector<int> to_int(const std::vector<std::int32_t>& values) { return std::vector<int>(values.begin(), values.end()); }
+
+// The dataset, or an empty vector when it is absent.
+template <class T>
+std::vector<T> read_if_present(const Hdf5Reader& file, const char* dataset) {
+  return file.has(dataset) ? file.read<T>(dataset) : std::vector<T>{};
+}
+
+std::string string_if_present(const Hdf5Reader& file, const char* object, const char* name) {
+  return file.has_attribute(object, name) ? file.read_string_attribute(object, name) : std::string();
+}
+
+double double_if_present(const Hdf5Reader& file, const char* object, const char* name) {
+  return file.has_attribute(object, name) ? file.read_double_attribute(object, name) : 0.0;
+}
+
+void require_columns(const Hdf5Reader& file, const char* dataset, std::size_t columns) {
+  const std::vector<std::size_t> shape = file.shape(dataset);
+  if (shape.size() != 2 || shape[1] != columns)
+    throw InvalidInputException(file.path() + ": " + dataset + " is not an N x " + std::to_string(columns) +
+                                " dataset");
+}
+
+// A rows x columns float64 dataset (columns 0: any k; a 1-D dataset is rows x 1) as a matrix.
+Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const char* dataset, std::size_t rows, std::size_t columns) {
+  std::vector<std::size_t> shape = file.shape(dataset);
+  if (shape.size() == 1 && columns == 0) shape.push_back(1);  // Hdf5Writer stores k = 1 as 1-D
+  if (shape.size() != 2 || shape[0] != rows || (columns > 0 && shape[1] != columns))
+    throw InvalidInputException(file.path() + ": " + dataset + " is not " + std::to_string(rows) + " x " +
+                                (columns > 0 ? std::to_string(columns) : std::string("k")));
+  const std::vector<double> values = file.read<double>(dataset);
+  return Eigen::Map<const RowMajorMatrix>(values.data(), static_cast<Eigen::Index>(shape[0]),
+                                          static_cast<Eigen::Index>(shape[1]));
+}
+
+// Any float64 table (1-D as N x 1), whatever its shape.
+Eigen::MatrixXd read_table_if_present(const Hdf5Reader& file, const char* dataset) {
+  if (!file.has(dataset)) return {};
+  const std::vector<std::size_t> shape = file.shape(dataset);
+  return read_matrix(file, dataset, shape.empty() ? 0 : shape[0], 0);
+}
+
+}  // namespace
+
+ResultFileReader::ResultFileReader(const std::string& path)
+    : path_(path), file_(std::make_unique<Hdf5Reader>(path)) {}
+ResultFileReader::~ResultFileReader() = default;
+ResultFileReader::ResultFileReader(ResultFileReader&&) noexcept = default;
+ResultFileReader& ResultFileReader::operator=(ResultFileReader&&) noexcept = default;
+
+std::size_t ResultFileReader::rows_of(const char* dataset) const {
+  const std::vector<std::size_t> dims = file_->shape(dataset);
+  return dims.empty() ? 0 : dims[0];
+}
+
+std::int64_t ResultFileReader::format_version() const {
+  return file_->read_int_attribute(schema::root::kGroup, schema::root::kFormatVersion);
+}
+
+const ResultHeader& ResultFileReader::header() const {
+  if (header_) return *header_;
+  const Hdf5Reader& f = *file_;
+  const char* root = schema::root::kGroup;
+  ResultHeader h;
+  h.rsym_version = f.read_string_attribute(root, schema::root::kRsymVersion);
+  h.created_utc = f.read_string_attribute(root, schema::root::kCreatedUtc);
+  h.input_sha256 = f.read_string_attribute(root, schema::root::kInputSha256);
+  h.parameters_json = f.read_string_attribute(root, schema::root::kParameters);
+  h.command_line = string_if_present(f, root, schema::root::kCommandLine);
+  h.input_path = string_if_present(f, root, schema::root::kInputPath);
+  if (f.has_attribute(root, schema::root::kAreaScale)) h.area_scale = f.read_double_attribute(root, schema::root::kAreaScale);
+  h.intrinsic_radius = double_if_present(f, root, schema::root::kIntrinsicRadius);
+  h.radius = double_if_present(f, root, schema::root::kRadius);
+  h.sample_spacing = double_if_present(f, root, schema::root::kSampleSpacing);
+  header_ = std::move(h);
+  return *header_;
+}
+
+ResultSizes ResultFileReader::sizes() const {
+  ResultSizes s;
+  s.input_vertices = static_cast<long long>(rows_of(schema::mesh::kNearestProcessedVertex));
+  s.vertices = static_cast<long long>(rows_of(schema::mesh::kVertices));
+  s.faces = static_cast<long long>(rows_of(schema::mesh::kFaces));
+  s.samples = static_cast<long long>(rows_of(schema::samples::kVertex));
+  s.table_entries = static_cast<long long>(rows_of(schema::geodesics::kNeighbor));
+  return s;
+}
+
+const ResultMesh& ResultFileReader::mesh() const {
+  if (mesh_) return *mesh_;
+  const Hdf5Reader& f = *file_;
+  require_columns(f, schema::mesh::kVertices, 3);
+  require_columns(f, schema::mesh::kFaces, 3);
+  const std::vector<double> vertices = f.read<double>(schema::mesh::kVertices);
+  const std::vector<std::int32_t> faces = f.read<std::int32_t>(schema::mesh::kFaces);
+  ResultMesh out;
+  out.mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
+  out.mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
+  const int num_v = out.mesh.num_vertices();
+  if (out.mesh.num_faces() == 0) throw InvalidInputException(path_ + ": " + schema::mesh::kFaces + " is empty");
+  for (std::int32_t v : faces)
+    if (v < 0 || v >= num_v)
+      throw InvalidInputException(path_ + ": " + schema::mesh::kFaces + " has vertex index " + std::to_string(v) +
+                                  " out of range [0, " + std::to_string(num_v) + ")");
+  out.input_vertex = to_int(read_if_present<std::int32_t>(f, schema::mesh::kInputVertex));
+  out.nearest_processed_vertex = to_int(f.read<std::int32_t>(schema::mesh::kNearestProcessedVertex));
+  const std::vector<int>& nearest = out.nearest_processed_vertex;
+  for (std::size_t i = 0; i < nearest.size(); ++i)
+    if (nearest[i] < 0 || nearest[i] >= num_v)
+      throw InvalidInputException(path_ + ": " + schema::mesh::kNearestProcessedVertex + " entry " +
+                                  std::to_string(i) + " is " + std::to_string(nearest[i]) + ", outside [0, " +
+                                  std::to_string(num_v) + ")");
+  mesh_ = std::move(out);
+  return *mesh_;
+}
+
+const ResultSamples& ResultFileReader::samples() const {
+  if (samples_) return *samples_;
+  const Hdf5Reader& f = *file_;
+  const std::size_t num_v = rows_of(schema::mesh::kVertices);
+  ResultSamples out;
+  out.vertex = to_int(f.read<std::int32_t>(schema::samples::kVertex));
+  for (int v : out.vertex)
+    if (v < 0 || static_cast<std::size_t>(v) >= num_v)
+      throw InvalidInputException(path_ + ": " + schema::samples::kVertex + " has vertex index " + std::to_string(v) +
+                                  " out of range");
+  out.tangent_frame = read_if_present<double>(f, schema::samples::kTangentFrame);
+  if (!out.tangent_frame.empty() && out.tangent_frame.size() != 6 * out.vertex.size())
+    throw InvalidInputException(path_ + ": " + schema::samples::kTangentFrame + " is not " +
+                                std::to_string(out.vertex.size()) + " x 6");
+  out.boundary_distance = read_if_present<float>(f, schema::samples::kBoundaryDistance);
+  samples_ = std::move(out);
+  return *samples_;
+}
+
+const ResultGeodesics& ResultFileReader::geodesics() const {
+  if (geodesics_) return *geodesics_;
+  const Hdf5Reader& f = *file_;
+  ResultGeodesics out;
+  out.max_distance = f.read_double_attribute(schema::geodesics::kGroup, schema::geodesics::kMaxDistance);
+  out.offsets = f.read<std::int64_t>(schema::geodesics::kOffsets);
+  out.neighbor = f.read<std::int32_t>(schema::geodesics::kNeighbor);
+  out.distance = f.read<float>(schema::geodesics::kDistance);
+  out.direction = f.read<float>(schema::geodesics::kDirection);
+  const std::size_t nnz = out.neighbor.size();
+  if (out.offsets.empty() || out.offsets.front() != 0 || static_cast<std::size_t>(out.offsets.back()) != nnz)
+    throw InvalidInputException(path_ + ": " + schema::geodesics::kOffsets + " does not run from 0 to the " +
+                                std::to_string(nnz) + " entries of " + schema::geodesics::kNeighbor);
+  if (out.distance.size() != nnz || out.direction.size() != 2 * nnz)
+    throw InvalidInputException(path_ + ": " + schema::geodesics::kGroup + " datasets differ in length");
+  geodesics_ = std::move(out);
+  return *geodesics_;
+}
+
+const ResultSlippage& ResultFileReader::slippage() const {
+  if (slippage_) return *slippage_;
+  const Hdf5Reader& f = *file_;
+  for (const char* dataset : {schema::slippage::kEigenvalues, schema::slippage::kSlippability})
+    if (!f.has(dataset)) throw InvalidInputException(path_ + ": no " + dataset + " (not an rsym detect result?)");
+  const std::size_t num_samples = rows_of(schema::samples::kVertex);
+  ResultSlippage out;
+  out.eigenvalues = read_matrix(f, schema::slippage::kEigenvalues, num_samples, 0);
+  out.slippability = f.read<std::uint8_t>(schema::slippage::kSlippability);
+  if (out.slippability.size() != num_samples)
+    throw InvalidInputException(path_ + ": " + schema::slippage::kSlippability + " has " +
+                                std::to_string(out.slippability.size()) + " values for " +
+                                std::to_string(num_samples) + " samples");
+  for (std::uint8_t t : out.slippability)
+    if (t > 3)
+      throw InvalidInputException(path_ + ": " + schema::slippage::kSlippability + " has class " + std::to_string(t));
+  out.disk_size = to_int(read_if_present<std::int32_t>(f, schema::slippage::kDiskSize));
+  out.mean_eigenvalue = read_if_present<double>(f, schema::slippage::kMeanEigenvalue);
+  const char* group = schema::slippage::kGroup;
+  if (f.has_attribute(group, schema::slippage::kThreshold))
+    out.threshold = f.read_double_attribute(group, schema::slippage::kThreshold);
+  out.threshold_rule = string_if_present(f, group, schema::slippage::kThresholdRule);
+  out.normalization = string_if_present(f, group, schema::slippage::kNormalization);
+  out.radius = double_if_present(f, group, schema::slippage::kRadius);
+  if (f.has_attribute(group, schema::slippage::kDiskSizeMin))
+    out.disk_size_min = f.read_int_attribute(group, schema::slippage::kDiskSizeMin);
+  if (f.has_attribute(group, schema::slippage::kDiskSizeMax))
+    out.disk_size_max = f.read_int_attribute(group, schema::slippage::kDiskSizeMax);
+  out.disk_size_mean = double_if_present(f, group, schema::slippage::kDiskSizeMean);
+  slippage_ = std::move(out);
+  return *slippage_;
+}
+
+bool ResultFileReader::has_discrete() const { return file_->has(schema::discrete::kPairs); }
+
+const ResultDiscrete& ResultFileReader::discrete() const {
+  if (discrete_) return *discrete_;
+  const Hdf5Reader& f = *file_;
+  const std::vector<std::size_t> shape = f.shape(schema::discrete::kPairs);  // "dataset ... not found" if absent
+  if (shape.size() != 2 || shape[1] != 4)
+    throw InvalidInputException(path_ + ": " + schema::discrete::kPairs + " is not a P x 4 dataset");
+  const std::size_t num_samples = rows_of(schema::samples::kVertex);
+  ResultDiscrete out;
+  out.pairs = read_matrix(f, schema::discrete::kPairs, shape[0], 4);
+  for (Eigen::Index p = 0; p < out.pairs.rows(); ++p) {
+    const double sample = out.pairs(p, 0), image = out.pairs(p, 1);
+    if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples) ||
+        sample != std::floor(sample) || image != std::floor(image))
+      throw InvalidInputException(path_ + ": " + schema::discrete::kPairs + " row " + std::to_string(p) +
+                                  " has a sample index outside [0, " + std::to_string(num_samples) + ")");
+  }
+  out.candidate_samples = to_int(read_if_present<std::int32_t>(f, schema::discrete::kCandidateSamples));
+  out.candidates = read_table_if_present(f, schema::discrete::kCandidates);
+  out.maps = read_table_if_present(f, schema::discrete::kMaps);
+  out.epsilon = double_if_present(f, schema::discrete::kGroup, schema::discrete::kEpsilon);
+  discrete_ = std::move(out);
+  return *discrete_;
+}
+
+std::optional<std::int64_t> ResultFileReader::discrete_count(const std::string& name) const {
+  if (!file_->has_attribute(schema::discrete::kGroup, name)) return std::nullopt;
+  return file_->read_int_attribute(schema::discrete::kGroup, name);
+}
+
+bool ResultFileReader::has_embedding() const { return file_->has(schema::sfe::kEmbedding); }
+
+const ResultEmbedding& ResultFileReader::embedding() const {
+  if (embedding_) return *embedding_;
+  const Hdf5Reader& f = *file_;
+  if (!f.has(schema::sfe::kEmbedding))
+    throw InvalidInputException(path_ + ": no " + schema::sfe::kEmbedding +
+                                " (the shape has no symmetric pairs, or the file predates the discrete stages)");
+  ResultEmbedding out;
+  out.coordinates = read_matrix(f, schema::sfe::kEmbedding, rows_of(schema::samples::kVertex), 0);
+  const std::vector<double> eigenvalues = read_if_present<double>(f, schema::sfe::kEigenvalues);
+  out.eigenvalues = Eigen::Map<const Eigen::VectorXd>(eigenvalues.data(), static_cast<Eigen::Index>(eigenvalues.size()));
+  out.sigma = double_if_present(f, schema::sfe::kGroup, schema::sfe::kSigma);
+  embedding_ = std::move(out);
+  return *embedding_;
+}
+
+std::vector<std::optional<double>> ResultFileReader::stage_seconds(const std::vector<std::string>& stages) const {
+  const bool has_timing = file_->has(schema::timing::kGroup);
+  std::vector<std::optional<double>> seconds;
+  for (const std::string& stage : stages) {
+    const std::string name = stage + schema::timing::kSecondsSuffix;
+    if (has_timing && file_->has_attribute(schema::timing::kGroup, name))
+      seconds.push_back(file_->read_double_attribute(schema::timing::kGroup, name));
+    else
+      seconds.push_back(std::nullopt);
+  }
+  return seconds;
+}
+
+}  // namespace rsym

@@ -1,0 +1,142 @@
+// Typed, read-only access to an rsym results file (docs/FORMAT.md; names in io/result_schema.h).
+//
+// Each group is read on first use and kept: a command that needs only /slippage reads
+// neither the geodesic table nor the discrete stages. Every accessor checks what it returns
+// (shapes, index ranges) and throws InvalidInputException with one line naming the file and
+// the dataset, e.g. "out.h5: /mesh/faces has vertex index 12 out of range [0, 8)"; opening a
+// missing or non-HDF5 file throws the same way ("out.h5: file not found").
+//
+// What the commands need is required (a missing dataset or attribute throws); the rest of a
+// group is read when present and left empty (0, "") otherwise, so files of older writers that
+// lack a descriptive field still open.
+//
+// Not thread-safe (io/hdf5_file.h): one thread at a time in the whole process.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/result_file.h"
+#include "kernels/triangle_mesh.h"
+
+namespace rsym {
+
+class Hdf5Reader;
+
+// /mesh. mesh: V x 3 vertices, F x 3 faces (F > 0, indices in [0, V)).
+struct ResultMesh {
+  TriangleMesh mesh;
+  std::vector<int> input_vertex;              // V: nearest input-file vertex of each processed vertex
+  std::vector<int> nearest_processed_vertex;  // V_input: each in [0, V)
+};
+
+// /samples.
+struct ResultSamples {
+  std::vector<int> vertex;                 // S: processed vertex of each sample, in [0, V)
+  std::vector<double> tangent_frame;       // S x 6 row-major: e1 then e2
+  std::vector<float> boundary_distance;    // S
+};
+
+// /geodesics: the CSR table (row i = entries offsets[i] .. offsets[i+1] - 1).
+struct ResultGeodesics {
+  double max_distance = 0;
+  std::vector<std::int64_t> offsets;    // S + 1
+  std::vector<std::int32_t> neighbor;   // nnz
+  std::vector<float> distance;          // nnz
+  std::vector<float> direction;         // nnz x 2 row-major: (cos a, sin a)
+};
+
+// /slippage (paper Section 3).
+struct ResultSlippage {
+  Eigen::MatrixXd eigenvalues;              // S x k, normalized
+  std::vector<std::uint8_t> slippability;   // S, each 0..3
+  std::vector<int> disk_size;               // S
+  std::vector<double> mean_eigenvalue;      // S
+  std::optional<double> threshold;          // absent in hand-made files
+  std::string threshold_rule;
+  std::string normalization;
+  double radius = 0;
+  std::int64_t disk_size_min = 0, disk_size_max = 0;
+  double disk_size_mean = 0;
+};
+
+// /discrete (paper Section 4.1). The int64 counts: ResultFileReader::discrete_count.
+struct ResultDiscrete {
+  std::vector<int> candidate_samples;  // C
+  Eigen::MatrixXd candidates;          // Q x 4 (Q x 3 in files without the context distance)
+  Eigen::MatrixXd maps;                // M x 6
+  Eigen::MatrixXd pairs;               // P x 4: sample, image (both integers in [0, S)), map id, stretch
+  double epsilon = 0;
+};
+
+// /sfe (paper Section 4.2).
+struct ResultEmbedding {
+  Eigen::MatrixXd coordinates;  // S x k
+  Eigen::VectorXd eigenvalues;  // k
+  double sigma = 0;
+};
+
+// Row counts of the main datasets, from their shapes (no data read).
+struct ResultSizes {
+  long long input_vertices = 0;  // /mesh/nearest_processed_vertex
+  long long vertices = 0;
+  long long faces = 0;
+  long long samples = 0;
+  long long table_entries = 0;   // /geodesics/neighbor
+};
+
+class ResultFileReader {
+ public:
+  // Opens `path` read-only; throws InvalidInputException when it is missing or not HDF5.
+  explicit ResultFileReader(const std::string& path);
+  ~ResultFileReader();
+  ResultFileReader(ResultFileReader&&) noexcept;
+  ResultFileReader& operator=(ResultFileReader&&) noexcept;
+
+  const std::string& path() const { return path_; }
+
+  std::int64_t format_version() const;
+  // The root attributes; rsym_version, created_utc, input_sha256 and parameters are required.
+  const ResultHeader& header() const;
+  ResultSizes sizes() const;
+
+  const ResultMesh& mesh() const;            // requires vertices, faces, nearest_processed_vertex
+  const ResultSamples& samples() const;      // requires vertex
+  const ResultGeodesics& geodesics() const;  // requires the whole group
+  // Requires eigenvalues and slippability ("FILE: no /slippage/eigenvalues (...)" when absent).
+  const ResultSlippage& slippage() const;
+
+  // /discrete/pairs exists (the discrete stages ran).
+  bool has_discrete() const;
+  const ResultDiscrete& discrete() const;  // requires pairs
+  // The int64 attribute `name` of /discrete (discrete_counts in engine/shape_state.h), if present.
+  std::optional<std::int64_t> discrete_count(const std::string& name) const;
+
+  // /sfe/embedding exists (some pairs were found).
+  bool has_embedding() const;
+  const ResultEmbedding& embedding() const;  // requires embedding ("FILE: no /sfe/embedding (...)")
+
+  // Wall seconds of each stage (/timing "<stage>_seconds"), nullopt where absent.
+  std::vector<std::optional<double>> stage_seconds(const std::vector<std::string>& stages) const;
+
+ private:
+  std::size_t rows_of(const char* dataset) const;
+
+  std::string path_;
+  std::unique_ptr<Hdf5Reader> file_;
+  mutable std::optional<ResultHeader> header_;
+  mutable std::optional<ResultMesh> mesh_;
+  mutable std::optional<ResultSamples> samples_;
+  mutable std::optional<ResultGeodesics> geodesics_;
+  mutable std::optional<ResultSlippage> slippage_;
+  mutable std::optional<ResultDiscrete> discrete_;
+  mutable std::optional<ResultEmbedding> embedding_;
+};
+
+}  // namespace rsym
