@@ -25,7 +25,7 @@
 #include "engine/detect_options.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
-#include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "io/sha256.h"
 
 namespace rsym {
@@ -47,11 +47,10 @@ std::string stale_reason(const std::string& output, const std::string& input, co
   std::error_code error;
   if (!fs::exists(output, error)) return "no results file";
   try {
-    Hdf5Reader file(output);
-    const std::string version = file.read_string_attribute("/", "rsym_version");
-    if (version != RSYM_VERSION) return "written by rsym " + version;
-    if (!same_parameters(file.read_string_attribute("/", "parameters"), parameters)) return "parameters changed";
-    if (file.read_string_attribute("/", "input_sha256") != sha256_file_hex(input)) return "input changed";
+    const ResultHeader header = ResultFileReader(output).header();
+    if (header.rsym_version != RSYM_VERSION) return "written by rsym " + header.rsym_version;
+    if (!same_parameters(header.parameters_json, parameters)) return "parameters changed";
+    if (header.input_sha256 != sha256_file_hex(input)) return "input changed";
   } catch (const InvalidInputException& e) {
     return e.what();
   }

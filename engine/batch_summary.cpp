@@ -7,8 +7,8 @@
 
 #include <sys/resource.h>
 
-#include "io/hdf5_file.h"
 #include "io/result_file.h"
+#include "io/result_reader.h"
 
 namespace rsym {
 namespace {
@@ -155,30 +155,28 @@ std::string summary_record_json(const ShapeState& shape, const SummaryContext& c
 }
 
 std::string summary_record_from_file(const std::string& results_file, const SummaryContext& context) {
-  Hdf5Reader file(results_file);
-  JsonObject record = record_head(context, kStatusSkippedResume, file.read_string_attribute("/", "created_utc"));
+  const ResultFileReader file(results_file);
+  const ResultHeader& header = file.header();
+  JsonObject record = record_head(context, kStatusSkippedResume, header.created_utc);
   record.string("output", context.output);
   record.raw("error", "null");
-  record.string("input_sha256", file.read_string_attribute("/", "input_sha256"));
-  record.raw("parameters", file.read_string_attribute("/", "parameters"));
+  record.string("input_sha256", header.input_sha256);
+  record.raw("parameters", header.parameters_json);
   record.raw("seconds", "null");
 
-  auto rows = [&](const std::string& dataset) -> long long {
-    const std::vector<std::size_t> dims = file.shape(dataset);
-    return dims.empty() ? 0 : static_cast<long long>(dims[0]);
-  };
+  const ResultSizes sizes = file.sizes();
   std::array<long long, 4> classes{};
-  for (std::uint8_t t : file.read<std::uint8_t>("/slippage/slippability")) ++classes[std::min<int>(t, 3)];
+  for (std::uint8_t t : file.slippage().slippability) ++classes[std::min<int>(t, 3)];
   JsonObject counts;
-  counts.integer("input_vertices", rows("/mesh/nearest_processed_vertex"))
-      .integer("vertices", rows("/mesh/vertices"))
-      .integer("faces", rows("/mesh/faces"))
-      .integer("samples", rows("/samples/vertex"))
-      .integer("table_entries", rows("/geodesics/neighbor"))
+  counts.integer("input_vertices", sizes.input_vertices)
+      .integer("vertices", sizes.vertices)
+      .integer("faces", sizes.faces)
+      .integer("samples", sizes.samples)
+      .integer("table_entries", sizes.table_entries)
       .raw("slippability", class_counts_json(classes));
   JsonObject discrete;
   for (const auto& [name, value] : discrete_counts(ShapeState(ShapeJob{})))
-    if (file.has_attribute("/discrete", name)) discrete.integer(name, file.read_int_attribute("/discrete", name));
+    if (const std::optional<std::int64_t> stored = file.discrete_count(name)) discrete.integer(name, *stored);
   counts.raw("discrete", discrete.str());
   record.raw("counts", counts.str());
   record.raw("warnings", "[]");

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 
-
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -17,7 +16,7 @@
 #include "engine/eval_report.h"
 #include "engine/exit_codes.h"
 #include "engine/vertex_fields.h"
-#include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
@@ -33,60 +32,31 @@ struct LoadedResults {
   std::vector<int> nearest_processed_vertex;  // input vertex -> processed vertex
   std::vector<int> sample_vertex;
   std::vector<std::uint8_t> slippability;
-  std::vector<std::vector<int>> sample_images;  // from /discrete/pairs
+  std::vector<std::vector<int>> sample_images;  // from the discrete pairs
   bool has_discrete = false;
   long discrete_pairs = 0;
   std::vector<std::optional<double>> stage_seconds;
 };
 
-std::vector<int> read_int32(const Hdf5Reader& file, const std::string& path) {
-  const std::vector<std::int32_t> values = file.read<std::int32_t>(path);
-  return std::vector<int>(values.begin(), values.end());
-}
-
-void require_index_range(const std::vector<int>& values, long count, const std::string& file, const std::string& what) {
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (values[i] < 0 || values[i] >= count)
-      throw InvalidInputException(file + ": " + what + " entry " + std::to_string(i) + " is " +
-                                  std::to_string(values[i]) + ", outside [0, " + std::to_string(count) + ")");
-}
-
 LoadedResults load_results(const std::string& path) {
-  const Hdf5Reader file(path);
+  const ResultFileReader file(path);
   LoadedResults loaded;
   ResultsMesh results = read_results_mesh(file);
   loaded.mesh = std::move(results.mesh);
   loaded.sample_vertex = std::move(results.sample_vertex);
-  const long num_vertices = loaded.mesh.num_vertices();
-  loaded.nearest_processed_vertex = read_int32(file, "/mesh/nearest_processed_vertex");
-  require_index_range(loaded.nearest_processed_vertex, num_vertices, path, "/mesh/nearest_processed_vertex");
+  loaded.nearest_processed_vertex = file.mesh().nearest_processed_vertex;
   const std::size_t num_samples = loaded.sample_vertex.size();
-  loaded.slippability = read_slippability(file, num_samples);
+  loaded.slippability = file.slippage().slippability;
 
   loaded.sample_images.resize(num_samples);
-  loaded.has_discrete = file.has("/discrete/pairs");
+  loaded.has_discrete = file.has_discrete();
   if (loaded.has_discrete) {
-    const std::vector<std::size_t> shape = file.shape("/discrete/pairs");
-    if (shape.size() != 2 || shape[1] != 4)
-      throw InvalidInputException(path + ": /discrete/pairs is not a P x 4 table");
-    const std::vector<double> rows = file.read<double>("/discrete/pairs");
-    loaded.discrete_pairs = static_cast<long>(shape[0]);
-    for (std::size_t r = 0; r < shape[0]; ++r) {
-      const double sample = rows[4 * r], image = rows[4 * r + 1];
-      if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples))
-        throw InvalidInputException(path + ": /discrete/pairs row " + std::to_string(r) +
-                                    " names a sample outside [0, " + std::to_string(num_samples) + ")");
-      loaded.sample_images[static_cast<std::size_t>(sample)].push_back(static_cast<int>(image));
-    }
+    const Eigen::MatrixXd& pairs = file.discrete().pairs;
+    loaded.discrete_pairs = static_cast<long>(pairs.rows());
+    for (Eigen::Index r = 0; r < pairs.rows(); ++r)
+      loaded.sample_images[static_cast<std::size_t>(pairs(r, 0))].push_back(static_cast<int>(pairs(r, 1)));
   }
-  const bool has_timing = file.has("/timing");
-  for (const std::string& stage : timing_stage_names()) {
-    const std::string name = stage + "_seconds";
-    if (has_timing && file.has_attribute("/timing", name))
-      loaded.stage_seconds.push_back(file.read_double_attribute("/timing", name));
-    else
-      loaded.stage_seconds.push_back(std::nullopt);
-  }
+  loaded.stage_seconds = file.stage_seconds(timing_stage_names());
   return loaded;
 }
 

@@ -107,21 +107,18 @@ void draw_marker(RasterImage& image, const MeshRendering& rendering, const Marke
   if (!rendering.is_visible(marker.position)) draw_disc(image, p.x(), p.y(), radius - 1.5, kMarkerHalo);
 }
 
-std::string shape_name(const Hdf5Reader& file) {
-  const std::string input = file.has_attribute("/", "input_path") ? file.read_string_attribute("/", "input_path") : "";
+std::string shape_name(const ResultFileReader& file) {
+  const std::string& input = file.header().input_path;
   return std::filesystem::path(input.empty() ? file.path() : input).filename().string();
 }
 
-
-int processed_vertex_of_input(const Hdf5Reader& file, int input_vertex) {
-  const std::vector<std::int32_t> map = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
+int processed_vertex_of_input(const ResultFileReader& file, int input_vertex) {
+  const std::vector<int>& map = file.mesh().nearest_processed_vertex;
   if (input_vertex < 0 || input_vertex >= static_cast<int>(map.size()))
     throw InvalidInputException(file.path() + ": --from-input vertex " + std::to_string(input_vertex) +
                                 " is outside the input mesh's " + std::to_string(map.size()) + " vertices");
   return map[input_vertex];
 }
-
-// A float64 dataset of `rows` x `columns` (columns 0: any number, a 1-D dataset being one).
 
 // The colours, legend and markers of one field.
 struct FieldPicture {
@@ -130,13 +127,13 @@ struct FieldPicture {
   std::vector<Marker> markers;
 };
 
-FieldPicture slippability_picture(const Hdf5Reader& file, const ResultsMesh& results) {
+FieldPicture slippability_picture(const ResultFileReader& file) {
   FieldPicture picture;
-  const std::vector<std::uint8_t> classes = read_slippability(file, results.sample_vertex.size());
+  const ResultSlippage& slippage = file.slippage();
+  const std::vector<std::uint8_t>& classes = slippage.slippability;
   picture.sample_colours = slippability_colours(classes);
   std::string title = shape_name(file) + ": slippability";
-  if (file.has_attribute("/slippage", "threshold"))
-    title += ", threshold " + format_number(file.read_double_attribute("/slippage", "threshold"));
+  if (slippage.threshold) title += ", threshold " + format_number(*slippage.threshold);
   picture.legend.title = title;
   std::array<int, 4> count{};
   for (std::uint8_t t : classes) ++count[t];
@@ -146,8 +143,7 @@ FieldPicture slippability_picture(const Hdf5Reader& file, const ResultsMesh& res
   return picture;
 }
 
-
-FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex, double clip_quantile) {
+FieldPicture sfe_picture(const ResultFileReader& file, const ResultsMesh& results, int from_vertex, double clip_quantile) {
   FieldPicture picture;
   const SfeDistanceColours sfe = sfe_distance_colours(file, results, from_vertex, clip_quantile);
   picture.sample_colours = sfe.sample_colours;
@@ -160,23 +156,16 @@ FieldPicture sfe_picture(const Hdf5Reader& file, const ResultsMesh& results, int
   return picture;
 }
 
-FieldPicture pairs_picture(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex) {
+FieldPicture pairs_picture(const ResultFileReader& file, const ResultsMesh& results, int from_vertex) {
   FieldPicture picture;
   const std::size_t num_samples = results.sample_vertex.size();
-  const std::vector<std::size_t> shape = file.shape("/discrete/pairs");
-  if (shape.size() != 2 || shape[1] != 4)
-    throw InvalidInputException(file.path() + ": /discrete/pairs is not an N x 4 dataset");
-  const Eigen::MatrixXd pairs = read_matrix(file, "/discrete/pairs", shape[0], 4);
+  const Eigen::MatrixXd& pairs = file.discrete().pairs;  // sample and image checked in [0, S)
   const int from_sample = from_vertex >= 0 ? checked_from_vertex(file, results, from_vertex) : -1;
   std::vector<bool> has_image(num_samples, false);
   std::set<int> images_of_from;
   std::set<double> maps;
   for (Eigen::Index p = 0; p < pairs.rows(); ++p) {
     const double sample = pairs(p, 0), image = pairs(p, 1);
-    if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples) ||
-        sample != std::floor(sample) || image != std::floor(image))
-      throw InvalidInputException(file.path() + ": /discrete/pairs row " + std::to_string(p) +
-                                  " has a sample index outside [0, " + std::to_string(num_samples) + ")");
     maps.insert(pairs(p, 2));
     if (sample == image) continue;  // the identity is no symmetric image
     has_image[static_cast<std::size_t>(sample)] = true;
@@ -206,7 +195,7 @@ FieldPicture pairs_picture(const Hdf5Reader& file, const ResultsMesh& results, i
 
 }  // namespace
 
-RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options) {
+RasterImage render_results(const ResultFileReader& file, const RenderOptions& options) {
   if (options.field != "slippability" && options.field != "sfe" && options.field != "pairs")
     throw InvalidInputException(file.path() + ": unknown field '" + options.field +
                                 "' (available: slippability, sfe, pairs)");
@@ -214,7 +203,7 @@ RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options)
   const int from_vertex = options.from_input_vertex >= 0 ? processed_vertex_of_input(file, options.from_input_vertex)
                                                          : options.from_vertex;
   FieldPicture picture;
-  if (options.field == "slippability") picture = slippability_picture(file, results);
+  if (options.field == "slippability") picture = slippability_picture(file);
   else if (options.field == "sfe") picture = sfe_picture(file, results, from_vertex, options.clip_quantile);
   else picture = pairs_picture(file, results, from_vertex);
 
@@ -237,7 +226,7 @@ int run_render(const std::string& results_path, const RenderOptions& options, co
     return kExitUsage;
   }
   return run_reporting_errors([&] {
-    const Hdf5Reader file(results_path);
+    const ResultFileReader file(results_path);
     const RasterImage figure = render_results(file, options);
     write_png(png_path, figure);
     std::printf("wrote %s: %d x %d, field %s\n", png_path.c_str(), figure.width(), figure.height(),

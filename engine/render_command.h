@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "engine/vertex_fields.h"
-#include "io/hdf5_file.h"
 #include "io/mesh_renderer.h"
 #include "io/raster_image.h"
+#include "io/result_reader.h"
 
 namespace CLI {
 class App;
@@ -45,7 +45,7 @@ struct RenderOptions {
 // The figure for `file` (whole picture, view.width x view.height). Throws
 // InvalidInputException "FILE: problem" for a missing or malformed dataset, an unknown
 // field, a missing or out-of-range --from / --from-input.
-RasterImage render_results(const Hdf5Reader& file, const RenderOptions& options);
+RasterImage render_results(const ResultFileReader& file, const RenderOptions& options);
 
 // Renders `results_path` and writes the PNG (tmp + rename). Prints one summary line. Returns
 // an exit code: 0, 2 (sfe without --from), 3 (bad results file), 4 (PNG not written).

@@ -11,13 +11,6 @@
 namespace rsym {
 namespace {
 
-void require_columns(const Hdf5Reader& file, const std::string& dataset, std::size_t columns) {
-  const std::vector<std::size_t> shape = file.shape(dataset);
-  if (shape.size() != 2 || shape[1] != columns)
-    throw InvalidInputException(file.path() + ": " + dataset + " is not an N x " + std::to_string(columns) +
-                                " dataset");
-}
-
 // The q-quantile (0 < q <= 1) of the finite values (lower order statistic); 0 if none.
 double quantile_of_finite(const Eigen::VectorXd& values, double q) {
   std::vector<double> finite;
@@ -31,38 +24,12 @@ double quantile_of_finite(const Eigen::VectorXd& values, double q) {
 
 }  // namespace
 
-ResultsMesh read_results_mesh(const Hdf5Reader& file) {
-  require_columns(file, "/mesh/vertices", 3);
-  require_columns(file, "/mesh/faces", 3);
-  const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-  const std::vector<std::int32_t> faces = file.read<std::int32_t>("/mesh/faces");
+ResultsMesh read_results_mesh(const ResultFileReader& file) {
   ResultsMesh out;
-  out.mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
-  out.mesh.faces = Eigen::Map<const FaceMatrix>(faces.data(), faces.size() / 3, 3);
-  const int num_v = out.mesh.num_vertices();
-  if (out.mesh.num_faces() == 0) throw InvalidInputException(file.path() + ": /mesh/faces is empty");
-  for (std::int32_t v : faces)
-    if (v < 0 || v >= num_v)
-      throw InvalidInputException(file.path() + ": /mesh/faces has vertex index " + std::to_string(v) +
-                                  " out of range [0, " + std::to_string(num_v) + ")");
-  const std::vector<std::int32_t> samples = file.read<std::int32_t>("/samples/vertex");
-  for (std::int32_t v : samples)
-    if (v < 0 || v >= num_v)
-      throw InvalidInputException(file.path() + ": /samples/vertex has vertex index " + std::to_string(v) +
-                                  " out of range");
-  out.sample_vertex.assign(samples.begin(), samples.end());
+  out.mesh = file.mesh().mesh;
+  out.sample_vertex = file.samples().vertex;
   out.vertex_sample = nearest_sample_of_vertex(HalfedgeMesh(out.mesh), out.sample_vertex);
   return out;
-}
-
-std::vector<std::uint8_t> read_slippability(const Hdf5Reader& file, std::size_t num_samples) {
-  std::vector<std::uint8_t> classes = file.read<std::uint8_t>("/slippage/slippability");
-  if (classes.size() != num_samples)
-    throw InvalidInputException(file.path() + ": /slippage/slippability has " + std::to_string(classes.size()) +
-                                " values for " + std::to_string(num_samples) + " samples");
-  for (std::uint8_t t : classes)
-    if (t > 3) throw InvalidInputException(file.path() + ": /slippage/slippability has class " + std::to_string(t));
-  return classes;
 }
 
 std::vector<Rgb> spread_to_vertices(const ResultsMesh& results, const std::vector<Rgb>& sample_colours) {
@@ -95,7 +62,7 @@ std::vector<std::uint8_t> rgb_bytes(const std::vector<Rgb>& colours) {
   return bytes;
 }
 
-int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex) {
+int checked_from_vertex(const ResultFileReader& file, const ResultsMesh& results, int vertex) {
   if (vertex < 0 || vertex >= results.mesh.num_vertices())
     throw InvalidInputException(file.path() + ": --from vertex " + std::to_string(vertex) + " is outside the " +
                                 std::to_string(results.mesh.num_vertices()) + " processed-mesh vertices");
@@ -106,26 +73,11 @@ int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int 
   return sample;
 }
 
-Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
-                            std::size_t columns) {
-  std::vector<std::size_t> shape = file.shape(dataset);
-  if (shape.size() == 1 && columns == 0) shape.push_back(1);  // Hdf5Writer stores k = 1 as 1-D
-  if (shape.size() != 2 || shape[0] != rows || (columns > 0 && shape[1] != columns))
-    throw InvalidInputException(file.path() + ": " + dataset + " is not " + std::to_string(rows) + " x " +
-                                (columns > 0 ? std::to_string(columns) : std::string("k")));
-  const std::vector<double> values = file.read<double>(dataset);
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      values.data(), static_cast<Eigen::Index>(shape[0]), static_cast<Eigen::Index>(shape[1]));
-}
-
-SfeDistanceColours sfe_distance_colours(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex,
+SfeDistanceColours sfe_distance_colours(const ResultFileReader& file, const ResultsMesh& results, int from_vertex,
                                         double clip_quantile) {
-  if (!file.has("/sfe/embedding"))
-    throw InvalidInputException(file.path() + ": no /sfe/embedding (the shape has no symmetric pairs, or the file "
-                                "predates the discrete stages)");
-  const int from_sample = checked_from_vertex(file, results, from_vertex);
   SymmetryFactoredEmbedding embedding;
-  embedding.coordinates = read_matrix(file, "/sfe/embedding", results.sample_vertex.size(), 0);
+  embedding.coordinates = file.embedding().coordinates;
+  const int from_sample = checked_from_vertex(file, results, from_vertex);
   const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
   const double largest = quantile_of_finite(distance, 1.0);
   SfeDistanceColours out;

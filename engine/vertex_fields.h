@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "io/hdf5_file.h"
 #include "io/raster_image.h"
+#include "io/result_reader.h"
 #include "kernels/triangle_mesh.h"
 
 namespace rsym {
@@ -25,18 +25,14 @@ constexpr Rgb kNoSampleColour = {128, 128, 128};
 
 // The processed mesh of a results file and which sample owns each vertex.
 struct ResultsMesh {
-  TriangleMesh mesh;               // /mesh/vertices (V x 3), /mesh/faces (F x 3)
-  std::vector<int> sample_vertex;  // S: /samples/vertex
+  TriangleMesh mesh;               // V x 3 vertices, F x 3 faces
+  std::vector<int> sample_vertex;  // S: processed vertex of each sample
   std::vector<int> vertex_sample;  // V: nearest sample of each vertex along edges, -1 if none
 };
 
-// Reads and checks /mesh and /samples/vertex (shapes, index ranges). Throws
-// InvalidInputException "FILE: problem" (missing dataset, bad shape or index).
-ResultsMesh read_results_mesh(const Hdf5Reader& file);
-
-// /slippage/slippability, checked to hold one class (0..3) per sample. Throws
-// InvalidInputException naming the file.
-std::vector<std::uint8_t> read_slippability(const Hdf5Reader& file, std::size_t num_samples);
+// The file's mesh and samples (checked by the reader), with the nearest sample of each vertex.
+// Throws InvalidInputException "FILE: problem" (missing dataset, bad shape or index).
+ResultsMesh read_results_mesh(const ResultFileReader& file);
 
 // Per-vertex colours: vertex v takes sample_colours[vertex_sample[v]], kNoSampleColour if no
 // sample owns it. sample_colours has one colour per sample.
@@ -51,29 +47,25 @@ Rgb distance_colour(double t);
 
 // The sample owning processed-mesh vertex `vertex` (the --from of export and render). Throws
 // InvalidInputException naming the file when the vertex is out of range or has no sample.
-int checked_from_vertex(const Hdf5Reader& file, const ResultsMesh& results, int vertex);
+int checked_from_vertex(const ResultFileReader& file, const ResultsMesh& results, int vertex);
 
-// A rows x columns float64 dataset (columns 0: any k; a 1-D dataset is rows x 1) as a matrix.
-// Throws InvalidInputException naming the file and dataset on a shape mismatch.
-Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const std::string& dataset, std::size_t rows,
-                            std::size_t columns);
-
-// The SFE distance (paper Section 4.2; /sfe/embedding) from the sample owning `from_vertex`
+// The SFE distance (paper Section 4.2; the file's embedding) from the sample owning `from_vertex`
 // to every sample, as colours: distance / maximum through distance_colour, where maximum is
 // the clip_quantile-quantile of the distances (in (0, 1]; larger distances are red too).
 //
 // The default clip is the median: SFE distances are heavy-tailed. Samples without any detected
-// image diffuse only along the surface and sit far from every class (built-in arms: 6 % of the
-// samples at 5-8x the body's median distance, which a 0.95 clip made the red end, leaving the
-// body and the marked class both blue). With the bar ending at the median, every sample at
-// least as far as the typical one is red and the marked point's class shows blue to green.
+// image diffuse only along the surface and sit far from every class, several times the body's
+// median distance away; a clip near the largest distance would make those few samples the red
+// end and leave the body and the marked class both blue. With the bar ending at the median,
+// every sample at least as far as the typical one is red and the marked point's class shows
+// blue to green.
 constexpr double kDefaultSfeClipQuantile = 0.5;
 struct SfeDistanceColours {
   std::vector<Rgb> sample_colours;  // S
   double maximum = 1;               // the distance shown as red
   bool clipped = false;             // some distances exceed maximum
 };
-SfeDistanceColours sfe_distance_colours(const Hdf5Reader& file, const ResultsMesh& results, int from_vertex,
+SfeDistanceColours sfe_distance_colours(const ResultFileReader& file, const ResultsMesh& results, int from_vertex,
                                         double clip_quantile);
 
 // 3 bytes (r, g, b) per colour, as write_colored_ply takes them.

@@ -21,6 +21,7 @@
 #include "engine/exit_codes.h"
 #include "engine/shape_state.h"
 #include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/mesh_files.h"
 #include "tests/support/run_command.h"
@@ -127,10 +128,10 @@ void check_results_directory(const fs::path& results, const std::map<std::string
     ++done;
     CHECK(record.output == key + ".h5");
     // Closed before the link is followed: HDF5 refuses to reopen an open file through a link.
-    const std::vector<std::size_t> vertices = Hdf5Reader((results / record.output).string()).shape("/mesh/vertices");
-    REQUIRE(vertices.size() == 2);
-    CHECK(vertices[0] > 500);
-    CHECK(index.shape("/" + key + "/mesh/vertices") == vertices);
+    const long long vertices = ResultFileReader((results / record.output).string()).sizes().vertices;
+    CHECK(vertices > 500);
+    // index.h5 is not a results file: its links are checked at the HDF5 level.
+    CHECK(index.shape("/" + key + "/mesh/vertices") == std::vector<std::size_t>{static_cast<std::size_t>(vertices), 3});
   }
   CHECK(index.read_int_attribute("/", "shapes") == done);
 }
@@ -232,7 +233,7 @@ TEST_CASE("batch --resume skips up-to-date shapes and redoes a shape whose param
   CHECK(fs::last_write_time(results / "spheres/s0.h5") != written["spheres/s0"]);
   CHECK(fs::last_write_time(results / "tori/s1.h5") == written["tori/s1"]);
   CHECK(fs::last_write_time(results / "spheres/s2.h5") == written["spheres/s2"]);
-  CHECK(Hdf5Reader((results / "spheres/s0.h5").string()).read_string_attribute("/", "parameters").find("\"seed\": 7,") !=
+  CHECK(ResultFileReader((results / "spheres/s0.h5").string()).header().parameters_json.find("\"seed\": 7,") !=
         std::string::npos);
 
   const std::map<std::string, Record> records = read_summary(results / "summary.ndjson");

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -15,7 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/exit_codes.h"
-#include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/mesh_files.h"
 #include "tests/support/run_command.h"
@@ -61,30 +62,31 @@ TEST_CASE("detect on the built-in example writes a complete, consistent file", "
   REQUIRE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".tmp"));
 
-  Hdf5Reader file(out.string());
-  CHECK(file.read_int_attribute("/", "format_version") == 1);
-  CHECK(file.read_string_attribute("/", "input_path") == "builtin:torus");
-  CHECK(file.read_string_attribute("/", "input_sha256").size() == 64);
-  CHECK(file.read_string_attribute("/", "parameters").find("\"radius_fraction\"") != std::string::npos);
-  const double R = file.read_double_attribute("/", "R"), r_attr = file.read_double_attribute("/", "r");
+  const ResultFileReader file(out.string());
+  CHECK(file.format_version() == 1);
+  const ResultHeader& header = file.header();
+  CHECK(header.input_path == "builtin:torus");
+  CHECK(header.input_sha256.size() == 64);
+  CHECK(header.parameters_json.find("\"radius_fraction\"") != std::string::npos);
+  const double R = header.intrinsic_radius, r_attr = header.radius;
   CHECK(R == Approx(std::sqrt(100 / M_PI)));
   CHECK(r_attr == Approx(0.1 * R));
-  CHECK(file.read_double_attribute("/", "sample_spacing") == Approx(0.01 * R));
+  CHECK(header.sample_spacing == Approx(0.01 * R));
 
-  const auto vertices = file.read<double>("/mesh/vertices");
-  const auto faces = file.read<std::int32_t>("/mesh/faces");
-  const auto samples = file.read<std::int32_t>("/samples/vertex");
-  const auto offsets = file.read<std::int64_t>("/geodesics/offsets");
-  const auto neighbor = file.read<std::int32_t>("/geodesics/neighbor");
-  const auto distance = file.read<float>("/geodesics/distance");
-  const auto direction = file.read<float>("/geodesics/direction");
-  const double max_distance = file.read_double_attribute("/geodesics", "max_distance");
+  const TriangleMesh& mesh = file.mesh().mesh;
+  const std::vector<int>& samples = file.samples().vertex;
+  const ResultGeodesics& geodesics = file.geodesics();
+  const auto& offsets = geodesics.offsets;
+  const auto& neighbor = geodesics.neighbor;
+  const auto& distance = geodesics.distance;
+  const auto& direction = geodesics.direction;
+  const double max_distance = geodesics.max_distance;
   CHECK(max_distance == Approx(0.2 * R));
   // Total area 100 after scaling.
   double area = 0;
-  for (std::size_t f = 0; f < faces.size() / 3; ++f) {
+  for (int f = 0; f < mesh.num_faces(); ++f) {
     Eigen::Vector3d p[3];
-    for (int c = 0; c < 3; ++c) p[c] = Eigen::Map<const Eigen::Vector3d>(&vertices[3 * faces[3 * f + c]]);
+    for (int c = 0; c < 3; ++c) p[c] = mesh.vertices.row(mesh.faces(f, c)).transpose();
     area += 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
   }
   CHECK(area == Approx(100).epsilon(1e-9));
@@ -149,14 +151,18 @@ TEST_CASE("detect gives identical datasets for 1 and 2 threads", "[engine][deter
                                         dir / "run");
     REQUIRE(r.exit_code == 0);
   }
-  Hdf5Reader one((dir / "t1.h5").string()), two((dir / "t2.h5").string());
-  CHECK(one.read<std::int32_t>("/samples/vertex") == two.read<std::int32_t>("/samples/vertex"));
-  CHECK(one.read<std::int64_t>("/geodesics/offsets") == two.read<std::int64_t>("/geodesics/offsets"));
-  CHECK(one.read<std::int32_t>("/geodesics/neighbor") == two.read<std::int32_t>("/geodesics/neighbor"));
-  CHECK(one.read<float>("/geodesics/distance") == two.read<float>("/geodesics/distance"));
-  CHECK(one.read<float>("/geodesics/direction") == two.read<float>("/geodesics/direction"));
-  CHECK(one.read<double>("/slippage/eigenvalues") == two.read<double>("/slippage/eigenvalues"));
-  CHECK(one.read<std::uint8_t>("/slippage/slippability") == two.read<std::uint8_t>("/slippage/slippability"));
+  const ResultFileReader one((dir / "t1.h5").string()), two((dir / "t2.h5").string());
+  CHECK(one.samples().vertex == two.samples().vertex);
+  CHECK(one.geodesics().offsets == two.geodesics().offsets);
+  CHECK(one.geodesics().neighbor == two.geodesics().neighbor);
+  CHECK(one.geodesics().distance == two.geodesics().distance);
+  CHECK(one.geodesics().direction == two.geodesics().direction);
+  const Eigen::MatrixXd &eigenvalues_one = one.slippage().eigenvalues, &eigenvalues_two = two.slippage().eigenvalues;
+  REQUIRE(eigenvalues_one.rows() == eigenvalues_two.rows());
+  REQUIRE(eigenvalues_one.cols() == eigenvalues_two.cols());
+  // Bitwise (NaN for small disks compares equal to itself here).
+  CHECK(std::memcmp(eigenvalues_one.data(), eigenvalues_two.data(), sizeof(double) * eigenvalues_one.size()) == 0);
+  CHECK(one.slippage().slippability == two.slippage().slippability);
 }
 
 TEST_CASE("bad input: one-line error naming the file, exit code, no output", "[engine][errors]") {
@@ -231,9 +237,9 @@ TEST_CASE("isolated vertices are dropped with a warning, input ids are kept", "[
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("dropped 1 isolated vertices") != std::string::npos);
-  Hdf5Reader file(out.string());
-  CHECK(file.read<std::int32_t>("/mesh/input_vertex").size() == static_cast<std::size_t>(isolated));
-  CHECK(file.read<std::int32_t>("/mesh/nearest_processed_vertex").size() == static_cast<std::size_t>(isolated + 1));
+  const ResultFileReader file(out.string());
+  CHECK(file.mesh().input_vertex.size() == static_cast<std::size_t>(isolated));
+  CHECK(file.mesh().nearest_processed_vertex.size() == static_cast<std::size_t>(isolated + 1));
 }
 
 TEST_CASE("detect remeshes on request and records the vertex maps", "[engine][remesh]") {
@@ -243,30 +249,28 @@ TEST_CASE("detect remeshes on request and records the vertex maps", "[engine][re
                                           out.string(), dir / "run");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  Hdf5Reader file(out.string());
-  const auto input_vertex = file.read<std::int32_t>("/mesh/input_vertex");
-  const auto vertices = file.read<double>("/mesh/vertices");
-  CHECK(input_vertex.size() == vertices.size() / 3);
-  CHECK(file.read_string_attribute("/", "parameters").find("\"remesh_edge_length\": 0.3, ") != std::string::npos);
+  const ResultFileReader file(out.string());
+  CHECK(file.mesh().input_vertex.size() == static_cast<std::size_t>(file.mesh().mesh.num_vertices()));
+  CHECK(file.header().parameters_json.find("\"remesh_edge_length\": 0.3, ") != std::string::npos);
 }
 
 TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without recomputing", "[engine][slippage]") {
   const fs::path dir = fresh_directory("reclassify");
   const fs::path out = dir / "cube.h5";
   REQUIRE(run_command(rsym_binary() + " detect -q builtin:cube -o " + out.string(), dir / "run").exit_code == 0);
-  std::vector<double> eigenvalues;
+  Eigen::MatrixXd eigenvalues;
   std::vector<std::uint8_t> before;
-  std::size_t k = 0;
   {
-    Hdf5Reader file(out.string());
-    eigenvalues = file.read<double>("/slippage/eigenvalues");
-    before = file.read<std::uint8_t>("/slippage/slippability");
-    k = file.shape("/slippage/eigenvalues").at(1);
-    CHECK(k >= 4);
-    CHECK(before.size() == file.read<std::int32_t>("/samples/vertex").size());
-    CHECK(file.read_double_attribute("/slippage", "threshold") > 0);
-    CHECK(file.read_string_attribute("/slippage", "normalization").find("trace") != std::string::npos);
-    CHECK(file.read_int_attribute("/slippage", "disk_size_min") > 0);
+    const ResultFileReader file(out.string());
+    const ResultSlippage& slippage = file.slippage();
+    eigenvalues = slippage.eigenvalues;
+    before = slippage.slippability;
+    CHECK(eigenvalues.cols() >= 4);
+    CHECK(before.size() == file.samples().vertex.size());
+    REQUIRE(slippage.threshold);
+    CHECK(*slippage.threshold > 0);
+    CHECK(slippage.normalization.find("trace") != std::string::npos);
+    CHECK(slippage.disk_size_min > 0);
   }
   // The cube's flat faces dominate: mostly 3-slippable at the default threshold.
   CHECK(std::count(before.begin(), before.end(), 3) > static_cast<long>(before.size() / 2));
@@ -275,19 +279,22 @@ TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without r
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find("3-slippable") != std::string::npos);
-  Hdf5Reader file(out.string());
-  const auto after = file.read<std::uint8_t>("/slippage/slippability");
-  CHECK(file.read_double_attribute("/slippage", "threshold") == threshold);
+  const ResultFileReader file(out.string());
+  const auto& after = file.slippage().slippability;
+  CHECK(file.slippage().threshold == threshold);
+  CHECK(file.slippage().threshold_rule == "rsym reclassify --threshold");
   REQUIRE(after.size() == before.size());
   std::size_t changed = 0;
   for (std::size_t s = 0; s < after.size(); ++s) {
     int expected = 0;
-    for (std::size_t j = 0; j < 3; ++j) expected += eigenvalues[s * k + j] <= threshold;
+    for (int j = 0; j < 3; ++j) expected += eigenvalues(s, j) <= threshold;
     REQUIRE(after[s] == expected);
     changed += after[s] != before[s];
   }
   CHECK(changed > 0);  // a threshold 450x larger relabels the near-corner samples
-  CHECK(file.read<double>("/slippage/eigenvalues") == eigenvalues);  // nothing recomputed
+  const Eigen::MatrixXd& eigenvalues_after = file.slippage().eigenvalues;  // nothing recomputed
+  REQUIRE(eigenvalues_after.size() == eigenvalues.size());
+  CHECK(std::memcmp(eigenvalues_after.data(), eigenvalues.data(), sizeof(double) * eigenvalues.size()) == 0);
 
   const CommandResult bad = run_command(rsym_binary() + " reclassify " + (dir / "nope.h5").string() + " --threshold 1", dir / "run");
   CHECK(bad.exit_code == kExitInvalidInput);
@@ -309,9 +316,9 @@ TEST_CASE("export writes a PLY with the paper's slippability colours", "[engine]
     if (line.rfind("element vertex ", 0) == 0) vertices = std::stol(line.substr(15));
     if (line.rfind("element face ", 0) == 0) faces = std::stol(line.substr(13));
   }
-  Hdf5Reader file(out.string());
-  REQUIRE(vertices == static_cast<long>(file.read<double>("/mesh/vertices").size() / 3));
-  REQUIRE(faces == static_cast<long>(file.read<std::int32_t>("/mesh/faces").size() / 3));
+  const ResultFileReader file(out.string());
+  REQUIRE(vertices == file.mesh().mesh.num_vertices());
+  REQUIRE(faces == file.mesh().mesh.num_faces());
   std::map<std::array<int, 3>, long> colours;
   for (long v = 0; v < vertices; ++v) {
     char record[15];

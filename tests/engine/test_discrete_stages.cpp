@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 
 #include "engine/exit_codes.h"
-#include "io/hdf5_file.h"
+#include "io/result_reader.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/run_command.h"
 
@@ -34,7 +34,7 @@ struct DiscreteOutput {
   std::vector<std::int64_t> offsets;     // the geodesic table (CSR, within 2 r)
   std::vector<std::int32_t> neighbor;
   std::vector<float> distance;
-  std::vector<double> pairs;             // P x 4: sample, image, map id, stretch
+  Eigen::MatrixXd pairs;                 // P x 4: sample, image, map id, stretch
   Eigen::MatrixXd embedding;             // S x k (0 x 0 without pairs)
   double r = 0;
 
@@ -62,30 +62,27 @@ struct DiscreteOutput {
   }
   std::vector<int> images_of(int sample) const {
     std::vector<int> images;
-    for (std::size_t p = 0; p < pairs.size() / 4; ++p)
-      if (static_cast<int>(pairs[4 * p]) == sample) images.push_back(static_cast<int>(pairs[4 * p + 1]));
+    for (Eigen::Index p = 0; p < pairs.rows(); ++p)
+      if (static_cast<int>(pairs(p, 0)) == sample) images.push_back(static_cast<int>(pairs(p, 1)));
     return images;
   }
   double sfe_distance(int a, int b) const { return (embedding.row(a) - embedding.row(b)).norm(); }
 };
 
 DiscreteOutput read_output(const fs::path& path) {
-  const Hdf5Reader file(path.string());
+  const ResultFileReader file(path.string());
   DiscreteOutput out;
-  out.vertices = file.read<double>("/mesh/vertices");
-  out.sample_vertex = file.read<std::int32_t>("/samples/vertex");
-  out.nearest_processed_vertex = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
-  out.offsets = file.read<std::int64_t>("/geodesics/offsets");
-  out.neighbor = file.read<std::int32_t>("/geodesics/neighbor");
-  out.distance = file.read<float>("/geodesics/distance");
-  out.pairs = file.read<double>("/discrete/pairs");
-  if (file.has("/sfe/embedding")) {  // absent when no pair was found (docs/FORMAT.md)
-    const std::vector<std::size_t> shape = file.shape("/sfe/embedding");
-    const std::vector<double> embedding = file.read<double>("/sfe/embedding");
-    out.embedding = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        embedding.data(), shape.at(0), shape.at(1));
-  }
-  out.r = file.read_double_attribute("/", "r");
+  const VertexMatrix& vertices = file.mesh().mesh.vertices;  // row-major
+  out.vertices.assign(vertices.data(), vertices.data() + vertices.size());
+  out.sample_vertex = file.samples().vertex;
+  out.nearest_processed_vertex = file.mesh().nearest_processed_vertex;
+  const ResultGeodesics& geodesics = file.geodesics();
+  out.offsets = geodesics.offsets;
+  out.neighbor = geodesics.neighbor;
+  out.distance = geodesics.distance;
+  out.pairs = file.discrete().pairs;
+  if (file.has_embedding()) out.embedding = file.embedding().coordinates;  // absent when no pair was found
+  out.r = file.header().radius;
   return out;
 }
 
@@ -161,11 +158,8 @@ std::vector<int> nearest_tip_samples(const DiscreteOutput& out, const ArmsBody& 
 }  // namespace
 
 // On the 5.8k-vertex built-in every vertex is a sample and epsilon = 2 spacings = r / 2.2. The
-// tips' own maps need at least 1 (at 0.8 spacings 13 of 20 pairs failed; with every disk
-// checked pair by pair, 1 spacing loses one pair). Before region growing
-// dropped sample-level injectivity and retried rejected samples, 3 of the 20 ordered pairs
-// (7 of 20 bent) lacked an image within 2 spacings: pinholes at the tips' differently sampled
-// copies removed the disks around them.
+// tips' own maps need epsilon of at least 1 spacing (at 0.8 spacings 13 of the 20 ordered pairs
+// fail, at 1 spacing one does): the tips' copies are sampled differently.
 TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images within 2 spacings",
           "[engine][discrete]") {
   const DiscreteOutput out = read_output(detect_output("arms"));
@@ -285,13 +279,13 @@ TEST_CASE("tripod with identical arms (r = 0.4 R): every ordered pair of tips is
 TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r", "[engine][discrete]") {
   const fs::path& results = detect_output("tripod-distinct", kTripodOptions);
   const DiscreteOutput out = read_output(results);
-  const Hdf5Reader file(results.string());
-  const std::vector<std::uint8_t> slippability = file.read<std::uint8_t>("/slippage/slippability");
+  const ResultFileReader file(results.string());
+  const std::vector<std::uint8_t>& slippability = file.slippage().slippability;
   std::vector<double> offset;
   for (int tip : nearest_tip_samples(out, tripod(TripodArms::distinct), offset)) CHECK(slippability.at(tip) == 0);
-  const std::int64_t kept = file.read_int_attribute("/discrete", "pairs_after_pruning");
-  const std::int64_t grown = file.read_int_attribute("/discrete", "seeds_grown");
-  const std::int64_t grown_samples = file.read_int_attribute("/discrete", "samples_grown");
+  const std::int64_t kept = file.discrete_count("pairs_after_pruning").value_or(-1);
+  const std::int64_t grown = file.discrete_count("seeds_grown").value_or(-1);
+  const std::int64_t grown_samples = file.discrete_count("samples_grown").value_or(-1);
   INFO(kept << " candidate pairs kept, " << grown << " seeds grown over " << grown_samples << " samples");
   CHECK(kept > 0);
   CHECK(grown > 0);
@@ -299,23 +293,26 @@ TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r"
 
   const double two_r = 2 * out.r;
   long far_pairs = 0;
-  for (std::size_t p = 0; p < out.pairs.size() / 4; ++p) {
-    const int a = static_cast<int>(out.pairs[4 * p]), b = static_cast<int>(out.pairs[4 * p + 1]);
+  for (Eigen::Index p = 0; p < out.pairs.rows(); ++p) {
+    const int a = static_cast<int>(out.pairs(p, 0)), b = static_cast<int>(out.pairs(p, 1));
     // Table rows reach 2 r: a pair missing from the row is farther apart than 2 r.
     if (!(out.table_distance(a, b) <= two_r)) ++far_pairs;
   }
-  INFO(out.pairs.size() / 4 << " pairs reported in all");
+  INFO(out.pairs.rows() << " pairs reported in all");
   CHECK(far_pairs == 0);
 }
 
 TEST_CASE("discrete stages give identical results for 1 and 2 threads", "[engine][discrete][determinism]") {
   // Capped so the run is short: the cap counts seeds in seed order, never per thread.
-  const Hdf5Reader one(detect_output("arms", "--threads 1 --max-seeds-grown 200").string()),
+  const ResultFileReader one(detect_output("arms", "--threads 1 --max-seeds-grown 200").string()),
       two(detect_output("arms", "--threads 2 --max-seeds-grown 200").string());
-  for (const char* name : {"/discrete/candidates", "/discrete/maps", "/discrete/pairs", "/sfe/embedding",
-                           "/sfe/eigenvalues"}) {
-    INFO(name);
-    CHECK(one.read<double>(name) == two.read<double>(name));
-  }
-  CHECK(one.read<double>("/discrete/pairs").size() > 0);
+  const auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+  };
+  CHECK(same(one.discrete().candidates, two.discrete().candidates));
+  CHECK(same(one.discrete().maps, two.discrete().maps));
+  CHECK(same(one.discrete().pairs, two.discrete().pairs));
+  CHECK(same(one.embedding().coordinates, two.embedding().coordinates));
+  CHECK(same(one.embedding().eigenvalues, two.embedding().eigenvalues));
+  CHECK(one.discrete().pairs.rows() > 0);
 }

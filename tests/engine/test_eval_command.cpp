@@ -13,9 +13,9 @@
 
 #include "engine/dataset_manifest.h"
 #include "engine/exit_codes.h"
-#include "engine/vertex_fields.h"
-#include "io/hdf5_file.h"
 #include "io/raster_image.h"
+#include "io/result_file.h"
+#include "io/result_reader.h"
 #include "io/symmetry_truth.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
@@ -69,17 +69,16 @@ const std::map<std::string, std::string>& row_of(const std::vector<std::map<std:
 // The shape's evaluation recomputed from its results file with the kernel, as rsym eval
 // should do it: truth (input vertices) -> processed vertices -> evaluate_symmetry.
 SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
-  const Hdf5Reader file(results.string());
-  const TriangleMesh mesh = read_results_mesh(file).mesh;
-  const std::vector<std::int32_t> to_processed = file.read<std::int32_t>("/mesh/nearest_processed_vertex");
-  const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
-  const std::vector<int> samples(samples32.begin(), samples32.end());
-  const std::vector<std::uint8_t> slippability = file.read<std::uint8_t>("/slippage/slippability");
+  const ResultFileReader file(results.string());
+  const TriangleMesh& mesh = file.mesh().mesh;
+  const std::vector<int>& to_processed = file.mesh().nearest_processed_vertex;
+  const std::vector<int>& samples = file.samples().vertex;
+  const std::vector<std::uint8_t>& slippability = file.slippage().slippability;
   std::vector<std::vector<int>> images(samples.size());
-  if (file.has("/discrete/pairs")) {
-    const std::vector<double> rows = file.read<double>("/discrete/pairs");
-    for (std::size_t r = 0; r + 3 < rows.size(); r += 4)
-      images[static_cast<int>(rows[r])].push_back(static_cast<int>(rows[r + 1]));
+  if (file.has_discrete()) {
+    const Eigen::MatrixXd& rows = file.discrete().pairs;
+    for (Eigen::Index r = 0; r < rows.rows(); ++r)
+      images[static_cast<int>(rows(r, 0))].push_back(static_cast<int>(rows(r, 1)));
   }
   std::vector<std::array<int, 2>> pairs;
   for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
@@ -91,10 +90,9 @@ SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vecto
 void add_mirror_pairs(const fs::path& results) {
   std::vector<double> rows;
   {
-    const Hdf5Reader file(results.string());
-    const TriangleMesh mesh = read_results_mesh(file).mesh;
-    const std::vector<std::int32_t> samples32 = file.read<std::int32_t>("/samples/vertex");
-    const std::vector<int> samples(samples32.begin(), samples32.end());
+    const ResultFileReader file(results.string());
+    const TriangleMesh& mesh = file.mesh().mesh;
+    const std::vector<int>& samples = file.samples().vertex;
     const std::vector<int> nearest = nearest_sample_of_vertex(HalfedgeMesh(mesh), samples);
     for (std::size_t s = 0; s < samples.size(); ++s) {
       Eigen::RowVector3d mirror = mesh.vertices.row(samples[s]);
@@ -104,8 +102,8 @@ void add_mirror_pairs(const fs::path& results) {
       rows.insert(rows.end(), {double(s), double(image), 0.0, 0.0});
     }
   }
-  Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
-  edit.write_dataset("/discrete/pairs", rows, 4);
+  ResultFileUpdater edit(results.string());
+  edit.write_discrete_pairs(rows);
   edit.close();
 }
 
@@ -183,8 +181,8 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
                            " --data-root " + data.string();
 
   SECTION("without /discrete every pair counts as not recovered") {
-    Hdf5Writer edit((results / "mirror" / "egg.h5").string(), Hdf5Writer::Mode::Edit);
-    edit.remove("/discrete");
+    ResultFileUpdater edit((results / "mirror" / "egg.h5").string());
+    edit.remove_discrete();
     edit.close();
     const CommandResult r = run_command(eval + " --only 'mirror/*'", dir / "run");
     INFO("stderr: " << r.err);
@@ -325,11 +323,9 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 }
 
 // The discrete stage on real data, at the defaults (skipped without the benchmark data): two
-// TOSCA shapes through `rsym batch` and `rsym eval`. Measured at the defaults: recall at 0.2
-// of 0.712 (david0) and 0.534 (michael0); 0.564 and 0.718 at epsilon 1 spacing before every
-// reported disk was checked pair by pair. Before region growing retried rejected samples and
-// dropped sample-level injectivity they were 0.197 and 0.344, and before the growth budget and
-// the 5 r bound 0.068 and 0.041, so the floor of 0.4 per shape catches a return to either.
+// TOSCA shapes through `rsym batch` and `rsym eval`. At the defaults the recall at 0.2 is 0.712
+// (david0) and 0.534 (michael0); the floor of 0.4 per shape leaves room for small changes and
+// fails on a large loss of recall.
 TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 40 % of the mirror pairs recalled",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");

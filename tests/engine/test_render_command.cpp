@@ -12,8 +12,9 @@
 
 #include "engine/exit_codes.h"
 #include "engine/vertex_fields.h"
-#include "io/hdf5_file.h"
 #include "io/raster_image.h"
+#include "io/result_file.h"
+#include "io/result_reader.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
@@ -98,8 +99,8 @@ TEST_CASE("render slippability: class colours in the samples' proportions, a leg
   // Sample fractions per class from the file itself.
   std::array<double, 4> sample_fraction{};
   {
-    const Hdf5Reader file(results.string());
-    const std::vector<std::uint8_t> classes = file.read<std::uint8_t>("/slippage/slippability");
+    const ResultFileReader file(results.string());
+    const std::vector<std::uint8_t>& classes = file.slippage().slippability;
     for (std::uint8_t t : classes) sample_fraction[t] += 1.0 / classes.size();
   }
   REQUIRE(sample_fraction[3] > 0.8);
@@ -156,17 +157,19 @@ TEST_CASE("render sfe: distance from --from in blue to red, with a colour bar an
   // (top) with the default view (z up).
   int bottom_vertex = -1;
   {
-    std::vector<double> embedding;
+    Eigen::MatrixXd embedding;
     {
-      const Hdf5Reader file(results.string());
-      const std::vector<double> vertices = file.read<double>("/mesh/vertices");
-      for (std::int32_t v : file.read<std::int32_t>("/samples/vertex")) embedding.push_back(vertices[3 * v + 2]);
+      const ResultFileReader file(results.string());
+      const VertexMatrix& vertices = file.mesh().mesh.vertices;
+      const std::vector<int>& samples = file.samples().vertex;
+      embedding.resize(static_cast<Eigen::Index>(samples.size()), 1);
+      for (std::size_t s = 0; s < samples.size(); ++s) embedding(s, 0) = vertices(samples[s], 2);
       double lowest = 1e300;
-      for (std::size_t v = 0; v < vertices.size() / 3; ++v)
-        if (vertices[3 * v + 2] < lowest) lowest = vertices[3 * v + 2], bottom_vertex = static_cast<int>(v);
+      for (Eigen::Index v = 0; v < vertices.rows(); ++v)
+        if (vertices(v, 2) < lowest) lowest = vertices(v, 2), bottom_vertex = static_cast<int>(v);
     }
-    Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
-    edit.write_dataset("/sfe/embedding", embedding, 1);
+    ResultFileUpdater edit(results.string());
+    edit.write_embedding(embedding, Eigen::VectorXd::Ones(1), 1.0);
     edit.close();
   }
   const fs::path png = dir / "sfe.png", bare_png = dir / "bare.png";
@@ -242,8 +245,7 @@ TEST_CASE("render sfe: distance from --from in blue to red, with a colour bar an
   // --from-input names the same point by its input-file index: an identical picture.
   int input_vertex = -1;
   {
-    const std::vector<std::int32_t> map =
-        Hdf5Reader(results.string()).read<std::int32_t>("/mesh/nearest_processed_vertex");
+    const std::vector<int> map = ResultFileReader(results.string()).mesh().nearest_processed_vertex;
     for (std::size_t i = 0; i < map.size() && input_vertex < 0; ++i)
       if (map[i] == bottom_vertex) input_vertex = static_cast<int>(i);
   }
@@ -261,24 +263,22 @@ TEST_CASE("render pairs: samples with an image in orange, the rest grey", "[engi
   // Pairs for the samples of the upper half (z > centre): each paired with the next sample.
   int upper_vertex = -1;
   {
-    std::vector<double> vertices;
-    std::vector<std::int32_t> samples;
+    VertexMatrix vertices;
+    std::vector<int> samples;
     {
-      const Hdf5Reader file(results.string());
-      vertices = file.read<double>("/mesh/vertices");
-      samples = file.read<std::int32_t>("/samples/vertex");
+      const ResultFileReader file(results.string());
+      vertices = file.mesh().mesh.vertices;
+      samples = file.samples().vertex;
     }
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t v = 0; v < vertices.size() / 3; ++v)
-      lo = std::min(lo, vertices[3 * v + 2]), hi = std::max(hi, vertices[3 * v + 2]);
+    const double lo = vertices.col(2).minCoeff(), hi = vertices.col(2).maxCoeff();
     std::vector<double> pairs;
     for (std::size_t i = 0; i < samples.size(); ++i)
-      if (vertices[3 * samples[i] + 2] > (lo + hi) / 2) {
+      if (vertices(samples[i], 2) > (lo + hi) / 2) {
         pairs.insert(pairs.end(), {double(i), double((i + 1) % samples.size()), 0.0, 0.01});
         upper_vertex = samples[i];
       }
-    Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
-    edit.write_dataset("/discrete/pairs", pairs, 4);
+    ResultFileUpdater edit(results.string());
+    edit.write_discrete_pairs(pairs);
     edit.close();
   }
   const fs::path png = dir / "pairs.png";
@@ -323,12 +323,12 @@ TEST_CASE("render errors: one line, documented exit codes, no PNG", "[engine][re
     CHECK_FALSE(fs::exists(png));
     CHECK_FALSE(fs::exists(png.string() + ".tmp"));
   };
-  // A results file without the discrete stages' groups (as an older rsym wrote them).
+  // A results file without the discrete stages' groups.
   const fs::path without_discrete = copy_of_cube(dir);
   {
-    Hdf5Writer edit(without_discrete.string(), Hdf5Writer::Mode::Edit);
-    edit.remove("/discrete");
-    edit.remove("/sfe");
+    ResultFileUpdater edit(without_discrete.string());
+    edit.remove_discrete();
+    edit.remove_embedding();
     edit.close();
   }
   const std::string cube = without_discrete.string();
@@ -342,9 +342,10 @@ TEST_CASE("render errors: one line, documented exit codes, no PNG", "[engine][re
     // --from out of range, on a file that has the dataset.
     const fs::path copy = copy_of_cube(dir);
     {
-      std::vector<double> embedding(Hdf5Reader(copy.string()).shape("/samples/vertex")[0], 0.0);
-      Hdf5Writer edit(copy.string(), Hdf5Writer::Mode::Edit);
-      edit.write_dataset("/sfe/embedding", embedding, 1);
+      const Eigen::MatrixXd embedding =
+          Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(ResultFileReader(copy.string()).sizes().samples), 1);
+      ResultFileUpdater edit(copy.string());
+      edit.write_embedding(embedding, Eigen::VectorXd::Ones(1), 1.0);
       edit.close();
     }
     expect_failure(copy.string(), "--field sfe --from 99999999", kExitInvalidInput, "99999999");

@@ -1,0 +1,22 @@
+#include "engine/shapes_command.h"
+
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/exit_codes.h"
+#include "kernels/shape_generators.h"
+
+namespace rsym {
+
+void add_shapes_command(CLI::App& app, ShapesCommand& shapes) {
+  shapes.command = app.add_subcommand("shapes", "List the built-in example shapes");
+}
+
+int run_shapes_command(const ShapesCommand&) {
+  for (const ShapeInfo& info : builtin_shapes())
+    std::printf("builtin:%-22s %s\n", info.name.c_str(), info.description.c_str());
+  return kExitSuccess;
+}
+
+}  // namespace rsym
