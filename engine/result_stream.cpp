@@ -75,7 +75,7 @@ void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vect
 
 void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
   file.end_discrete();
-  file.write_counts("/discrete", discrete_counts(shape));
+  file.write_discrete_counts(discrete_counts(shape));
   // No pairs: no embedding (C~ would be the identity), so no /sfe group (docs/FORMAT.md).
   if (shape.embedding.coordinates.cols() > 0)
     file.write_embedding(shape.embedding.coordinates, shape.embedding.eigenvalues,
