@@ -1,5 +1,7 @@
 #include "io/mesh_reader_common.h"
 
+#include <cstdio>
+
 #include "kernels/errors.h"
 #include "kernels/polygon_triangulation.h"
 
@@ -26,6 +28,20 @@ std::string quote_token(std::string_view token) {
   if (token.size() > kMaxShown) shown += "...";
   shown += "'";
   return shown;
+}
+
+std::string coordinate_problem(const double xyz[3]) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::isnan(xyz[axis])) return "a NaN coordinate";
+    if (std::isinf(xyz[axis])) return "an infinite coordinate";
+    if (std::abs(xyz[axis]) > kMaxCoordinateMagnitude) {
+      char magnitude[32];
+      std::snprintf(magnitude, sizeof(magnitude), "%g", std::abs(xyz[axis]));
+      return std::string("a coordinate of magnitude ") + magnitude +
+             ", beyond what rsym can compute with (|x| <= " + kMaxCoordinateMagnitudeText + ")";
+    }
+  }
+  return "no unusable coordinate";
 }
 
 void ErrorReporter::fail(const std::string& problem) const {

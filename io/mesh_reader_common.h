@@ -47,15 +47,25 @@ class ErrorReporter {
   const std::string& path_;
 };
 
-// nullptr when all three coordinates are finite, else the kind of the first bad one, phrased
-// to follow "has ".
-inline const char* non_finite_kind(const double xyz[3]) {
-  for (int axis = 0; axis < 3; ++axis) {
-    if (std::isnan(xyz[axis])) return "a NaN coordinate";
-    if (std::isinf(xyz[axis])) return "an infinite coordinate";
-  }
-  return nullptr;
+// The largest coordinate magnitude the readers accept. rsym multiplies coordinates (squared
+// edge lengths, dot products): with |x| <= 1e150 every product of two coordinates and every
+// squared distance between two vertices (at most 3 * (2e150)^2 = 1.2e301) stays finite in
+// double, whose largest value is about 1.8e308.
+constexpr double kMaxCoordinateMagnitude = 1e150;
+constexpr const char* kMaxCoordinateMagnitudeText = "1e150";  // as messages write it
+
+// Whether all three coordinates are finite and at most kMaxCoordinateMagnitude in magnitude
+// (NaN fails every comparison). Run for every vertex, so inline.
+inline bool coordinates_usable(const double xyz[3]) {
+  return std::abs(xyz[0]) <= kMaxCoordinateMagnitude &&
+         std::abs(xyz[1]) <= kMaxCoordinateMagnitude &&
+         std::abs(xyz[2]) <= kMaxCoordinateMagnitude;
 }
+
+// For xyz that fail coordinates_usable(): what is wrong with the first bad coordinate, phrased
+// to follow "has ": "a NaN coordinate", "an infinite coordinate" or "a coordinate of magnitude
+// 1e+300, beyond what rsym can compute with (|x| <= 1e150)".
+std::string coordinate_problem(const double xyz[3]);
 
 // ------------------------------------------------------------------------------------------
 // Text scanning and numbers

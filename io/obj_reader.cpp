@@ -55,8 +55,8 @@ MeshReadResult read_obj(std::string_view text, const ErrorReporter& errors) {
                                         " is not a number");
         }
       }
-      if (const char* kind = non_finite_kind(xyz)) {
-        errors.fail_at_line(line, "vertex " + str(vertex) + " has " + kind);
+      if (!coordinates_usable(xyz)) {
+        errors.fail_at_line(line, "vertex " + str(vertex) + " has " + coordinate_problem(xyz));
       }
       builder.add_vertex(xyz);  // the optional weight w (and vertex colours) are ignored
     } else if (keyword == "f") {

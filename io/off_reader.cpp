@@ -84,8 +84,9 @@ MeshReadResult read_off(std::string_view text, const ErrorReporter& errors) {
                                                        quote_token(token) + " is not a number");
       }
     }
-    if (const char* kind = non_finite_kind(xyz)) {
-      errors.fail_at_line(scanner.line_number(), "vertex " + str(vertex) + " has " + kind);
+    if (!coordinates_usable(xyz)) {
+      errors.fail_at_line(scanner.line_number(),
+                          "vertex " + str(vertex) + " has " + coordinate_problem(xyz));
     }
     builder.add_vertex(xyz);  // further columns (colour, normal, texture) are ignored
   }

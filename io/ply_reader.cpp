@@ -348,8 +348,8 @@ void read_ply_body(const std::vector<PlyElement>& elements, const PlyElement* ve
         }
       }
       if (&element == vertex_element) {
-        if (const char* kind = non_finite_kind(xyz)) {
-          values.fail("vertex " + str(item) + " has " + kind);
+        if (!coordinates_usable(xyz)) {
+          values.fail("vertex " + str(item) + " has " + coordinate_problem(xyz));
         }
         builder.add_vertex(xyz);
       }

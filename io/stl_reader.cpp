@@ -107,9 +107,9 @@ MeshReadResult read_stl_binary(std::string_view data, const ErrorReporter& error
       for (int axis = 0; axis < 3; ++axis) {
         xyz[axis] = little_endian_float(corner_bytes + 12 * corner + 4 * axis);
       }
-      if (const char* kind = non_finite_kind(xyz)) {
+      if (!coordinates_usable(xyz)) {
         errors.fail("facet " + str(static_cast<long long>(triangle)) + ", vertex " + str(corner) +
-                    " has " + kind);
+                    " has " + coordinate_problem(xyz));
       }
       corners[corner] = merger.id_of(xyz);
     }
@@ -153,8 +153,8 @@ MeshReadResult read_stl_ascii(std::string_view text, const ErrorReporter& errors
                               vertex() + ": coordinate " + quote_token(token) + " is not a number");
         }
       }
-      if (const char* kind = non_finite_kind(xyz)) {
-        errors.fail_at_line(line, vertex() + " has " + kind);
+      if (!coordinates_usable(xyz)) {
+        errors.fail_at_line(line, vertex() + " has " + coordinate_problem(xyz));
       }
       corners.push_back(merger.id_of(xyz));
     } else if (equals_ignoring_case(keyword, "endfacet")) {

@@ -269,3 +269,14 @@ TEST_CASE("mesh_reader: real OFF files match their headers", "[io][mesh_reader][
     CHECK(seconds < 5.0);
   }
 }
+
+TEST_CASE("mesh_reader: coordinates up to 1e150 in magnitude are read", "[io][mesh_reader]") {
+  const std::string path = write_file(
+      "large.off", "OFF\n4 1 0\n0 0 0\n1e150 0 0\n0 -1e150 0\n0 0 9.99e149\n3 0 1 2\n");
+  const auto result = rsym::read_mesh(path);
+  REQUIRE(result.mesh.num_vertices() == 4);
+  CHECK(result.mesh.vertices(1, 0) == 1e150);
+  CHECK(result.mesh.vertices(2, 1) == -1e150);
+  CHECK(result.mesh.vertices(3, 2) == 9.99e149);
+}
+

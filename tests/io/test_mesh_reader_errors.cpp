@@ -189,3 +189,22 @@ TEST_CASE("mesh_reader error: vertices but no faces", "[io][mesh_reader][errors]
   check_error(write_file("nothing.off", "OFF\n0 0 0\n"), "no vertices");
   check_error(write_file("empty_solid.stl", "solid s\nendsolid s\n"), "no vertices");
 }
+
+TEST_CASE("mesh_reader error: coordinates beyond 1e150 in magnitude name the vertex",
+          "[io][mesh_reader][errors]") {
+  const std::string beyond = ", beyond what rsym can compute with (|x| <= 1e150)";
+  check_error(write_file("huge.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1e300\n3 0 1 2\n"),
+              "line 6: vertex 3 has a coordinate of magnitude 1e+300" + beyond);
+  check_error(write_file("huge.obj", "v 0 0 0\nv -2.5e151 0 0\nv 0 1 0\nf 1 2 3\n"),
+              "line 2: vertex 2 has a coordinate of magnitude 2.5e+151" + beyond);
+  check_error(write_file("huge_ascii.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n0 1.01e150 0\n"),
+              "vertex 0 has a coordinate of magnitude 1.01e+150" + beyond);
+  Shape shape = tetrahedron();
+  shape.vertices[3][2] = -1e200;  // z is a double in the binary PLY
+  check_error(write_file("huge_be.ply", to_ply_binary(shape, true)),
+              "vertex 3 has a coordinate of magnitude 1e+200" + beyond);
+  check_error(write_file("huge_ascii.stl", to_stl_ascii(shape)),
+              "facet 1, vertex 2 has a coordinate of magnitude 1e+200" + beyond);
+}
