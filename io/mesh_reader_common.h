@@ -116,27 +116,69 @@ inline bool parse_integer(std::string_view token, long long& value) {
   return error == std::errc() && stop == end;
 }
 
-// Walks a text buffer line by line and token by token without copying. Lines end at '\n' (a
-// '\r' before it counts as blank), everything from `comment_mark` to the end of the line is
-// ignored, and lines without tokens are skipped.
+// Splits a text buffer into lines without copying. A line ends at '\n' or at a lone '\r'
+// (old Mac line ends). '\r's directly before a '\n' (CRLF, also CR CR LF) are not line ends:
+// they stay in the line, where readers count them as blank, so such files have the same lines
+// and line numbers as with '\n' alone. The next '\n' and '\r' are searched once and
+// remembered, so splitting stays linear in the text size whichever line end the file uses.
+class LineSplitter {
+ public:
+  // text: the buffer (must outlive the splitter).
+  explicit LineSplitter(std::string_view text) : text_(text) {
+    newline_ = find(0, '\n');
+    carriage_return_ = find(0, '\r');
+  }
+
+  // The next line, without its line end, into `line`; false at the end of the text.
+  bool next(std::string_view& line) {
+    if (start_ >= text_.size()) return false;
+    if (newline_ < start_) newline_ = find(start_, '\n');
+    if (carriage_return_ < start_) carriage_return_ = find(start_, '\r');
+    if (carriage_return_ >= return_run_end_) {
+      // A new run of '\r's: where it ends tells whether a '\n' follows it.
+      return_run_end_ = carriage_return_;
+      while (return_run_end_ < text_.size() && text_[return_run_end_] == '\r') ++return_run_end_;
+    }
+    const bool lone_return = carriage_return_ < newline_ && return_run_end_ != newline_;
+    const size_t end = lone_return ? carriage_return_ : newline_;
+    line = text_.substr(start_, end - start_);
+    start_ = end < text_.size() ? end + 1 : end;
+    return true;
+  }
+
+  // Offset of the first byte after the lines returned so far (after the last one's line end).
+  size_t position() const { return start_; }
+
+ private:
+  // The offset of the first `c` at or after `from`; text_.size() when there is none.
+  size_t find(size_t from, char c) const {
+    const void* found = std::memchr(text_.data() + from, c, text_.size() - from);
+    return found ? static_cast<size_t>(static_cast<const char*>(found) - text_.data())
+                 : text_.size();
+  }
+
+  std::string_view text_;
+  size_t start_ = 0;             // where the next line begins
+  size_t newline_ = 0;           // the first '\n' at or after start_ (or text_.size())
+  size_t carriage_return_ = 0;   // the first '\r' at or after start_ (or text_.size())
+  size_t return_run_end_ = 0;    // the end of the run of '\r's carriage_return_ is in
+};
+
+// Walks a text buffer line by line (lines as LineSplitter splits them) and token by token
+// without copying. Everything from `comment_mark` to the end of the line is ignored, and lines
+// without tokens are skipped.
 class TextScanner {
  public:
   // text: the buffer (must outlive the scanner); comment_mark: '\0' for none;
   // lines_before: lines preceding `text` in the file, so line numbers match the file.
   TextScanner(std::string_view text, char comment_mark, long lines_before = 0)
-      : text_(text), comment_mark_(comment_mark), line_number_(lines_before) {}
+      : lines_(text), comment_mark_(comment_mark), line_number_(lines_before) {}
 
   // Moves to the next line that holds a token; false at the end of the text.
   bool next_line() {
-    while (next_line_start_ < text_.size()) {
-      const char* begin = text_.data() + next_line_start_;
-      const size_t available = text_.size() - next_line_start_;
-      const void* newline = std::memchr(begin, '\n', available);
-      const size_t length =
-          newline ? static_cast<size_t>(static_cast<const char*>(newline) - begin) : available;
-      next_line_start_ += newline ? length + 1 : length;
+    std::string_view line;
+    while (lines_.next(line)) {
       ++line_number_;
-      std::string_view line(begin, length);
       if (comment_mark_ != '\0') {
         const size_t mark = line.find(comment_mark_);
         if (mark != std::string_view::npos) line = line.substr(0, mark);
@@ -181,10 +223,9 @@ class TextScanner {
   long line_number() const { return line_number_; }
 
  private:
-  std::string_view text_;
+  LineSplitter lines_;
   char comment_mark_;
   long line_number_;
-  size_t next_line_start_ = 0;
   std::string_view rest_of_line_;
 };
 

@@ -102,15 +102,13 @@ void split_words(std::string_view line, std::vector<std::string_view>& words) {
 PlyHeader parse_ply_header(std::string_view data, const ErrorReporter& errors) {
   PlyHeader header;
   std::vector<std::string_view> words;
-  size_t position = 0;
+  LineSplitter lines(data);
+  std::string_view text_line;
   long line = 0;
   bool saw_format = false;
   bool saw_end = false;
-  while (position < data.size() && !saw_end) {
-    const size_t newline = data.find('\n', position);
-    const size_t end = newline == std::string_view::npos ? data.size() : newline;
-    split_words(data.substr(position, end - position), words);
-    position = newline == std::string_view::npos ? data.size() : newline + 1;
+  while (!saw_end && lines.next(text_line)) {
+    split_words(text_line, words);
     ++line;
     if (line == 1) {
       if (words.size() != 1 || !equals_ignoring_case(words[0], "ply")) {
@@ -169,7 +167,7 @@ PlyHeader parse_ply_header(std::string_view data, const ErrorReporter& errors) {
   }
   if (!saw_end) errors.fail("truncated: the PLY header has no 'end_header' line");
   if (!saw_format) errors.fail("the PLY header has no 'format' line");
-  header.body_offset = position;
+  header.body_offset = lines.position();
   header.header_lines = line;
   return header;
 }

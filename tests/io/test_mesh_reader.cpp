@@ -270,6 +270,87 @@ TEST_CASE("mesh_reader: real OFF files match their headers", "[io][mesh_reader][
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Byte order marks, line ends, large coordinates, binary STL padding.
+
+namespace {
+
+const Expected kTetrahedron{4, 4, 1.5 + std::sqrt(3.0) / 2, 1.0 / 6};
+
+// `text` with every line end ("\n" or "\r\n") replaced by `line_end`; for a binary PLY only
+// its header (up to and including "end_header") is text.
+std::string with_line_ends(const std::string& text, const std::string& line_end,
+                           bool header_only = false) {
+  const size_t text_end =
+      header_only ? text.find("end_header\n") + std::string("end_header\n").size() : text.size();
+  std::string converted;
+  for (size_t i = 0; i < text_end; ++i) {
+    if (text[i] == '\r' && i + 1 < text_end && text[i + 1] == '\n') continue;
+    if (text[i] == '\n') {
+      converted += line_end;
+    } else {
+      converted += text[i];
+    }
+  }
+  return converted + text.substr(text_end);
+}
+
+struct TextCase {
+  std::string file;
+  std::string content;
+  std::string format;
+};
+
+// The tetrahedron in every format with a text part, with `line_end` as its line end.
+std::vector<TextCase> text_cases(const std::string& line_end) {
+  const Shape shape = tetrahedron();
+  return {
+      {"tetra.off", with_line_ends(to_off(shape), line_end), "off"},
+      {"tetra.obj", with_line_ends(to_obj(shape), line_end), "obj"},
+      {"tetra.ply", with_line_ends(to_ply_ascii(shape), line_end), "ply-ascii"},
+      {"tetra_le.ply", with_line_ends(to_ply_binary(shape, false), line_end, true),
+       "ply-binary-le"},
+      {"tetra_be.ply", with_line_ends(to_ply_binary(shape, true), line_end, true),
+       "ply-binary-be"},
+      {"tetra_ascii.stl", with_line_ends(to_stl_ascii(shape), line_end), "stl-ascii"},
+  };
+}
+
+void check_tetrahedron(const rsym::MeshReadResult& result, const std::string& format) {
+  CHECK(result.format == format);
+  check_geometry(result, kTetrahedron);
+  if (format.rfind("stl", 0) != 0) check_vertices_as_written(result, tetrahedron());
+}
+
+}  // namespace
+
+TEST_CASE("mesh_reader: CR, CRLF and LF line ends read the same in every text format",
+          "[io][mesh_reader]") {
+  for (const std::string line_end : {"\r", "\r\n", "\n", "\r\r\n"}) {
+    const std::string name = line_end == "\r"     ? "cr"
+                             : line_end == "\n"   ? "lf"
+                             : line_end == "\r\n" ? "crlf"
+                                                  : "crcrlf";
+    for (const TextCase& c : text_cases(line_end)) {
+      SECTION(name + " " + c.format) {
+        check_tetrahedron(rsym::read_mesh(write_file(name + "_" + c.file, c.content)), c.format);
+      }
+    }
+  }
+  SECTION("CR-only OFF with blank lines, comments and the counts on the keyword line") {
+    const std::string path = write_file(
+        "cr_layout.off", "OFF 4 4 0 # counts\r\r# comment\r0 0 0\r1 0 0\r0 1 0\r0 0 1\r\r" +
+                             std::string("3 0 2 1\r3 0 1 3\r3 0 3 2\r3 1 2 3"));
+    check_tetrahedron(rsym::read_mesh(path), "off");
+  }
+  SECTION("a CR-only OBJ without an extension") {
+    const std::string path = write_file(
+        "cr_obj_without_extension",
+        "v 0 0 0\rv 1 0 0\rv 0 1 0\rv 0 0 1\rf 1 3 2\rf 1 2 4\rf 1 4 3\rf 2 3 4\r");
+    check_tetrahedron(rsym::read_mesh(path), "obj");
+  }
+}
+
 TEST_CASE("mesh_reader: coordinates up to 1e150 in magnitude are read", "[io][mesh_reader]") {
   const std::string path = write_file(
       "large.off", "OFF\n4 1 0\n0 0 0\n1e150 0 0\n0 -1e150 0\n0 0 9.99e149\n3 0 1 2\n");

@@ -208,3 +208,13 @@ TEST_CASE("mesh_reader error: coordinates beyond 1e150 in magnitude name the ver
   check_error(write_file("huge_ascii.stl", to_stl_ascii(shape)),
               "facet 1, vertex 2 has a coordinate of magnitude 1e+200" + beyond);
 }
+
+TEST_CASE("mesh_reader error: CR-only line ends give the file's line numbers",
+          "[io][mesh_reader][errors]") {
+  check_error(write_file("cr_word.off", "OFF\r4 1 0\r0 0 0\r1 zero 0\r0 1 0\r0 0 1\r3 0 1 2\r"),
+              "line 4: vertex 1: coordinate 'zero' is not a number");
+  check_error(write_file("cr_blank_lines.obj", "v 0 0 0\r\rv 1 0 0\rv 0 1 0\rf 1 2 x\r"),
+              "line 5: face 1: vertex index 'x' is not a number");
+  check_error(write_file("cr_short.off", "OFF\r4 4 0\r0 0 0\r1 0 0\r"),
+              "truncated: the header says 4 vertices but the file ends after 2");
+}
