@@ -94,7 +94,16 @@ MeshReadResult read_stl_binary(std::string_view data, const ErrorReporter& error
                 str(static_cast<long long>(needed)) + " bytes) but the file has " +
                 str(static_cast<long long>(data.size())) + " bytes");
   }
-  // Bytes after the last triangle (padding some exporters add) are ignored.
+  // Fewer than 50 bytes after the last triangle (padding some exporters add) are ignored; a
+  // whole triangle record or more means the header's count and the file disagree, and
+  // reading only the counted triangles would silently drop the rest.
+  const std::uint64_t held = (data.size() - kStlHeaderBytes) / kStlTriangleBytes;
+  if (held != triangle_count) {
+    errors.fail("the binary STL header says " + str(static_cast<long long>(triangle_count)) +
+                " triangles but the file's " + str(static_cast<long long>(data.size())) +
+                " bytes hold " + str(static_cast<long long>(held)) +
+                " (84-byte header, 50 bytes per triangle)");
+  }
   MeshBuilder builder;
   builder.reserve(triangle_count / 2, triangle_count);
   StlVertexMerger merger(builder);

@@ -361,3 +361,13 @@ TEST_CASE("mesh_reader: coordinates up to 1e150 in magnitude are read", "[io][me
   CHECK(result.mesh.vertices(3, 2) == 9.99e149);
 }
 
+TEST_CASE("mesh_reader: a binary STL with fewer than 50 bytes of padding is read",
+          "[io][mesh_reader]") {
+  for (const size_t padding : {1, 49}) {
+    const std::string stl = to_stl_binary(quad_cube()) + std::string(padding, '\0');
+    const auto result =
+        rsym::read_mesh(write_file("padded_" + std::to_string(padding) + ".stl", stl));
+    CHECK(result.format == "stl-binary");
+    check_geometry(result, {8, 12, 6.0, 1.0});
+  }
+}

@@ -218,3 +218,18 @@ TEST_CASE("mesh_reader error: CR-only line ends give the file's line numbers",
   check_error(write_file("cr_short.off", "OFF\r4 4 0\r0 0 0\r1 0 0\r"),
               "truncated: the header says 4 vertices but the file ends after 2");
 }
+
+TEST_CASE("mesh_reader error: a binary STL whose size disagrees with its triangle count",
+          "[io][mesh_reader][errors]") {
+  // 12 triangles (684 bytes) under a header that counts 6.
+  std::string stl = to_stl_binary(quad_cube());
+  stl[80] = 6;
+  check_error(write_file("half_count.stl", stl),
+              "the binary STL header says 6 triangles but the file's 684 bytes hold 12 "
+              "(84-byte header, 50 bytes per triangle)");
+  stl[80] = 0;
+  check_error(write_file("zero_count.stl", stl), "header says 0 triangles but the file's 684");
+  // One whole record more than the count is no longer padding.
+  check_error(write_file("extra_record.stl", to_stl_binary(quad_cube()) + std::string(50, '\0')),
+              "the binary STL header says 12 triangles but the file's 734 bytes hold 13");
+}
