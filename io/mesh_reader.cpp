@@ -55,16 +55,21 @@ std::string read_whole_file(const std::string& path, const ErrorReporter& errors
 
 enum class Format { Off, Obj, Ply, StlAscii, StlBinary };
 
-// The first whitespace-separated word of the file (after a UTF-8 byte order mark).
-std::string_view first_word(std::string_view data) {
+// The file's text without a leading UTF-8 byte order mark, which some editors on Windows write.
+std::string_view without_byte_order_mark(std::string_view data) {
   if (data.substr(0, 3) == "\xEF\xBB\xBF") data.remove_prefix(3);
+  return data;
+}
+
+// The first whitespace-separated word of `text`.
+std::string_view first_word(std::string_view text) {
   size_t start = 0;
-  while (start < data.size() && (is_blank(data[start]) || data[start] == '\n')) ++start;
+  while (start < text.size() && (is_blank(text[start]) || text[start] == '\n')) ++start;
   size_t end = start;
-  while (end < data.size() && end - start < 64 && !is_blank(data[end]) && data[end] != '\n') {
+  while (end < text.size() && end - start < 64 && !is_blank(text[end]) && text[end] != '\n') {
     ++end;
   }
-  return data.substr(start, end - start);
+  return text.substr(start, end - start);
 }
 
 std::string lowercase_extension(const std::string& path) {
@@ -73,12 +78,14 @@ std::string lowercase_extension(const std::string& path) {
   return extension;
 }
 
-Format choose_format(std::string_view data, const std::string& path, const ErrorReporter& errors) {
+// data: the whole file; text: the same without a leading byte order mark.
+Format choose_format(std::string_view data, std::string_view text, const std::string& path,
+                     const ErrorReporter& errors) {
   // Decided first: a binary STL's 80-byte header may start with "solid" like an ASCII one.
   if (has_binary_stl_size(data)) return Format::StlBinary;
   const std::string_view head = data.substr(0, 4096);
   const bool head_is_binary = head.find('\0') != std::string_view::npos;
-  const std::string_view word = first_word(data);
+  const std::string_view word = first_word(text);
   if (word.empty()) errors.fail("empty file (only blank space)");
   if (equals_ignoring_case(word, "ply")) return Format::Ply;
   if (looks_like_off_keyword(word)) return Format::Off;
@@ -97,7 +104,7 @@ Format choose_format(std::string_view data, const std::string& path, const Error
     errors.fail("unknown format: binary content that is neither PLY nor STL");
   }
   if (extension == ".off") return Format::Off;  // OFF without its optional keyword
-  if (extension == ".obj" || looks_like_obj(data)) return Format::Obj;
+  if (extension == ".obj" || looks_like_obj(text)) return Format::Obj;
   errors.fail("unknown format (the content is not OFF, OBJ, PLY or STL)");
 }
 
@@ -108,15 +115,18 @@ MeshReadResult read_mesh(const std::string& path) {
   const std::string content = read_whole_file(path, errors);
   if (content.empty()) errors.fail("empty file (0 bytes)");
   const std::string_view data(content);
-  switch (choose_format(data, path, errors)) {
+  // Text formats (and the text header of a binary PLY) are read without the byte order mark;
+  // a binary STL's 80-byte header is free-form, so it is read as it is.
+  const std::string_view text = without_byte_order_mark(data);
+  switch (choose_format(data, text, path, errors)) {
     case Format::Off:
-      return read_off(data, errors);
+      return read_off(text, errors);
     case Format::Obj:
-      return read_obj(data, errors);
+      return read_obj(text, errors);
     case Format::Ply:
-      return read_ply(data, errors);
+      return read_ply(text, errors);
     case Format::StlAscii:
-      return read_stl_ascii(data, errors);
+      return read_stl_ascii(text, errors);
     case Format::StlBinary:
       return read_stl_binary(data, errors);
   }

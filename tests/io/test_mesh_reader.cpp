@@ -324,6 +324,34 @@ void check_tetrahedron(const rsym::MeshReadResult& result, const std::string& fo
 
 }  // namespace
 
+TEST_CASE("mesh_reader: a UTF-8 byte order mark is skipped in every text format",
+          "[io][mesh_reader]") {
+  const std::string bom = "\xEF\xBB\xBF";
+  for (const TextCase& c : text_cases("\n")) {
+    SECTION(c.format) {
+      check_tetrahedron(rsym::read_mesh(write_file("bom_" + c.file, bom + c.content)), c.format);
+    }
+  }
+  SECTION("OBJ whose first line is a vertex, without an extension") {
+    // The first vertex must not be lost to the mark, nor the format to the missing extension.
+    const std::string path =
+        write_file("bom_obj_without_extension", bom + "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n" +
+                                                    "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    check_tetrahedron(rsym::read_mesh(path), "obj");
+  }
+  SECTION("OFF without an extension, and a file that is only the mark") {
+    check_tetrahedron(rsym::read_mesh(write_file("bom_off", bom + to_off(tetrahedron()))), "off");
+    check_error(write_file("only_bom.off", bom + "\n"), "empty file");
+  }
+  SECTION("a binary STL header starting with the mark's bytes stays binary") {
+    std::string stl = to_stl_binary(tetrahedron());
+    stl.replace(0, 3, bom);
+    const auto result = rsym::read_mesh(write_file("bom_binary.stl", stl));
+    CHECK(result.format == "stl-binary");
+    check_geometry(result, kTetrahedron);
+  }
+}
+
 TEST_CASE("mesh_reader: CR, CRLF and LF line ends read the same in every text format",
           "[io][mesh_reader]") {
   for (const std::string line_end : {"\r", "\r\n", "\n", "\r\r\n"}) {
