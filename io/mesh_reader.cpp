@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -23,13 +24,49 @@ using namespace mesh_reading;
 
 namespace {
 
+// The largest mesh file read_mesh() reads (2 GiB). The whole file is held in memory, so this
+// bounds what a wrong path (a disk image, a huge log) can take; the meshes rsym works on are
+// far smaller (a 2 GiB binary STL holds 43 million triangles).
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 31;
+
+std::string size_limit_text() {
+  return str(static_cast<long long>(kMaxMeshFileBytes)) + " bytes (2 GiB)";
+}
+
+// How a file that is not regular is named in messages.
+const char* file_type_name(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::fifo:
+      return "a FIFO";
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "of an unknown type";
+  }
+}
+
 std::string read_whole_file(const std::string& path, const ErrorReporter& errors) {
   namespace fs = std::filesystem;
+  // The path is only stat()ed until it is known to be a regular file: opening a FIFO blocks
+  // until a writer appears, and a device such as /dev/zero never ends.
   std::error_code status_error;
   const fs::file_status status = fs::status(path, status_error);
   if (status.type() == fs::file_type::not_found) errors.fail("no such file");
   if (status_error) errors.fail("cannot be read: " + status_error.message());
   if (status.type() == fs::file_type::directory) errors.fail("is a directory, not a mesh file");
+  if (status.type() != fs::file_type::regular) {
+    errors.fail(std::string("not a regular file (") + file_type_name(status.type()) + ")");
+  }
+  std::error_code size_error;
+  const std::uintmax_t expected_size = fs::file_size(path, size_error);
+  if (!size_error && expected_size > kMaxMeshFileBytes) {
+    errors.fail("the file has " + str(static_cast<long long>(expected_size)) +
+                " bytes, more than the limit of " + size_limit_text());
+  }
 
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
@@ -40,13 +77,17 @@ std::string read_whole_file(const std::string& path, const ErrorReporter& errors
     errors.fail(std::string("cannot be opened: ") + std::strerror(open_error));
   }
   std::string content;
-  std::error_code size_error;
-  const auto expected_size = fs::file_size(path, size_error);
   if (!size_error) content.reserve(expected_size);
-  // Chunked so that files whose size is not known up front (pipes) are read too.
+  // Chunked and bounded again while reading: a regular file may hold more than its size says
+  // (files in /proc say 0 bytes) or grow while it is read.
   char chunk[1 << 16];
   size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof(chunk), file.get())) > 0) content.append(chunk, got);
+  while ((got = std::fread(chunk, 1, sizeof(chunk), file.get())) > 0) {
+    if (content.size() + got > kMaxMeshFileBytes) {
+      errors.fail("the file holds more than the limit of " + size_limit_text());
+    }
+    content.append(chunk, got);
+  }
   if (std::ferror(file.get())) {
     errors.fail(std::string("cannot be read: ") + std::strerror(errno));
   }

@@ -2,10 +2,12 @@
 // binary), all returned as one TriangleMesh.
 //
 // The readers check the file, not the surface: every problem that makes the file unreadable
-// (missing, truncated, non-numeric, NaN/Inf coordinates, face indices out of range, faces with
-// fewer than 3 corners, no faces) is an InvalidInputException. Topology (zero-area faces,
-// repeated corners, non-manifold edges, orientation, isolated vertices) is left to
-// validate_and_orient(), which sees the TriangleMesh exactly as the file describes it.
+// (missing, not a regular file, larger than 2 GiB, truncated, non-numeric, NaN/Inf coordinates
+// or coordinates beyond 1e150 in magnitude, face indices out of range, faces with fewer than 3
+// corners, no faces, a binary STL whose triangle count disagrees with its size) is an
+// InvalidInputException. Topology (zero-area faces, repeated corners, non-manifold edges,
+// orientation, isolated vertices) is left to validate_and_orient(), which sees the
+// TriangleMesh exactly as the file describes it.
 #pragma once
 
 #include <string>
@@ -27,11 +29,11 @@ struct MeshReadResult {
   int polygons_triangulated = 0;
 };
 
-// Reads the mesh file at `path` (any of the formats above). The format is chosen from the
-// content first ("OFF"/"COFF"/"NOFF" keyword, "ply" magic, "solid" followed by "facet",
-// a binary STL whose size is exactly 84 + 50 * triangle count even if its header starts with
-// "solid") and from the extension (.off .obj .ply .stl) only when the content is not
-// conclusive.
+// Reads the mesh file at `path` (any of the formats above). Text may start with a UTF-8 byte
+// order mark and may end its lines with LF, CRLF or CR. The format is chosen from the content
+// first ("OFF"/"COFF"/"NOFF" keyword, "ply" magic, "solid" followed by "facet", a binary STL
+// whose size is exactly 84 + 50 * triangle count even if its header starts with "solid") and
+// from the extension (.off .obj .ply .stl) only when the content is not conclusive.
 //
 // Polygons are triangulated by ear clipping in their best-fit (Newell) plane
 // (kernels/polygon_triangulation.h), so non-convex planar polygons get triangles inside the

@@ -2,10 +2,16 @@
 // "<path>: <problem>" one-line message.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <string>
 
 #include "io/mesh_reader.h"
@@ -232,4 +238,61 @@ TEST_CASE("mesh_reader error: a binary STL whose size disagrees with its triangl
   // One whole record more than the count is no longer padding.
   check_error(write_file("extra_record.stl", to_stl_binary(quad_cube()) + std::string(50, '\0')),
               "the binary STL header says 12 triangles but the file's 734 bytes hold 13");
+}
+
+namespace {
+
+// Creates the FIFO `name` in the scratch directory and returns its path.
+std::string make_fifo(const std::string& name) {
+  const std::string path = (scratch_directory() / name).string();
+  REQUIRE(mkfifo(path.c_str(), 0600) == 0);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("mesh_reader error: a FIFO is refused without being opened",
+          "[io][mesh_reader][errors]") {
+  const std::string path = make_fifo("pipe.off");
+  // Opening a FIFO blocks until a writer appears, so read_mesh runs on another thread; should
+  // it block, the test opens the write end itself (which releases the reader) and fails.
+  auto message = std::async(std::launch::async, [&path] { return error_of(path); });
+  if (message.wait_for(std::chrono::seconds(10)) == std::future_status::timeout) {
+    const int writer = open(path.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer >= 0) close(writer);
+    FAIL("read_mesh opened the FIFO and blocked");
+  }
+  const std::string text = message.get();
+  INFO("message: " << text);
+  CHECK(text == path + ": not a regular file (a FIFO)");
+}
+
+TEST_CASE("mesh_reader error: a character device is refused", "[io][mesh_reader][errors]") {
+  // /dev/null rather than /dev/zero: should the check fail, reading it ends at once.
+  if (!fs::exists("/dev/null")) {
+    WARN("skipped: no /dev/null");
+    return;
+  }
+  check_error("/dev/null", "not a regular file (a character device)");
+}
+
+TEST_CASE("mesh_reader error: a file larger than 2 GiB is refused before it is read",
+          "[io][mesh_reader][errors]") {
+  // Sparse: ftruncate allocates no blocks, so the file costs no disk space.
+  const std::string path = (scratch_directory() / "huge_sparse.stl").string();
+  const int file = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  REQUIRE(file >= 0);
+  const off_t size = (off_t{1} << 31) + 1;  // kMaxMeshFileBytes of mesh_reader.cpp, plus 1
+  const bool made = ftruncate(file, size) == 0;
+  close(file);
+  if (!made) {
+    WARN("skipped: this file system cannot make a sparse file of 2 GiB");
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  check_error(path,
+              "the file has 2147483649 bytes, more than the limit of 2147483648 bytes (2 GiB)");
+  // Refused from its size alone: reading 2 GiB of zeros would take far longer.
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));
+  fs::remove(path);
 }
