@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -23,13 +24,49 @@ using namespace mesh_reading;
 
 namespace {
 
+// The largest mesh file read_mesh() reads (2 GiB). The whole file is held in memory, so this
+// bounds what a wrong path (a disk image, a huge log) can take; the meshes rsym works on are
+// far smaller (a 2 GiB binary STL holds 43 million triangles).
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 31;
+
+std::string size_limit_text() {
+  return str(static_cast<long long>(kMaxMeshFileBytes)) + " bytes (2 GiB)";
+}
+
+// How a file that is not regular is named in messages.
+const char* file_type_name(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::fifo:
+      return "a FIFO";
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "of an unknown type";
+  }
+}
+
 std::string read_whole_file(const std::string& path, const ErrorReporter& errors) {
   namespace fs = std::filesystem;
+  // The path is only stat()ed until it is known to be a regular file: opening a FIFO blocks
+  // until a writer appears, and a device such as /dev/zero never ends.
   std::error_code status_error;
   const fs::file_status status = fs::status(path, status_error);
   if (status.type() == fs::file_type::not_found) errors.fail("no such file");
   if (status_error) errors.fail("cannot be read: " + status_error.message());
   if (status.type() == fs::file_type::directory) errors.fail("is a directory, not a mesh file");
+  if (status.type() != fs::file_type::regular) {
+    errors.fail(std::string("not a regular file (") + file_type_name(status.type()) + ")");
+  }
+  std::error_code size_error;
+  const std::uintmax_t expected_size = fs::file_size(path, size_error);
+  if (!size_error && expected_size > kMaxMeshFileBytes) {
+    errors.fail("the file has " + str(static_cast<long long>(expected_size)) +
+                " bytes, more than the limit of " + size_limit_text());
+  }
 
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
@@ -40,13 +77,17 @@ std::string read_whole_file(const std::string& path, const ErrorReporter& errors
     errors.fail(std::string("cannot be opened: ") + std::strerror(open_error));
   }
   std::string content;
-  std::error_code size_error;
-  const auto expected_size = fs::file_size(path, size_error);
   if (!size_error) content.reserve(expected_size);
-  // Chunked so that files whose size is not known up front (pipes) are read too.
+  // Chunked and bounded again while reading: a regular file may hold more than its size says
+  // (files in /proc say 0 bytes) or grow while it is read.
   char chunk[1 << 16];
   size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof(chunk), file.get())) > 0) content.append(chunk, got);
+  while ((got = std::fread(chunk, 1, sizeof(chunk), file.get())) > 0) {
+    if (content.size() + got > kMaxMeshFileBytes) {
+      errors.fail("the file holds more than the limit of " + size_limit_text());
+    }
+    content.append(chunk, got);
+  }
   if (std::ferror(file.get())) {
     errors.fail(std::string("cannot be read: ") + std::strerror(errno));
   }
@@ -55,16 +96,21 @@ std::string read_whole_file(const std::string& path, const ErrorReporter& errors
 
 enum class Format { Off, Obj, Ply, StlAscii, StlBinary };
 
-// The first whitespace-separated word of the file (after a UTF-8 byte order mark).
-std::string_view first_word(std::string_view data) {
+// The file's text without a leading UTF-8 byte order mark, which some editors on Windows write.
+std::string_view without_byte_order_mark(std::string_view data) {
   if (data.substr(0, 3) == "\xEF\xBB\xBF") data.remove_prefix(3);
+  return data;
+}
+
+// The first whitespace-separated word of `text`.
+std::string_view first_word(std::string_view text) {
   size_t start = 0;
-  while (start < data.size() && (is_blank(data[start]) || data[start] == '\n')) ++start;
+  while (start < text.size() && (is_blank(text[start]) || text[start] == '\n')) ++start;
   size_t end = start;
-  while (end < data.size() && end - start < 64 && !is_blank(data[end]) && data[end] != '\n') {
+  while (end < text.size() && end - start < 64 && !is_blank(text[end]) && text[end] != '\n') {
     ++end;
   }
-  return data.substr(start, end - start);
+  return text.substr(start, end - start);
 }
 
 std::string lowercase_extension(const std::string& path) {
@@ -73,12 +119,14 @@ std::string lowercase_extension(const std::string& path) {
   return extension;
 }
 
-Format choose_format(std::string_view data, const std::string& path, const ErrorReporter& errors) {
+// data: the whole file; text: the same without a leading byte order mark.
+Format choose_format(std::string_view data, std::string_view text, const std::string& path,
+                     const ErrorReporter& errors) {
   // Decided first: a binary STL's 80-byte header may start with "solid" like an ASCII one.
   if (has_binary_stl_size(data)) return Format::StlBinary;
   const std::string_view head = data.substr(0, 4096);
   const bool head_is_binary = head.find('\0') != std::string_view::npos;
-  const std::string_view word = first_word(data);
+  const std::string_view word = first_word(text);
   if (word.empty()) errors.fail("empty file (only blank space)");
   if (equals_ignoring_case(word, "ply")) return Format::Ply;
   if (looks_like_off_keyword(word)) return Format::Off;
@@ -97,7 +145,7 @@ Format choose_format(std::string_view data, const std::string& path, const Error
     errors.fail("unknown format: binary content that is neither PLY nor STL");
   }
   if (extension == ".off") return Format::Off;  // OFF without its optional keyword
-  if (extension == ".obj" || looks_like_obj(data)) return Format::Obj;
+  if (extension == ".obj" || looks_like_obj(text)) return Format::Obj;
   errors.fail("unknown format (the content is not OFF, OBJ, PLY or STL)");
 }
 
@@ -108,15 +156,18 @@ MeshReadResult read_mesh(const std::string& path) {
   const std::string content = read_whole_file(path, errors);
   if (content.empty()) errors.fail("empty file (0 bytes)");
   const std::string_view data(content);
-  switch (choose_format(data, path, errors)) {
+  // Text formats (and the text header of a binary PLY) are read without the byte order mark;
+  // a binary STL's 80-byte header is free-form, so it is read as it is.
+  const std::string_view text = without_byte_order_mark(data);
+  switch (choose_format(data, text, path, errors)) {
     case Format::Off:
-      return read_off(data, errors);
+      return read_off(text, errors);
     case Format::Obj:
-      return read_obj(data, errors);
+      return read_obj(text, errors);
     case Format::Ply:
-      return read_ply(data, errors);
+      return read_ply(text, errors);
     case Format::StlAscii:
-      return read_stl_ascii(data, errors);
+      return read_stl_ascii(text, errors);
     case Format::StlBinary:
       return read_stl_binary(data, errors);
   }

@@ -94,7 +94,16 @@ MeshReadResult read_stl_binary(std::string_view data, const ErrorReporter& error
                 str(static_cast<long long>(needed)) + " bytes) but the file has " +
                 str(static_cast<long long>(data.size())) + " bytes");
   }
-  // Bytes after the last triangle (padding some exporters add) are ignored.
+  // Fewer than 50 bytes after the last triangle (padding some exporters add) are ignored; a
+  // whole triangle record or more means the header's count and the file disagree, and
+  // reading only the counted triangles would silently drop the rest.
+  const std::uint64_t held = (data.size() - kStlHeaderBytes) / kStlTriangleBytes;
+  if (held != triangle_count) {
+    errors.fail("the binary STL header says " + str(static_cast<long long>(triangle_count)) +
+                " triangles but the file's " + str(static_cast<long long>(data.size())) +
+                " bytes hold " + str(static_cast<long long>(held)) +
+                " (84-byte header, 50 bytes per triangle)");
+  }
   MeshBuilder builder;
   builder.reserve(triangle_count / 2, triangle_count);
   StlVertexMerger merger(builder);
@@ -107,9 +116,9 @@ MeshReadResult read_stl_binary(std::string_view data, const ErrorReporter& error
       for (int axis = 0; axis < 3; ++axis) {
         xyz[axis] = little_endian_float(corner_bytes + 12 * corner + 4 * axis);
       }
-      if (const char* kind = non_finite_kind(xyz)) {
+      if (!coordinates_usable(xyz)) {
         errors.fail("facet " + str(static_cast<long long>(triangle)) + ", vertex " + str(corner) +
-                    " has " + kind);
+                    " has " + coordinate_problem(xyz));
       }
       corners[corner] = merger.id_of(xyz);
     }
@@ -153,8 +162,8 @@ MeshReadResult read_stl_ascii(std::string_view text, const ErrorReporter& errors
                               vertex() + ": coordinate " + quote_token(token) + " is not a number");
         }
       }
-      if (const char* kind = non_finite_kind(xyz)) {
-        errors.fail_at_line(line, vertex() + " has " + kind);
+      if (!coordinates_usable(xyz)) {
+        errors.fail_at_line(line, vertex() + " has " + coordinate_problem(xyz));
       }
       corners.push_back(merger.id_of(xyz));
     } else if (equals_ignoring_case(keyword, "endfacet")) {

@@ -2,10 +2,16 @@
 // "<path>: <problem>" one-line message.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <string>
 
 #include "io/mesh_reader.h"
@@ -188,4 +194,105 @@ TEST_CASE("mesh_reader error: vertices but no faces", "[io][mesh_reader][errors]
               "the file has 3 vertices but no faces");
   check_error(write_file("nothing.off", "OFF\n0 0 0\n"), "no vertices");
   check_error(write_file("empty_solid.stl", "solid s\nendsolid s\n"), "no vertices");
+}
+
+TEST_CASE("mesh_reader error: coordinates beyond 1e150 in magnitude name the vertex",
+          "[io][mesh_reader][errors]") {
+  const std::string beyond = ", beyond what rsym can compute with (|x| <= 1e150)";
+  check_error(write_file("huge.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1e300\n3 0 1 2\n"),
+              "line 6: vertex 3 has a coordinate of magnitude 1e+300" + beyond);
+  check_error(write_file("huge.obj", "v 0 0 0\nv -2.5e151 0 0\nv 0 1 0\nf 1 2 3\n"),
+              "line 2: vertex 2 has a coordinate of magnitude 2.5e+151" + beyond);
+  check_error(write_file("huge_ascii.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n0 1.01e150 0\n"),
+              "vertex 0 has a coordinate of magnitude 1.01e+150" + beyond);
+  Shape shape = tetrahedron();
+  shape.vertices[3][2] = -1e200;  // z is a double in the binary PLY
+  check_error(write_file("huge_be.ply", to_ply_binary(shape, true)),
+              "vertex 3 has a coordinate of magnitude 1e+200" + beyond);
+  check_error(write_file("huge_ascii.stl", to_stl_ascii(shape)),
+              "facet 1, vertex 2 has a coordinate of magnitude 1e+200" + beyond);
+}
+
+TEST_CASE("mesh_reader error: CR-only line ends give the file's line numbers",
+          "[io][mesh_reader][errors]") {
+  check_error(write_file("cr_word.off", "OFF\r4 1 0\r0 0 0\r1 zero 0\r0 1 0\r0 0 1\r3 0 1 2\r"),
+              "line 4: vertex 1: coordinate 'zero' is not a number");
+  check_error(write_file("cr_blank_lines.obj", "v 0 0 0\r\rv 1 0 0\rv 0 1 0\rf 1 2 x\r"),
+              "line 5: face 1: vertex index 'x' is not a number");
+  check_error(write_file("cr_short.off", "OFF\r4 4 0\r0 0 0\r1 0 0\r"),
+              "truncated: the header says 4 vertices but the file ends after 2");
+}
+
+TEST_CASE("mesh_reader error: a binary STL whose size disagrees with its triangle count",
+          "[io][mesh_reader][errors]") {
+  // 12 triangles (684 bytes) under a header that counts 6.
+  std::string stl = to_stl_binary(quad_cube());
+  stl[80] = 6;
+  check_error(write_file("half_count.stl", stl),
+              "the binary STL header says 6 triangles but the file's 684 bytes hold 12 "
+              "(84-byte header, 50 bytes per triangle)");
+  stl[80] = 0;
+  check_error(write_file("zero_count.stl", stl), "header says 0 triangles but the file's 684");
+  // One whole record more than the count is no longer padding.
+  check_error(write_file("extra_record.stl", to_stl_binary(quad_cube()) + std::string(50, '\0')),
+              "the binary STL header says 12 triangles but the file's 734 bytes hold 13");
+}
+
+namespace {
+
+// Creates the FIFO `name` in the scratch directory and returns its path.
+std::string make_fifo(const std::string& name) {
+  const std::string path = (scratch_directory() / name).string();
+  REQUIRE(mkfifo(path.c_str(), 0600) == 0);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("mesh_reader error: a FIFO is refused without being opened",
+          "[io][mesh_reader][errors]") {
+  const std::string path = make_fifo("pipe.off");
+  // Opening a FIFO blocks until a writer appears, so read_mesh runs on another thread; should
+  // it block, the test opens the write end itself (which releases the reader) and fails.
+  auto message = std::async(std::launch::async, [&path] { return error_of(path); });
+  if (message.wait_for(std::chrono::seconds(10)) == std::future_status::timeout) {
+    const int writer = open(path.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer >= 0) close(writer);
+    FAIL("read_mesh opened the FIFO and blocked");
+  }
+  const std::string text = message.get();
+  INFO("message: " << text);
+  CHECK(text == path + ": not a regular file (a FIFO)");
+}
+
+TEST_CASE("mesh_reader error: a character device is refused", "[io][mesh_reader][errors]") {
+  // /dev/null rather than /dev/zero: should the check fail, reading it ends at once.
+  if (!fs::exists("/dev/null")) {
+    WARN("skipped: no /dev/null");
+    return;
+  }
+  check_error("/dev/null", "not a regular file (a character device)");
+}
+
+TEST_CASE("mesh_reader error: a file larger than 2 GiB is refused before it is read",
+          "[io][mesh_reader][errors]") {
+  // Sparse: ftruncate allocates no blocks, so the file costs no disk space.
+  const std::string path = (scratch_directory() / "huge_sparse.stl").string();
+  const int file = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  REQUIRE(file >= 0);
+  const off_t size = (off_t{1} << 31) + 1;  // kMaxMeshFileBytes of mesh_reader.cpp, plus 1
+  const bool made = ftruncate(file, size) == 0;
+  close(file);
+  if (!made) {
+    WARN("skipped: this file system cannot make a sparse file of 2 GiB");
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  check_error(path,
+              "the file has 2147483649 bytes, more than the limit of 2147483648 bytes (2 GiB)");
+  // Refused from its size alone: reading 2 GiB of zeros would take far longer.
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));
+  fs::remove(path);
 }
