@@ -35,8 +35,9 @@
 
 #include "io/mesh_preparation.h"
 #include "io/mesh_reader.h"
+#include "kernels/angles.h"
 #include "kernels/halfedge_mesh.h"
-#include "kernels/local_geodesics.h"
+#include "kernels/geodesic_table.h"
 #include "tests/support/cgal_reference.h"
 
 #ifndef RSYM_BENCH_DEFAULT_MESH
@@ -45,7 +46,7 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rsym::kPi;
 constexpr double kTargetArea = 100.0;              // Section 5
 constexpr double kHeatTimeBudgetSeconds = 600.0;   // beyond this the Heat method is sampled
 constexpr int kHeatProbeSources = 10;              // solves timed to predict the full run
@@ -185,8 +186,15 @@ TableTiming time_rsym_table(const rsym::HalfedgeMesh& mesh, const std::vector<in
 }
 
 bool tables_identical(const rsym::GeodesicTable& a, const rsym::GeodesicTable& b) {
-  return a.offsets == b.offsets && a.neighbor == b.neighbor && a.distance == b.distance &&
-         a.angle == b.angle;
+  if (a.num_rows() != b.num_rows()) return false;
+  for (int i = 0; i < a.num_rows(); ++i) {
+    const rsym::GeodesicTable::Row &x = a.row(i), &y = b.row(i);
+    if (x.size() != y.size() || !std::equal(x.neighbor.begin(), x.neighbor.end(), y.neighbor.begin()) ||
+        !std::equal(x.distance.begin(), x.distance.end(), y.distance.begin()) ||
+        !std::equal(x.angle.begin(), x.angle.end(), y.angle.begin()))
+      return false;
+  }
+  return true;
 }
 
 struct HeatTiming {
@@ -255,10 +263,8 @@ AccuracySummary measure_accuracy(const rsym::HalfedgeMesh& mesh,
     // Sources at the middle of num_sources equal blocks of the vertex numbering.
     const int source =
         static_cast<int>((2LL * j + 1) * num_vertices / (2LL * num_sources));
-    const std::int64_t row_begin = table.offsets[source];
-    const std::int64_t row_end = table.offsets[source + 1];
-    for (std::int64_t e = row_begin; e < row_end; ++e)
-      rsym_entry_of_vertex[table.neighbor[e]] = static_cast<int>(e - row_begin);
+    const rsym::GeodesicTable::Row& row = table.row(source);
+    for (std::size_t e = 0; e < row.size(); ++e) rsym_entry_of_vertex[row.neighbor[e]] = static_cast<int>(e);
 
     const std::vector<double> heat_distance = heat.from_vertex(source);
     std::vector<int> targets;
@@ -283,18 +289,18 @@ AccuracySummary measure_accuracy(const rsym::HalfedgeMesh& mesh,
       }
       if (exact_distance < minimum_distance) continue;
       if (rsym_entry >= 0) {
-        const std::int64_t e = row_begin + rsym_entry;
-        summary.rsym_relative_error.push_back(std::abs(table.distance[e] - exact_distance) /
+        const int e = rsym_entry;
+        summary.rsym_relative_error.push_back(std::abs(row.distance[e] - exact_distance) /
                                               exact_distance);
         const double exact_angle = mesh.tangent_angle_of_vector(source, exact.first_direction[t]);
         summary.rsym_direction_error_degrees.push_back(
-            std::abs(wrapped_angle(table.angle[e] - exact_angle)) * 180.0 / kPi);
+            std::abs(wrapped_angle(row.angle[e] - exact_angle)) * 180.0 / kPi);
       }
       if (in_heat_table)
         summary.heat_relative_error.push_back(std::abs(heat_distance[k] - exact_distance) /
                                               exact_distance);
     }
-    for (std::int64_t e = row_begin; e < row_end; ++e) rsym_entry_of_vertex[table.neighbor[e]] = -1;
+    for (std::size_t e = 0; e < row.size(); ++e) rsym_entry_of_vertex[row.neighbor[e]] = -1;
   }
   return summary;
 }
@@ -350,7 +356,7 @@ int main(int argc, char** argv) {
     const int all_threads = tbb::info::default_concurrency();
     const TableTiming rsym_one = time_rsym_table(mesh, samples, table_radius, 1);
     const TableTiming rsym_all = time_rsym_table(mesh, samples, table_radius, all_threads);
-    const double nnz = static_cast<double>(rsym_one.table.neighbor.size());
+    const double nnz = static_cast<double>(rsym_one.table.num_entries());
     const double rate_one = nnz / rsym_one.seconds;
     const double rate_all_per_core = nnz / (rsym_all.seconds * all_threads);
     const double parallel_efficiency = rsym_one.seconds / (all_threads * rsym_all.seconds);

@@ -28,6 +28,7 @@
 #include <tbb/global_control.h>
 
 #include "io/mesh_reader.h"
+#include "kernels/angles.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
@@ -41,7 +42,7 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
+using rsym::kPi;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();

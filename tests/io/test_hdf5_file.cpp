@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/hdf5_file.h"
+#include "kernels/angles.h"
 #include "kernels/errors.h"
 
 namespace fs = std::filesystem;
@@ -72,7 +73,8 @@ std::string message_of(F&& f) {
   return "";
 }
 
-constexpr double kPi = 3.14159265358979323846;
+using rsym::kPi;
+
 
 bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == std::string::npos; }
 

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <tbb/global_control.h>
 
+#include "kernels/angles.h"
 #include "kernels/discrete_candidates.h"
 #include "kernels/errors.h"
 #include "kernels/geodesic_ring_profile.h"
@@ -30,7 +31,6 @@ using rsym::testing::mesh_area;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 
 double wrap(double a) {

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <tbb/global_control.h>
 
+#include "kernels/angles.h"
 #include "kernels/errors.h"
 #include "kernels/geodesic_table.h"
 #include "kernels/mesh_validation.h"
@@ -27,7 +28,6 @@ using namespace rsym;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const double kR = std::sqrt(100.0 / kPi);
 const double kRt = 0.2 * kR;  // 2 r with r = 0.1 R
 

@@ -17,13 +17,14 @@
 
 #include <Eigen/Geometry>
 
+#include "kernels/angles.h"
 #include "kernels/implicit_surface.h"
 #include "kernels/primitive_shapes.h"
 #include "kernels/triangle_mesh.h"
 
 namespace rsym::testing {
 
-constexpr double kPi = 3.14159265358979323846;
+using rsym::kPi;
 
 struct MeshStats {
   int V = 0, E = 0, F = 0;
