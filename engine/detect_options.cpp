@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_checks.h"
+
 namespace rsym {
 namespace {
 
@@ -25,7 +27,8 @@ void add_option(CLI::App& command, DetectParameters& parameters, const Field& fi
   if (field.integer) option = command.add_option(field.flag, parameters.*field.integer, field.help);
   if (field.unsigned_integer)
     option = command.add_option(field.flag, parameters.*field.unsigned_integer, field.help);
-  if (field.real) option->check(CLI::Range(field.min, field.max));
+  if (field.real) option->check(finite_range(field.min, field.max));
+  if (field.unsigned_integer) option->check(unsigned_integer_text());
   if (field.integer)
     option->check(CLI::Range(static_cast<int>(field.min), static_cast<int>(field.max)));
   if (field.show_default) option->capture_default_str();

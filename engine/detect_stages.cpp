@@ -172,6 +172,10 @@ void choose_next_wave(ShapeState& shape) {
 // Section 4.2: approximate equivalence classes from every detected pair.
 void embed_symmetries_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
+  // Growth is over, and once the writer has every row block in the file nothing reads the
+  // table's angles, directions or distance orders again: the embedding, the stage with the
+  // largest working set of a shape, runs with the neighbours and distances alone.
+  if (shape.blocks_written.load(std::memory_order_acquire) == shape.num_blocks) shape.table.keep_only_distances();
   // Pairs found by several maps repeat; the kernel deduplicates them (its image lists).
   const std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
   const SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, shape.table.num_rows());

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_checks.h"
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
 #include "io/result_file.h"
@@ -29,7 +30,7 @@ void add_reclassify_command(CLI::App& app, ReclassifyCommand& reclassify) {
       "reclassify", "Relabel slippability from the stored eigenvalues with a new threshold");
   command->add_option("results", reclassify.results_path, "rsym results file (.h5)")->required();
   command->add_option("--threshold", reclassify.threshold, "threshold on the normalized eigenvalues")
-      ->required()->check(CLI::Range(0.0, 1e6));
+      ->required()->check(finite_range(0.0, 1e6));
   reclassify.command = command;
 }
 

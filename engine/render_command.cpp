@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_checks.h"
 #include "engine/command_errors.h"
 #include "engine/vertex_fields.h"
 #include "kernels/errors.h"
@@ -251,13 +252,13 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
       ->excludes("--from");
   render->add_option("--clip-quantile", line.options.clip_quantile,
                      "sfe: the colour bar's red end is this quantile of the distances (1 = the largest)")
-      ->check(CLI::Range(0.5, 1.0))
+      ->check(finite_range(0.5, 1.0))
       ->capture_default_str();
   render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp, then renamed)")->required();
   render->add_option("--view", line.view, "camera azimuth,elevation in degrees")
       ->expected(2)
       ->delimiter(',')
-      ->check(CLI::Range(-360.0, 360.0))
+      ->check(finite_range(-360.0, 360.0))
       ->capture_default_str();
   render->add_option("--up", line.up, "axis pointing up in the picture: x, y or z")
       ->check(CLI::IsMember({"x", "y", "z"}))

@@ -112,6 +112,7 @@ bool ResultStreams::write(const WriterMessage& message, ProgressLine* progress) 
       while (slot.rows.next < shape.num_blocks && (rows_complete || slot.rows.ready.count(slot.rows.next))) {
         file.append_geodesic_block(shape.table, slot.rows.next);
         slot.rows.ready.erase(slot.rows.next++);
+        shape.blocks_written.store(slot.rows.next, std::memory_order_release);
       }
       shape.table_entries = file.geodesic_entries();
       if (message.kind != WriterMessage::kGeodesicRows && !slot.discrete_started) {

@@ -78,6 +78,7 @@ struct ShapeState {
   std::atomic<int> blocks_remaining{0};
   std::atomic<long long> rows_done{0};
   long long table_entries = 0;  // set by the writer as rows are appended
+  std::atomic<int> blocks_written{0};  // row blocks in the file (the writer counts them)
   // analyse_slippage: row s of slippage.eigenvalues is filled by the block that owns sample s
   SlippageResult slippage;
   std::vector<std::uint8_t> slippability;

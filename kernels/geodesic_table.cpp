@@ -90,6 +90,19 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
   }
 }
 
+void GeodesicTable::keep_only_distances() {
+  for (Block& b : blocks_) {
+    b.angle = std::vector<float>();
+    b.direction = std::vector<float>();
+    b.by_distance = std::vector<std::int32_t>();
+  }
+  for (Row& row : rows_) {
+    row.angle = ArrayView<float>();
+    row.direction = nullptr;
+    row.by_distance = nullptr;
+  }
+}
+
 GeodesicRow GeodesicTable::copy_row(int i) const {
   const Row& view = rows_[i];
   GeodesicRow row;

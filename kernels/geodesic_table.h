@@ -93,6 +93,11 @@ class GeodesicTable {
   const Row& operator[](int i) const { return rows_[i]; }
   // Entry index of k in row i, or -1.
   int find(int i, int k) const { return rows_[i].find(k); }
+  // Frees the angles, directions and distance orders of every row, keeping neighbours,
+  // distances and boundary distances (all the embedding needs): the rows' angle views become
+  // empty and their direction and by_distance pointers null. For the last stage of a shape,
+  // once every reader of the rest (slippage, growth, the writer) is done.
+  void keep_only_distances();
   // Row i as an owning GeodesicRow (to build a modified table from this one).
   GeodesicRow copy_row(int i) const;
 
@@ -105,7 +110,8 @@ class GeodesicTable {
   BlockEntries block_entries(int block) const;
 
   long long num_entries() const;
-  // Bytes held by the entries (not counting the per-row views).
+  // Bytes held by the entries (not counting the per-row views): kBytesPerEntry per entry,
+  // 8 after keep_only_distances.
   std::size_t entry_bytes() const;
   static constexpr std::size_t kBytesPerEntry =
       sizeof(std::int32_t) + 2 * sizeof(float) + 2 * sizeof(float) + sizeof(std::int32_t);

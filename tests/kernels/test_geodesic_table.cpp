@@ -148,3 +148,25 @@ TEST_CASE("GeodesicTable rejects rows whose arrays differ in length and blocks o
   std::vector<GeodesicRow> two(2);
   CHECK_NOTHROW(table.set_block(2, two));  // the last block holds rows 8 and 9
 }
+
+TEST_CASE("GeodesicTable::keep_only_distances keeps what the embedding reads", "[geodesic-table]") {
+  const HalfedgeMesh mesh(icosphere(1.0, 600));
+  std::vector<int> samples;
+  for (int v = 0; v < mesh.num_vertices(); v += 2) samples.push_back(v);
+  const GeodesicTable whole = compute_geodesic_table(mesh, samples, {0.6, 40});
+  GeodesicTable slim = compute_geodesic_table(mesh, samples, {0.6, 40});
+  const std::size_t before = slim.entry_bytes();
+  slim.keep_only_distances();
+  REQUIRE(slim.num_entries() == whole.num_entries());
+  CHECK(slim.entry_bytes() <= before / 3 + 64);  // 8 of the 24 bytes per entry remain
+  for (int i = 0; i < slim.num_rows(); ++i) {
+    const GeodesicTable::Row &a = whole.row(i), &b = slim.row(i);
+    REQUIRE(a.size() == b.size());
+    CHECK(std::equal(a.neighbor.begin(), a.neighbor.end(), b.neighbor.begin()));
+    CHECK(std::equal(a.distance.begin(), a.distance.end(), b.distance.begin()));
+    CHECK(b.angle.empty());
+    CHECK(b.direction == nullptr);
+    CHECK(b.by_distance == nullptr);
+    if (a.size() > 0) CHECK(slim.find(i, a.neighbor[a.size() / 2]) == whole.find(i, a.neighbor[a.size() / 2]));
+  }
+}
