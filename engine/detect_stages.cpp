@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "engine/kernel_options.h"
 #include "io/mesh_reader.h"
 #include "io/sha256.h"
@@ -175,7 +179,15 @@ void embed_symmetries_stage(ShapeState& shape) {
   // Growth is over, and once the writer has every row block in the file nothing reads the
   // table's angles, directions or distance orders again: the embedding, the stage with the
   // largest working set of a shape, runs with the neighbours and distances alone.
-  if (shape.blocks_written.load(std::memory_order_acquire) == shape.num_blocks) shape.table.keep_only_distances();
+  if (shape.blocks_written.load(std::memory_order_acquire) == shape.num_blocks) {
+    shape.table.keep_only_distances();
+    // The table's blocks are many medium-sized allocations that glibc serves from its heaps and
+    // keeps after they are freed; give the pages back so the embedding's own arrays do not
+    // stack on top of them.
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+  }
   // Pairs found by several maps repeat; the kernel deduplicates them (its image lists).
   const std::vector<SymmetricPair> pairs = std::move(shape.symmetric_pairs);
   const SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, shape.table.num_rows());
