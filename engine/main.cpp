@@ -1,5 +1,6 @@
 // The rsym command line: registers the subcommands (each in its own engine/*_command.h) and
 // dispatches to the parsed one. Exit codes are in engine/exit_codes.h and the README.
+#include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -14,44 +15,59 @@
 #include "engine/render_command.h"
 #include "engine/shapes_command.h"
 
+namespace {
+
+// One subcommand: its CLI11 app and what runs it once it is the parsed one.
+struct Subcommand {
+  CLI::App* command;
+  std::function<int()> run;
+};
+
+// Registers `object` on `app` with `add` (one of the add_*_command functions) and returns the
+// subcommand's app, which `add` stores in `object.command`.
+template <class Object, class Add>
+CLI::App* registered(CLI::App& app, Object& object, Add add) {
+  add(app, object);
+  return object.command;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  using namespace rsym;
   CLI::App app{"rsym: partial intrinsic symmetries of surfaces (r-symmetries)"};
   app.set_version_flag("--version", std::string("rsym ") + RSYM_VERSION);
   app.require_subcommand(1);
 
-  rsym::DetectCommand detect;
-  rsym::add_detect_command(app, detect);
-  rsym::BatchCommand batch;
-  rsym::add_batch_command(app, batch);
-  rsym::MergeCommand merge;
-  rsym::add_merge_command(app, merge);
-  rsym::EvalCommand eval;
-  rsym::add_eval_command(app, eval);
-  rsym::ReclassifyCommand reclassify;
-  rsym::add_reclassify_command(app, reclassify);
-  rsym::ExportCommand export_command;
-  rsym::add_export_command(app, export_command);
-  rsym::RenderCommandLine render_line;
-  CLI::App* render = rsym::add_render_subcommand(app, render_line);
-  rsym::ShapesCommand shapes;
-  rsym::add_shapes_command(app, shapes);
+  DetectCommand detect;
+  BatchCommand batch;
+  MergeCommand merge;
+  EvalCommand eval;
+  ReclassifyCommand reclassify;
+  ExportCommand export_command;
+  RenderCommandLine render_line;
+  ShapesCommand shapes;
+  const auto command_line = [&] { return joined_command_line(argc, argv); };
+  // Registered in this order, which is the order `rsym --help` lists them in.
+  const Subcommand subcommands[] = {
+      {registered(app, detect, add_detect_command), [&] { return run_detect_command(detect, command_line()); }},
+      {registered(app, batch, add_batch_command), [&] { return run_batch_command(batch, command_line()); }},
+      {registered(app, merge, add_merge_command), [&] { return run_merge_command(merge); }},
+      {registered(app, eval, add_eval_command), [&] { return run_eval_command(eval); }},
+      {registered(app, reclassify, add_reclassify_command), [&] { return run_reclassify_command(reclassify); }},
+      {registered(app, export_command, add_export_command), [&] { return run_export_command(export_command); }},
+      {add_render_subcommand(app, render_line), [&] { return run_render(render_line); }},
+      {registered(app, shapes, add_shapes_command), [&] { return run_shapes_command(shapes); }},
+  };
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? rsym::kExitSuccess : rsym::kExitUsage;
+    return code == 0 ? kExitSuccess : kExitUsage;
   }
 
-  if (reclassify.command->parsed()) return rsym::run_reclassify_command(reclassify);
-  if (export_command.command->parsed()) return rsym::run_export_command(export_command);
-  if (render->parsed()) return rsym::run_render(render_line);
-  if (shapes.command->parsed()) return rsym::run_shapes_command(shapes);
-
-  const std::string command_line = rsym::joined_command_line(argc, argv);
-  if (detect.command->parsed()) return rsym::run_detect_command(detect, command_line);
-  if (batch.command->parsed()) return rsym::run_batch_command(batch, command_line);
-  if (merge.command->parsed()) return rsym::run_merge_command(merge);
-  if (eval.command->parsed()) return rsym::run_eval_command(eval);
-  return rsym::kExitUsage;
+  for (const Subcommand& subcommand : subcommands)
+    if (subcommand.command->parsed()) return subcommand.run();
+  return kExitUsage;
 }
