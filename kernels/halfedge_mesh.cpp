@@ -13,23 +13,26 @@
 
 namespace rsym {
 
+std::vector<KeyedHalfedge> halfedges_by_edge(const TriangleMesh& mesh) {
+  const int num_v = mesh.num_vertices();
+  const int num_h = 3 * mesh.num_faces();
+  std::vector<KeyedHalfedge> edges(num_h);
+  for (int h = 0; h < num_h; ++h) {
+    const long long a = mesh.faces(h / 3, h % 3), b = mesh.faces(h / 3, (h % 3 + 1) % 3);
+    edges[h] = {std::min(a, b) * num_v + std::max(a, b), h};
+  }
+  std::sort(edges.begin(), edges.end(), [](const KeyedHalfedge& x, const KeyedHalfedge& y) {
+    return x.key < y.key || (x.key == y.key && x.halfedge < y.halfedge);
+  });
+  return edges;
+}
+
 HalfedgeMesh::HalfedgeMesh(const TriangleMesh& mesh) : mesh_(mesh) {
   const int num_v = num_vertices();
   const int num_h = num_halfedges();
 
-  // Twins: sort directed edges by their undirected key, then pair a->b with b->a.
-  struct DirectedEdge {
-    long long key;
-    int halfedge;
-  };
-  std::vector<DirectedEdge> edges(num_h);
-  for (int h = 0; h < num_h; ++h) {
-    const long long a = tail(h), b = head(h);
-    edges[h] = {std::min(a, b) * num_v + std::max(a, b), h};
-  }
-  std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
-    return x.key < y.key || (x.key == y.key && x.halfedge < y.halfedge);
-  });
+  // Twins: directed edges sorted by their undirected key, then a->b paired with b->a.
+  const std::vector<KeyedHalfedge> edges = halfedges_by_edge(mesh_);
   twin_.assign(num_h, -1);
   for (int i = 0; i < num_h;) {
     int j = i;

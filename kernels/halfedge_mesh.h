@@ -12,6 +12,18 @@
 
 namespace rsym {
 
+// Halfedge `halfedge` = 3 f + c of a mesh with the key min(a, b) * num_vertices + max(a, b)
+// of its undirected edge {a, b}.
+struct KeyedHalfedge {
+  long long key;
+  int halfedge;
+};
+
+// All 3 F halfedges of `mesh`, sorted by key and then by halfedge, so that the halfedges of
+// one undirected edge stand next to each other. Any face indices in [0, num_vertices) work
+// (the mesh need not be validated).
+std::vector<KeyedHalfedge> halfedges_by_edge(const TriangleMesh& mesh);
+
 class HalfedgeMesh {
  public:
   // mesh: validated and consistently oriented (see validate_and_orient in mesh_validation.h);

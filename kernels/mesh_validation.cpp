@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "kernels/errors.h"
+#include "kernels/halfedge_mesh.h"
 #include "kernels/union_find.h"
 
 namespace rsym {
@@ -88,22 +89,12 @@ MeshValidationResult validate_and_orient(const TriangleMesh& input,
                                 ")");
   }
 
-  // Undirected edges: sort corner halfedges by key; more than two faces on an edge is fatal.
-  struct Edge {
-    long long key;
-    int halfedge;  // 3 f + c, from corner c to corner c + 1
-  };
+  // Undirected edges: corner halfedges (3 f + c, from corner c to corner c + 1) sorted by
+  // key; more than two faces on an edge is fatal.
   const int num_h = 3 * num_f;
   auto tail = [&](int h) { return input.faces(h / 3, h % 3); };
   auto head = [&](int h) { return input.faces(h / 3, (h % 3 + 1) % 3); };
-  std::vector<Edge> edges(num_h);
-  for (int h = 0; h < num_h; ++h) {
-    const long long a = tail(h), b = head(h);
-    edges[h] = {std::min(a, b) * num_v + std::max(a, b), h};
-  }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return x.key < y.key || (x.key == y.key && x.halfedge < y.halfedge);
-  });
+  const std::vector<KeyedHalfedge> edges = halfedges_by_edge(input);
 
   // Orientation: faces across a shared edge must traverse it in opposite directions. A
   // union-find with parity tells whether some flips make every pair agree.
