@@ -6,8 +6,10 @@
 
 #include "io/mesh_renderer.h"
 #include "kernels/errors.h"
+#include "tests/support/image_checks.h"
 
 using namespace rsym;
+using rsym::testing::count_pixels;
 
 namespace {
 
@@ -37,13 +39,6 @@ MeshViewOptions top_view() {
   return options;
 }
 
-int count(const RasterImage& image, Rgb colour) {
-  int n = 0;
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) n += image.pixel(x, y) == colour;
-  return n;
-}
-
 }  // namespace
 
 TEST_CASE("a square seen face-on fills the picture minus the margin, fully lit", "[io][render]") {
@@ -54,7 +49,7 @@ TEST_CASE("a square seen face-on fills the picture minus the margin, fully lit",
   CHECK(r.image.pixel(50, 50) == kRed);
   CHECK(r.image.pixel(1, 1) == kWhite);
   CHECK(r.image.pixel(98, 50) == kWhite);
-  const int red = count(r.image, kRed);
+  const int red = count_pixels(r.image, kRed);
   CHECK(red >= 90 * 90);   // interior 92 x 92, edge pixels blended
   CHECK(red <= 92 * 92);
   const Eigen::Vector3d centre = r.projection.project(Eigen::Vector3d(0.5, 0.5, 0));
@@ -97,20 +92,22 @@ TEST_CASE("the nearer of two surfaces is drawn, from either side, and visibility
     INFO("perspective " << perspective);
     MeshViewOptions options = top_view();
     options.perspective = perspective;
-    const MeshRendering above = render_mesh(mesh, colours, options);
-    // (In perspective the corners see the eye obliquely, so the colour is shaded: compare hues.)
-    const Rgb seen_above = above.image.pixel(50, 50);
-    CHECK(seen_above.b > 200);
-    CHECK(seen_above.r == 0);
-    CHECK(above.is_visible({0.5, 0.5, 1.0}));
-    CHECK_FALSE(above.is_visible({0.5, 0.5, 0.0}));
-    options.elevation_degrees = -90;
-    const MeshRendering below = render_mesh(mesh, colours, options);
-    const Rgb seen_below = below.image.pixel(50, 50);
-    CHECK(seen_below.r > 200);
-    CHECK(seen_below.b == 0);
-    CHECK(below.is_visible({0.5, 0.5, 0.0}));
-    CHECK_FALSE(below.is_visible({0.5, 0.5, 1.0}));
+    // From `elevation` the square at height `near_z` covers the centre and hides the one at
+    // `far_z`. (In perspective the corners see the eye obliquely, so the colour is shaded:
+    // compare hues; the upper square is blue.)
+    const auto check_nearer = [&](double elevation, double near_z, double far_z) {
+      INFO("elevation " << elevation);
+      options.elevation_degrees = elevation;
+      const MeshRendering r = render_mesh(mesh, colours, options);
+      const Rgb seen = r.image.pixel(50, 50);
+      const bool upper = near_z > far_z;
+      CHECK((upper ? seen.b : seen.r) > 200);
+      CHECK((upper ? seen.r : seen.b) == 0);
+      CHECK(r.is_visible({0.5, 0.5, near_z}));
+      CHECK_FALSE(r.is_visible({0.5, 0.5, far_z}));
+    };
+    check_nearer(90, 1.0, 0.0);
+    check_nearer(-90, 0.0, 1.0);
   }
 }
 

@@ -9,9 +9,11 @@
 
 #include "io/raster_image.h"
 #include "kernels/errors.h"
+#include "tests/support/image_checks.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
+using rsym::testing::count_pixels;
 namespace fs = std::filesystem;
 
 namespace {
@@ -20,13 +22,6 @@ const Rgb kWhite{255, 255, 255}, kBlack{0, 0, 0}, kRed{255, 0, 0}, kBlue{0, 0, 2
 
 RasterVertex corner(double x, double y, double depth, Rgb colour) {
   return {x, y, depth, double(colour.r), double(colour.g), double(colour.b)};
-}
-
-int count_pixels(const RasterImage& image, Rgb colour) {
-  int n = 0;
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) n += image.pixel(x, y) == colour;
-  return n;
 }
 
 }  // namespace
