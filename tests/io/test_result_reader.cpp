@@ -17,10 +17,12 @@
 #include "io/result_reader.h"
 #include "kernels/geodesic_table.h"
 #include "kernels/errors.h"
+#include "tests/support/error_messages.h"
 #include "tests/support/run_command.h"
 
 namespace fs = std::filesystem;
 using namespace rsym;
+using rsym::testing::invalid_input_message;
 
 namespace {
 
@@ -117,17 +119,6 @@ void write_synthetic(const std::string& path, const Synthetic& d, Upto upto = Up
   writer.write_embedding(d.embedding, d.embedding_eigenvalues, 0.75);
   writer.write_timing({{"read", 0.5}, {"geodesics", 1.25}});
   writer.commit();
-}
-
-// The message of the InvalidInputException body() throws ("" if none).
-template <class Body>
-std::string invalid_input_message(Body&& body) {
-  try {
-    body();
-  } catch (const InvalidInputException& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

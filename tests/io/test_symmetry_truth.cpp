@@ -9,6 +9,7 @@
 
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
+#include "tests/support/error_messages.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
@@ -20,17 +21,6 @@ namespace {
 std::string write_file(const fs::path& dir, const std::string& name, const std::string& text) {
   std::ofstream(dir / name) << text;
   return (dir / name).string();
-}
-
-// The message of the InvalidInputException `body` throws ("" if it does not throw).
-template <class Body>
-std::string error_of(Body&& body) {
-  try {
-    body();
-  } catch (const InvalidInputException& e) {
-    return e.what();
-  }
-  return "";
 }
 
 bool contains(const std::vector<std::array<int, 2>>& pairs, int a, int b) {
@@ -47,15 +37,15 @@ TEST_CASE("tosca-sym: 1-based id lists paired line by line", "[symmetry_truth]")
   CHECK(truth.pairs == std::vector<std::array<int, 2>>{{0, 1}, {1, 0}, {2, 3}});
   CHECK(truth.fixed_points == 1);  // 5 -> 5
 
-  const std::string message = error_of([&] { read_symmetry_truth("tosca-sym", {vts, sym}, 4); });
+  const std::string message = invalid_input_message([&] { read_symmetry_truth("tosca-sym", {vts, sym}, 4); });
   CHECK(message == vts + ":3: 1-based vertex id 5 out of range [1, 4]");
   const std::string shorter = write_file(dir, "short.sym.vts", "2\n1\n");
-  CHECK(error_of([&] { read_symmetry_truth("tosca-sym", {vts, shorter}, 5); }).find("2 vertex ids, but") !=
-        std::string::npos);
+  CHECK(invalid_input_message([&] { read_symmetry_truth("tosca-sym", {vts, shorter}, 5); })
+            .find("2 vertex ids, but") != std::string::npos);
   const std::string words = write_file(dir, "words.vts", "1\nfour\n");
-  CHECK(error_of([&] { read_symmetry_truth("tosca-sym", {words, sym}, 5); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("tosca-sym", {words, sym}, 5); }) ==
         words + ":2: 'four' is not a 1-based vertex id");
-  CHECK(error_of([&] { read_symmetry_truth("tosca-sym", {(dir / "none.vts").string(), sym}, 5); })
+  CHECK(invalid_input_message([&] { read_symmetry_truth("tosca-sym", {(dir / "none.vts").string(), sym}, 5); })
             .find("none.vts: cannot open") != std::string::npos);
   fs::remove_all(dir);
 }
@@ -84,12 +74,13 @@ TEST_CASE("landmark-orbits: ordered pairs within each orbit, axis landmarks igno
   CHECK(bilateral.pairs == std::vector<std::array<int, 2>>{{100, 101}, {101, 100}, {102, 103}, {103, 102}});
 
   const std::string bad_index = write_file(dir, "bad.sym.info", "0 1\n2 18\n");
-  CHECK(error_of([&] { read_symmetry_truth("landmark-orbits", {vts, bad_index}, 200); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("landmark-orbits", {vts, bad_index}, 200); }) ==
         bad_index + ":2: landmark index 18 out of range [0, 17]");
-  CHECK(error_of([&] { read_symmetry_truth("landmark-orbits", {vts, info}, 110); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("landmark-orbits", {vts, info}, 110); }) ==
         vts + ":11: 0-based vertex id 110 out of range [0, 109]");
   const std::string empty = write_file(dir, "empty.sym.info", "\n\n");
-  CHECK(error_of([&] { read_symmetry_truth("landmark-orbits", {vts, empty}, 200); }) == empty + ": no orbit lines");
+  CHECK(invalid_input_message([&] { read_symmetry_truth("landmark-orbits", {vts, empty}, 200); }) ==
+        empty + ": no orbit lines");
   fs::remove_all(dir);
 }
 
@@ -99,15 +90,17 @@ TEST_CASE("involution: one entry per vertex in %e format, fixed points counted",
   const SymmetryTruth truth = read_symmetry_truth("involution", {sym}, 5);
   CHECK(truth.pairs == std::vector<std::array<int, 2>>{{0, 1}, {1, 0}, {3, 4}, {4, 3}});
   CHECK(truth.fixed_points == 1);
-  CHECK(error_of([&] { read_symmetry_truth("involution", {sym}, 6); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("involution", {sym}, 6); }) ==
         sym + ": 5 entries, but the mesh has 6 vertices");
-  CHECK(error_of([&] { read_symmetry_truth("involution", {sym}, 4); }) == sym + ":1: 1-based vertex id 5.0000000e+00 out of range [1, 4]");
+  CHECK(invalid_input_message([&] { read_symmetry_truth("involution", {sym}, 4); }) ==
+        sym + ":1: 1-based vertex id 5.0000000e+00 out of range [1, 4]");
   const std::string fractional = write_file(dir, "frac.txt", "2\n1.5\n");
-  CHECK(error_of([&] { read_symmetry_truth("involution", {fractional}, 2); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("involution", {fractional}, 2); }) ==
         fractional + ":2: '1.5' is not a 1-based vertex id");
-  CHECK(error_of([&] { read_symmetry_truth("involution", {sym, sym}, 5); }) ==
+  CHECK(invalid_input_message([&] { read_symmetry_truth("involution", {sym, sym}, 5); }) ==
         "truth format involution takes 1 file(s), got 2");
-  CHECK(error_of([&] { read_symmetry_truth("mirror", {sym}, 5); }).find("unknown truth format 'mirror'") == 0);
+  CHECK(invalid_input_message([&] { read_symmetry_truth("mirror", {sym}, 5); })
+            .find("unknown truth format 'mirror'") == 0);
   CHECK(symmetry_truth_file_count("tosca-sym") == 2);
   CHECK(symmetry_truth_file_count("x") == 0);
   fs::remove_all(dir);
