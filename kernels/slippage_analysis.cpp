@@ -292,7 +292,7 @@ SlippageResult compute_slippage_spectra(const GeodesicTable& table, const Slippa
 // T(r) = 2e-5 * (f / 0.3)^2 with f = r / R, on the normalized spectrum mu.
 //
 // Derived from spectra measured with rsym's own geodesics (Poisson samples s = 0.1 r or every
-// vertex, 20k-vertex generated meshes of area 100, n ~ 160-240 per disk; README, "Slippage
+// vertex, 20k-vertex generated meshes of area 100, n ~ 160-240 per disk; docs/RESULTS.md, "Slippage
 // analysis (Section 3)"):
 //   * true-isometry floor (mu_3 on sphere, mu_1 on the torus; flat and developable shapes sit
 //     at 1e-14..1e-11): 95th percentile 1.8e-7 (0.1 R), 1.0e-6 (0.2 R), 2.2e-6 (0.3 R). It

@@ -220,7 +220,7 @@ TEST_CASE("a bumpy sphere (bumps finer than r) is 0-slippable at r = 0.3 R", "[s
   require_class_at_03R(prepared("bumpy-sphere", 8000, 0.3, true), "bumpy-sphere", 0);
 }
 
-// Known limits (README, "What the tests do not reach"): at r = 0.3 R these smooth shapes carry
+// Known limits (docs/RESULTS.md, "What the tests do not reach"): at r = 0.3 R these smooth shapes carry
 // genuine near-isometries below the discretization floor of a true sphere. The requirement
 // stays here, visible, as [!mayfail].
 TEST_CASE("an ellipsoid of revolution is 1-slippable at r = 0.3 R", "[slippage][!mayfail]") {
