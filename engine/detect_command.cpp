@@ -35,7 +35,7 @@ void print_summary(const ShapeState& shape) {
   std::array<long, 4> classes{};
   for (std::uint8_t t : shape.slippability) ++classes[std::min<int>(t, 3)];
   std::printf("  slippage   threshold %.3g: %ld / %ld / %ld / %ld samples 0- / 1- / 2- / 3-slippable\n",
-              p.effective_slippage_threshold(), classes[0], classes[1], classes[2], classes[3]);
+              shape.slippage_threshold, classes[0], classes[1], classes[2], classes[3]);
   const DiscreteCandidates& c = shape.candidates;
   std::printf("  candidates %d non-slippable, %zu entered, matched against %d; pairs: %lld farther than 2r, "
               "%lld within tau, %lld k-best, %zu kept; %zu seeds\n",

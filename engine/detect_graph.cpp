@@ -179,10 +179,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
                                    shape.slippage);
         });
         if (--shape.slippage_blocks_remaining == 0) {  // the shape's last disk block
-          if (!shape.failed()) {
-            shape.slippability = classify_slippability(
-                shape.slippage.eigenvalues, shape.job.parameters.effective_slippage_threshold());
-          }
+          if (!shape.failed()) run_stage(shape, kStageSlippage, interrupted, [&] { classify_slippage_stage(shape); });
           shape.slippage_solvers.reset();
           shape.stage_seconds[kStageSlippage] += seconds_since(shape.slippage_started);
           std::get<0>(out).try_put(job.shape);

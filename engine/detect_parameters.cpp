@@ -43,10 +43,10 @@ Field unsigned_integer(const char* key, const char* flag, const char* group, con
   return field;
 }
 
-// A field whose default is a sentinel for a rule: the JSON holds the value in force.
-Field with_rule(Field field, double (DetectParameters::*value_in_force)() const) {
+// A field whose default is a sentinel for a rule (--help shows no default; the JSON holds the
+// sentinel, and the value in force is stored with the stage's results).
+Field with_rule(Field field) {
   field.show_default = false;
-  field.json_value = value_in_force;
   return field;
 }
 
@@ -78,9 +78,13 @@ std::vector<Field> make_table() {
       derived("sample_spacing", "s = spacing_fraction * r", &P::spacing),
       derived("table_radius", "R_t = table_radius_factor * r", &P::table_radius),
       with_rule(real("slippage_threshold", "--slippage-threshold", kSlippage,
-                     "threshold on the normalized slippage eigenvalues (default: the r-dependent rule)", 0.0, 1e6,
-                     &P::slippage_threshold),
-                &P::effective_slippage_threshold),
+                     "threshold T on the normalized slippage eigenvalues (default: the stretch rule "
+                     "T = (epsilon / (L r))^2; -1 in the stored parameters)",
+                     0.0, 1e6, &P::slippage_threshold)),
+      real("slippage_slide_length", "--slippage-slide-length", kSlippage,
+           "L / r of the stretch rule: a slippage direction is one along which a slide of L stretches the "
+           "disk's distances by at most epsilon (RMS)",
+           0.01, 1e6, &P::slippage_slide_length),
       integer("slippage_eigenvalues", nullptr, kSlippage, "smallest eigenvalues kept per sample", 0, 0,
               &P::slippage_eigenvalues),
       real("epsilon_factor", "--epsilon-factor", kGrowing,
@@ -201,8 +205,9 @@ const std::vector<std::string>& detect_parameter_groups() {
   return groups;
 }
 
-double DetectParameters::effective_slippage_threshold() const {
-  return slippage_threshold >= 0 ? slippage_threshold : default_slippage_threshold(radius_fraction);
+double DetectParameters::slippage_threshold_in_force(double epsilon) const {
+  return slippage_threshold >= 0 ? slippage_threshold
+                                 : slippage_threshold_for_stretch(epsilon, radius(), slippage_slide_length);
 }
 
 std::string DetectParameters::to_json() const {

@@ -20,7 +20,8 @@ struct DetectParameters {
   double remesh_edge_length = 0;   // 0: keep the input triangles (area-100 units otherwise)
   int max_faces = 400000;          // cap on the remeshed face count
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)
-  double slippage_threshold = -1;  // < 0: default_slippage_threshold(radius_fraction)
+  double slippage_threshold = -1;  // < 0: the stretch rule (slippage_threshold_in_force)
+  double slippage_slide_length = 12;  // L / r of the stretch rule (kernels/slippage_analysis.h)
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
   double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; every
                                    // disk is checked pair by pair, and a tighter epsilon loses the
@@ -63,8 +64,9 @@ struct DetectParameters {
   double radius() const { return radius_fraction * intrinsic_radius(); }
   double spacing() const { return spacing_fraction * radius(); }
   double table_radius() const { return table_radius_factor * radius(); }
-  // The slippage threshold in force: the override, or the documented default rule.
-  double effective_slippage_threshold() const;
+  // The slippage threshold in force for the discrete stage's epsilon (mesh units): the override,
+  // or the stretch rule T = (epsilon / (slippage_slide_length * r))^2.
+  double slippage_threshold_in_force(double epsilon) const;
 
   // Every entry of detect_parameter_table() as one JSON object, in table order, numbers in
   // shortest round-trip form (std::to_chars): {"target_area": 100, "radius_fraction": 0.1, ...}.
@@ -86,8 +88,7 @@ struct DetectParameterField {
   double DetectParameters::*real = nullptr;
   int DetectParameters::*integer = nullptr;
   std::uint64_t DetectParameters::*unsigned_integer = nullptr;
-  // The JSON value when it is not the stored field: derived values, and the slippage threshold
-  // in force (the field's sentinel -1 is never stored).
+  // The JSON value of a derived entry.
   double (DetectParameters::*json_value)() const = nullptr;
 
   bool settable() const { return flag != nullptr; }
@@ -101,7 +102,7 @@ const std::vector<std::string>& detect_parameter_groups();
 
 // Parses a to_json() text (any number form that reads back as the same value, so files written
 // with 17 significant digits read as well): every key of the table, in table order. Fixed and
-// settable fields are set (slippage_threshold to the threshold in force); each derived value must
+// settable fields are set; each derived value must
 // equal the one the parsed fields give. Throws std::invalid_argument with a one-line message.
 DetectParameters parameters_from_json(const std::string& json);
 

@@ -106,6 +106,16 @@ void sample_vertices_stage(ShapeState& shape, const DetectGraphOptions& options)
   }
 }
 
+// Section 3.3: the epsilon of the discrete stage from the samples' actual spacing, the threshold
+// in force for it, and the class of every sample.
+void classify_slippage_stage(ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  shape.sample_spacing = effective_sample_spacing(shape.table);
+  shape.epsilon = p.epsilon_factor * shape.sample_spacing;
+  shape.slippage_threshold = p.slippage_threshold_in_force(shape.epsilon);
+  shape.slippability = classify_slippability(shape.slippage.eigenvalues, shape.slippage_threshold);
+}
+
 // Section 4.1: the non-slippable samples thinned into sources and targets
 // (kernels/candidate_selection.h), then point and direction pruning into seeds.
 void find_candidates_stage(ShapeState& shape) {
@@ -116,8 +126,7 @@ void find_candidates_stage(ShapeState& shape) {
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,
                                               selection.candidates, discrete_candidates_options(p),
                                               selection.targets);
-  const double spacing = effective_sample_spacing(shape.table);
-  shape.epsilon = p.epsilon_factor * spacing;
+  const double spacing = shape.sample_spacing;
   const RegionGrowingOptions growing = region_growing_options(p, spacing, shape.epsilon);
   const GeodesicTable* table = &shape.table;
   shape.growers = std::make_unique<tbb::enumerable_thread_specific<RegionGrowingSolver>>(

@@ -53,7 +53,7 @@ void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
   record.slippability = &shape.slippability;
   record.disk_size = &shape.slippage.disk_size;
   record.mean_eigenvalue = &shape.slippage.mean_eigenvalue;
-  record.threshold = p.effective_slippage_threshold();
+  record.threshold = shape.slippage_threshold;
   record.threshold_rule = p.slippage_threshold >= 0 ? "user override (--slippage-threshold)"
                                                     : slippage_threshold_rule_description();
   record.radius = p.radius();

@@ -89,7 +89,9 @@ struct ShapeState {
   // find_candidates (Section 4.1): the pruned pairs and the seeds
   int non_slippable_samples = 0;
   DiscreteCandidates candidates;
-  double epsilon = 0;
+  double epsilon = 0;             // Eq. 2, epsilon_factor x sample_spacing (set with the classes)
+  double sample_spacing = 0;      // the samples' actual spacing (effective_sample_spacing)
+  double slippage_threshold = 0;  // T in force (DetectParameters::slippage_threshold_in_force)
   // plan_seed_wave / grow_regions: seeds best first, grown in waves (engine/detect_graph.cpp)
   std::unique_ptr<tbb::enumerable_thread_specific<RegionGrowingSolver>> growers;
   std::unique_ptr<SeedCoverage> coverage;  // the maps kept so far

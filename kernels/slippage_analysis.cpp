@@ -81,6 +81,8 @@ int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
   if (position_.size() < static_cast<std::size_t>(table.num_rows())) position_.assign(table.num_rows(), -1);
   for (int a = 0; a < n; ++a) position_[disk_[a]] = a;
   std::fill(present_.begin(), present_.begin() + nn, 0);
+  const bool cut_filter = options_.cut_locus_factor > 0;
+  if (cut_filter && distance_.size() < nn) distance_.resize(nn);
   for (int a = 0; a < n; ++a) {
     const GeodesicTable::Row& row = table.row(disk_[a]);
     const std::size_t m = row.neighbor.size();
@@ -92,8 +94,10 @@ int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
       cos_[base + b] = std::cos(angle);
       sin_[base + b] = std::sin(angle);
       present_[base + b] = 1;
+      if (cut_filter) distance_[base + b] = row.distance[j];
     }
   }
+  if (cut_filter) mark_cut_locus_entries(table);
   for (int a = 0; a < n; ++a) position_[disk_[a]] = -1;
 
   // Eq. 9: A_aa = sum_b u_ab u_ab^T, A_ba = u_ba u_ab^T (lower triangle, b > a), times 4/n^2.
@@ -115,7 +119,7 @@ int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
       const std::size_t base_b = static_cast<std::size_t>(b) * n;
       double* c0 = col0 + 2 * b;
       double* c1 = col1 + 2 * b;
-      if (!present_[base_a + b] || !present_[base_b + a]) {
+      if (present_[base_a + b] != 1 || present_[base_b + a] != 1) {
         ++skipped_pairs_;
         c0[0] = c0[1] = c1[0] = c1[1] = 0.0;
         continue;
@@ -150,6 +154,47 @@ int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
   // trace(A) = scale * 2 * pairs_used (unit directions); mean eigenvalue = trace / 2n.
   mean_eigenvalue_ = scale * 2.0 * pairs_used / dim;
   return n;
+}
+
+// An entry (a -> b) whose direction disagrees with the directions from a to b's nearest disk
+// samples m by more than cut_locus_factor * d(b, m) / d(a, b) lies where the log map of a jumps:
+// b is (nearly) on a's cut locus, reached by two geodesics of almost equal length, and the row
+// of a and the row of b may describe different ones. A pair mixing two geodesics stretches
+// under every motion, isometries included, so such pairs are left out (present_ = 2). On a
+// smooth log map the angle to m differs from the angle to b by at most about d(b, m) / d(a, b).
+void SlippageSolver::mark_cut_locus_entries(const GeodesicTable& table) {
+  const int n = n_;
+  const int k = options_.cut_locus_neighbors;
+  nearest_.assign(static_cast<std::size_t>(n) * k, -1);
+  for (int b = 0; b < n; ++b) {
+    const GeodesicTable::Row& row = table.row(disk_[b]);
+    int found = 0;
+    for (std::size_t j = 0; j < row.size() && found < k; ++j) {
+      const int m = position_[row.neighbor[row.by_distance[j]]];
+      if (m >= 0) nearest_[static_cast<std::size_t>(b) * k + found++] = m;
+    }
+  }
+  const double factor = options_.cut_locus_factor;
+  for (int a = 0; a < n; ++a) {
+    const std::size_t base_a = static_cast<std::size_t>(a) * n;
+    for (int b = 0; b < n; ++b) {
+      if (present_[base_a + b] != 1) continue;
+      const double ux = cos_[base_a + b], uy = sin_[base_a + b];
+      const double dab = distance_[base_a + b];
+      const std::size_t base_b = static_cast<std::size_t>(b) * n;
+      for (int q = 0; q < k; ++q) {
+        const int m = nearest_[static_cast<std::size_t>(b) * k + q];
+        if (m < 0) break;
+        if (m == a || !present_[base_a + m] || !present_[base_b + m]) continue;
+        const double vx = cos_[base_a + m], vy = sin_[base_a + m];
+        const double turn = std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+        if (turn > factor * distance_[base_b + m] / dab) {
+          present_[base_a + b] = 2;
+          break;
+        }
+      }
+    }
+  }
 }
 
 Eigen::MatrixXd SlippageSolver::assembled_matrix() const {
@@ -289,31 +334,16 @@ SlippageResult compute_slippage_spectra(const GeodesicTable& table, const Slippa
   return result;
 }
 
-// T(r) = 2e-5 * (f / 0.3)^2 with f = r / R, on the normalized spectrum mu.
-//
-// Derived from spectra measured with rsym's own geodesics (Poisson samples s = 0.1 r or every
-// vertex, 20k-vertex generated meshes of area 100, n ~ 160-240 per disk; docs/RESULTS.md, "Slippage
-// analysis (Section 3)"):
-//   * true-isometry floor (mu_3 on sphere, mu_1 on the torus; flat and developable shapes sit
-//     at 1e-14..1e-11): 95th percentile 1.8e-7 (0.1 R), 1.0e-6 (0.2 R), 2.2e-6 (0.3 R). It
-//     grows like ~ (r/R)^2.4 (direction errors accumulate over longer geodesics).
-//   * the torus's approximate translations (mu_2): 5th percentile 2.4e-7 (0.1 R; at the floor,
-//     Section 5.4's ill-posedness), 6.5e-6 (0.2 R), 1.2e-4 (0.3 R): they grow like r^6..r^11.
-//   * mu_4 (first genuinely stretching mode) ~ 0.45 on every smooth shape and radius.
-// T sits on a log scale about 10x above the floor at every radius (2.2e-6, 8.9e-6, 2e-5), so
-// flat, spherical and developable disks are 3-slippable at all r, and at 0.3 R it is 6x below
-// the torus's approximate translations. The quadratic growth follows the floor (a little
-// slower than its r^2.4, which the coarser meshes of the tests need). The paper's rule
-// (0.03 A_M at 0.1 R, DEcreasing quadratically) is for an unnormalized 3n form; with the
-// normalization here both the floor and the approximate-isometry level INcrease with r, so
-// the measurements do not support a decreasing threshold.
 const char* slippage_threshold_rule_description() {
-  return "default rule T = 2e-5 (r / 0.3 R)^2 on mu = lambda / (trace(A) / 2n)";
+  return "default rule T = (epsilon / (L r))^2 on mu = lambda / (trace(A) / 2n): a slide of L = "
+         "slide_length_factor * r stretches the disk's distances by at most epsilon (RMS)";
 }
 
-double default_slippage_threshold(double radius_fraction) {
-  const double f = radius_fraction / 0.3;
-  return 2e-5 * f * f;
+double slippage_threshold_for_stretch(double epsilon, double radius, double slide_length_factor) {
+  if (!(epsilon > 0) || !(radius > 0) || !(slide_length_factor > 0))
+    throw InvalidInputException("slippage threshold: epsilon, radius and slide length must be positive");
+  const double rate = epsilon / (slide_length_factor * radius);
+  return rate * rate;
 }
 
 std::vector<std::uint8_t> classify_slippability(const Eigen::MatrixXd& eigenvalues,

@@ -29,7 +29,7 @@
 // and also corrects for skipped pairs. (n * lambda would be the same up to the constant 2
 // for a complete pair set but drifts when pairs are skipped.) Measured: mu_4 ~ 0.3-0.5 on
 // every smooth shape, true isometries mu_1..3 ~ 1e-9..1e-5 (discretization), approximate
-// isometries in between (see default_slippage_threshold).
+// isometries in between (see slippage_threshold_for_stretch).
 #pragma once
 
 #include <cstdint>
@@ -64,6 +64,12 @@ struct SlippageOptions {
   int ncv = 20;            // raised to 2k+1 if smaller, lowered to 2n
   double tolerance = 1e-10;
   int max_iterations = 1000;
+  // Pairs across a cut locus are left out of A (SlippageSolver::mark_cut_locus_entries): an
+  // entry a -> b is dropped when the direction to b turns from the directions to b's
+  // cut_locus_neighbors nearest disk samples m by more than cut_locus_factor * d(b, m) / d(a, b).
+  // 0 keeps every pair.
+  double cut_locus_factor = 3.0;
+  int cut_locus_neighbors = 6;
 };
 
 struct SlippageResult {
@@ -99,10 +105,14 @@ class SlippageSolver {
   int assemble(const GeodesicTable& table, int sample);
 
  private:
+  void mark_cut_locus_entries(const GeodesicTable& table);
+
   SlippageOptions options_;
   std::vector<int> disk_;
   std::vector<double> cos_, sin_;  // n x n: unit direction at disk[a] toward disk[b]
-  std::vector<char> present_;     // n x n: entry b found in row disk[a]
+  std::vector<char> present_;     // n x n: entry b in row disk[a] (1), or across a cut locus (2)
+  std::vector<double> distance_;  // n x n: d(disk[a], disk[b]) (cut-locus test only)
+  std::vector<int> nearest_;      // n x cut_locus_neighbors: nearest disk samples of each sample
   std::vector<int> position_;     // S: index in the disk of each sample, or -1
   std::vector<double> diag_;      // n x 3: the 2x2 diagonal blocks
   std::vector<double> matrix_;    // 2n x 2n column-major workspace (lower triangle valid)
@@ -131,16 +141,22 @@ SlippageResult empty_slippage_result(int num_samples, const SlippageOptions& opt
 void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, int begin, int end,
                               SlippageResult& result);
 
-// Default threshold T on the normalized eigenvalues mu for a symmetry radius
-// r = radius_fraction * R (R = sqrt(area / pi)): T = 2e-5 (f / 0.3)^2, ~10x above the
-// measured true-isometry floor at every r and, at 0.3 R, ~6x below the torus's approximate
-// translations; see the .cpp for the measured derivation. It assumes meshes fine enough that
-// the floor (which grows like edge^2) stays below T: at 0.3 R, >= ~6k vertices at area 100.
-// Known limit: smooth generic shapes (triaxial ellipsoid, bumpy sphere) and the poles and
-// equator of an ellipsoid of revolution carry GENUINE near-isometries at r <= 0.3 R whose
-// mu (1e-7..1e-5) is at or below the floor; no threshold separates them (Section 5.4).
-double default_slippage_threshold(double radius_fraction);
-// One line naming the default rule, stored with the results.
+// The slippage tolerance as a stretch (Section 3.2). For a motion d of the disk's samples whose
+// RMS displacement is delta, the pairwise geodesic distances change, to first order, by J d;
+// with lambda = E_SD(d) / |d|^2 and the normalization mu = lambda / (trace(A) / 2n),
+//     RMS over the disk's pairs of |J d|  =  sqrt(mu) * delta,
+// exactly (trace(A) = (4 / n^2) * 2 * pairs). So sqrt(mu) is the RMS stretch per unit of slide.
+// (The paper's bound on the largest stretch, (n / sqrt 2) sqrt(lambda) for |d| = 1, is the
+// same quantity taken over the worst pair.) A direction is an (epsilon, r)-slippage direction
+// when sliding the disk along it by L = slide_length_factor * r stretches its distances by at
+// most epsilon (RMS, first order): sqrt(mu) * L <= epsilon, i.e.
+//     T = (epsilon / (slide_length_factor * r))^2,
+// with the epsilon of the discrete stage (Eq. 2: a multiple of the samples' actual spacing),
+// so one epsilon governs both stages, and coarse meshes, whose discretization floor is
+// higher, get a larger T. slide_length_factor is chosen on whole benchmark classes
+// (docs/SLIPPAGE.md). epsilon, radius in mesh units, both > 0.
+double slippage_threshold_for_stretch(double epsilon, double radius, double slide_length_factor);
+// One line naming the rule, stored with the results.
 const char* slippage_threshold_rule_description();
 
 // Slippability t per sample: the number of normalized eigenvalues <= threshold, capped at 3

@@ -110,11 +110,17 @@ TEST_CASE("the stored JSON round-trips every parameter exactly", "[engine][param
   CHECK(same_parameters(json, p));
   CHECK(json.find("\"seed\": 18446744073709551557, ") != std::string::npos);
 
-  // The default slippage threshold (-1: the rule) is stored as the threshold in force.
+  // The default slippage threshold is stored as its sentinel (-1: the stretch rule); the value
+  // in force depends on the shape's epsilon.
   const DetectParameters defaults;
   const DetectParameters parsed = parameters_from_json(defaults.to_json());
-  CHECK(parsed.slippage_threshold == defaults.effective_slippage_threshold());
+  CHECK(parsed.slippage_threshold == -1);
   CHECK(parsed.to_json() == defaults.to_json());
+  CHECK(defaults.slippage_threshold_in_force(0.2) ==
+        Approx(std::pow(0.2 / (defaults.slippage_slide_length * defaults.radius()), 2)));
+  DetectParameters fixed;
+  fixed.slippage_threshold = 1e-3;
+  CHECK(fixed.slippage_threshold_in_force(0.2) == 1e-3);
 }
 
 TEST_CASE("resume compares parameter values, not their text", "[engine][parameters][resume]") {
