@@ -1,57 +1,149 @@
 #include "engine/export_command.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
-#include "engine/vertex_fields.h"
 #include "io/ply_writer.h"
 #include "io/result_reader.h"
+#include "io/text_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
+namespace {
+
+constexpr const char* kPairColumns[] = {"input_vertex", "image_input_vertex", "map"};
+constexpr std::uint8_t kNoSlippability = 255;  // a vertex no sample reaches
+
+// The PLY's vertex properties, per output vertex of `mesh` (its nearest sample's values).
+std::vector<PlyVertexProperty> vertex_properties(const ResultFileReader& file, const ResultsMesh& results,
+                                                 const InputUnitsMesh& mesh, const ExportCommand& command,
+                                                 int from_vertex) {
+  const int num_out = mesh.mesh.num_vertices();
+  std::vector<int> sample(num_out);
+  for (int u = 0; u < num_out; ++u) sample[u] = results.vertex_sample[mesh.processed_vertex[u]];
+
+  std::vector<Rgb> sample_colours;
+  if (command.field == "slippability") {
+    sample_colours = slippability_colours(file.slippage().slippability);
+  } else {
+    // The same colour map as `rsym render --field sfe` (Fig. 5: blue small to red large).
+    sample_colours = sfe_distance_colours(file, results, from_vertex, kDefaultSfeClipQuantile).sample_colours;
+  }
+  std::vector<Rgb> colours(num_out, kNoSampleColour);
+  for (int u = 0; u < num_out; ++u)
+    if (sample[u] >= 0) colours[u] = sample_colours.at(sample[u]);
+  std::vector<PlyVertexProperty> properties = rgb_properties(rgb_bytes(colours));
+
+  const ResultSlippage& slippage = file.slippage();
+  std::vector<std::uint8_t> classes(num_out, kNoSlippability);
+  for (int u = 0; u < num_out; ++u)
+    if (sample[u] >= 0) classes[u] = slippage.slippability[sample[u]];
+  properties.push_back({"slippability", std::move(classes)});
+
+  const auto per_vertex = [&](auto value_of_sample) {
+    std::vector<float> values(num_out, std::numeric_limits<float>::quiet_NaN());
+    for (int u = 0; u < num_out; ++u)
+      if (sample[u] >= 0) values[u] = static_cast<float>(value_of_sample(sample[u]));
+    return values;
+  };
+  const int num_mu = std::min<int>(3, static_cast<int>(slippage.eigenvalues.cols()));
+  for (int k = 0; k < num_mu; ++k)
+    properties.push_back({"mu" + std::to_string(k + 1), per_vertex([&](int s) { return slippage.eigenvalues(s, k); })});
+  if (from_vertex >= 0) {
+    const Eigen::VectorXd distance = sfe_distances_from_vertex(file, results, from_vertex);
+    properties.push_back({"sfe_distance", per_vertex([&](int s) { return distance[s]; })});
+  }
+  const std::vector<int> images = sample_image_counts(file, static_cast<int>(results.sample_vertex.size()));
+  std::vector<std::int32_t> image_count(num_out, 0);
+  for (int u = 0; u < num_out; ++u)
+    if (sample[u] >= 0) image_count[u] = images[sample[u]];
+  properties.push_back({"image_count", std::move(image_count)});
+  if (!mesh.on_input_ids)
+    properties.push_back({"input_vertex", std::vector<std::int32_t>(mesh.input_vertex.begin(), mesh.input_vertex.end())});
+  return properties;
+}
+
+int export_ply(const ResultFileReader& file, const ExportCommand& command) {
+  const ResultsMesh results = read_results_mesh(file);
+  const int from_vertex = resolve_from_vertex(file, command.from);
+  const InputUnitsMesh mesh = input_units_mesh(file);
+  const std::vector<PlyVertexProperty> properties = vertex_properties(file, results, mesh, command, from_vertex);
+  const char* ids = mesh.on_input_ids
+                        ? "input units, input vertex ids"
+                        : "input units, the processed mesh (remeshed or repaired: not the input's vertices); "
+                          "property input_vertex is each vertex's nearest input vertex";
+  write_ply(command.output_path, mesh.mesh, properties, {std::string("rsym export: ") + ids});
+  std::string names;
+  for (std::size_t p = 3; p < properties.size(); ++p) names += " " + properties[p].name;
+  std::printf("wrote %s: %d vertices (%s), coloured by %s; properties%s\n", command.output_path.c_str(),
+              mesh.mesh.num_vertices(), ids, command.field.c_str(), names.c_str());
+  return static_cast<int>(kExitSuccess);
+}
+
+}  // namespace
+
+std::string pairs_csv(const std::vector<std::array<int, 3>>& rows) {
+  std::string text = std::string(kPairColumns[0]) + "," + kPairColumns[1] + "," + kPairColumns[2] + "\n";
+  for (const auto& row : rows)
+    text += std::to_string(row[0]) + "," + std::to_string(row[1]) + "," + std::to_string(row[2]) + "\n";
+  return text;
+}
+
+std::string pairs_json(const std::vector<std::array<int, 3>>& rows) {
+  std::string text = std::string("{\"columns\": [\"") + kPairColumns[0] + "\", \"" + kPairColumns[1] + "\", \"" +
+                     kPairColumns[2] + "\"],\n \"rows\": [";
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    text += std::string(i ? ",\n  " : "\n  ") + "[" + std::to_string(rows[i][0]) + ", " + std::to_string(rows[i][1]) +
+            ", " + std::to_string(rows[i][2]) + "]";
+  text += rows.empty() ? "]}\n" : "\n ]}\n";
+  return text;
+}
 
 void add_export_command(CLI::App& app, ExportCommand& export_command) {
-  CLI::App* command = app.add_subcommand("export", "Write a PLY whose vertex colours show a field");
+  CLI::App* command = app.add_subcommand(
+      "export", "Write the results on the input mesh: a PLY with colours and per-vertex fields, or the pairs as CSV/JSON");
   command->add_option("results", export_command.results_path, "rsym results file (.h5)")->required();
-  command->add_option("--field", export_command.field, "field to colour: slippability, or sfe (needs --from)")
+  command->add_option("--format", export_command.format,
+                      "ply: the mesh with vertex fields; csv or json: the distinct pairs on input vertex ids")
+      ->check(CLI::IsMember({"ply", "csv", "json"}))
+      ->capture_default_str();
+  command->add_option("--field", export_command.field, "ply colours: slippability, or sfe (needs --from)")
       ->check(CLI::IsMember({"slippability", "sfe"}))
       ->capture_default_str();
-  CLI::Option* from_option = command->add_option(
-      "--from", export_command.from_vertex,
-      "sfe: the processed-mesh vertex (row of /mesh/vertices) distances are measured from");
-  command->add_option("-o,--output", export_command.ply_path, "output PLY")->required();
-  command->callback([&export_command, from_option] {
-    if (export_command.field == "sfe" && from_option->count() == 0)
-      throw CLI::ValidationError("--from", "--field sfe needs --from VERTEX");
+  add_from_vertex_options(*command, export_command.from,
+                          "the processed-mesh vertex (row of /mesh/vertices) SFE distances are measured from "
+                          "(the ply's sfe_distance and --field sfe)");
+  command->add_option("-o,--output", export_command.output_path, "output file (written as OUT.tmp, then renamed)")
+      ->required();
+  command->callback([&export_command] {
+    if (export_command.format == "ply" && export_command.field == "sfe" && !export_command.from.given())
+      throw CLI::ValidationError("--from", "--field sfe needs --from VERTEX or --from-input VERTEX");
   });
   export_command.command = command;
 }
 
 int run_export_command(const ExportCommand& export_command) {
   const std::string& results_path = export_command.results_path;
-  const std::string& field = export_command.field;
   return run_reporting_errors([&] {
     const ResultFileReader file(results_path);
-    if (field != "slippability" && field != "sfe")
-      throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability, sfe)");
-    const ResultsMesh results = read_results_mesh(file);
-    std::vector<Rgb> sample_colours;
-    if (field == "slippability") {
-      sample_colours = slippability_colours(file.slippage().slippability);
-    } else {
-      // The same colour map as `rsym render --field sfe` (Fig. 5: blue small to red large).
-      sample_colours =
-          sfe_distance_colours(file, results, export_command.from_vertex, kDefaultSfeClipQuantile).sample_colours;
-    }
-    const std::vector<Rgb> colours = spread_to_vertices(results, sample_colours);
-    const TriangleMesh& mesh = results.mesh;
-    write_colored_ply(export_command.ply_path, mesh, rgb_bytes(colours));
-    std::printf("wrote %s: %d vertices coloured by %s\n", export_command.ply_path.c_str(), mesh.num_vertices(),
-                field.c_str());
+    if (export_command.field != "slippability" && export_command.field != "sfe")
+      throw InvalidInputException(results_path + ": unknown field '" + export_command.field +
+                                  "' (available: slippability, sfe)");
+    if (export_command.format == "ply") return export_ply(file, export_command);
+    if (export_command.format != "csv" && export_command.format != "json")
+      throw InvalidInputException(results_path + ": unknown format '" + export_command.format +
+                                  "' (available: ply, csv, json)");
+    const std::vector<std::array<int, 3>> rows = input_vertex_pairs(file);
+    write_text_file_atomic(export_command.output_path,
+                           export_command.format == "csv" ? pairs_csv(rows) : pairs_json(rows));
+    std::printf("wrote %s: %zu distinct pairs on input vertex ids (%s)\n", export_command.output_path.c_str(),
+                rows.size(), export_command.format.c_str());
     return static_cast<int>(kExitSuccess);
   });
 }

@@ -1,13 +1,25 @@
-// `rsym export OUT.h5 --field slippability|sfe [--from VERTEX] -o mesh.ply`: a PLY of the
-// processed mesh whose vertex colours show a field; each vertex takes its nearest sample's value
-// (engine/vertex_fields.h).
-//   slippability  white 0, red 1, green 2, blue 3 (the paper's scheme).
-//   sfe           the SFE distance from the sample owning processed-mesh vertex --from, blue
-//                 (small) to red (the median distance and beyond, kDefaultSfeClipQuantile), as
-//                 `rsym render --field sfe`.
+// `rsym export OUT.h5 -o FILE [--format ply|csv|json] [--field slippability|sfe]
+// [--from VERTEX | --from-input VERTEX]`: the results on the user's own mesh.
+//
+//   ply   the mesh in the INPUT file's units; on the input's vertex ids when the processed
+//         mesh is the input's vertices (otherwise the processed mesh, with an input_vertex
+//         property giving each vertex's nearest input vertex; engine/vertex_fields.h,
+//         input_units_mesh). Per vertex: colours of --field, and the scalar properties
+//         slippability (uchar, 255 where no sample reaches), mu1..mu3 (float, the smallest
+//         normalized eigenvalues of Eq. 9), sfe_distance (float, when --from or --from-input is
+//         given) and image_count (int, the distinct images of the vertex's sample). Each vertex
+//         takes its nearest sample's values.
+//           slippability  white 0, red 1, green 2, blue 3 (the paper's scheme).
+//           sfe           the SFE distance from the --from point, blue (small) to red (the
+//                         median distance and beyond, kDefaultSfeClipQuantile), as `rsym render`.
+//   csv   the distinct detected pairs on input-file vertex ids, sorted: a header line
+//         `input_vertex,image_input_vertex,map`, then one row per pair.
+//   json  the same rows: {"columns": [...], "rows": [[input_vertex, image_input_vertex, map], ...]}.
 #pragma once
 
 #include <string>
+
+#include "engine/vertex_fields.h"
 
 namespace CLI {
 class App;
@@ -17,9 +29,10 @@ namespace rsym {
 
 struct ExportCommand {
   std::string results_path;             // rsym results file (.h5)
-  std::string field = "slippability";   // slippability | sfe
-  int from_vertex = -1;                 // sfe: a processed-mesh vertex (required)
-  std::string ply_path;                 // output PLY
+  std::string format = "ply";           // ply | csv | json
+  std::string field = "slippability";   // ply colours: slippability | sfe
+  FromVertexOption from;                // sfe: the point distances are measured from
+  std::string output_path;              // output file
   CLI::App* command = nullptr;
 };
 
@@ -29,5 +42,9 @@ void add_export_command(CLI::App& app, ExportCommand& export_command);
 // Runs a parsed export command and prints one summary line. Returns an exit code
 // (engine/exit_codes.h); errors go to stderr as one line.
 int run_export_command(const ExportCommand& export_command);
+
+// The csv and json texts of input_vertex_pairs (engine/vertex_fields.h), as written.
+std::string pairs_csv(const std::vector<std::array<int, 3>>& rows);
+std::string pairs_json(const std::vector<std::array<int, 3>>& rows);
 
 }  // namespace rsym

@@ -113,14 +113,6 @@ std::string shape_name(const ResultFileReader& file) {
   return std::filesystem::path(input.empty() ? file.path() : input).filename().string();
 }
 
-int processed_vertex_of_input(const ResultFileReader& file, int input_vertex) {
-  const std::vector<int>& map = file.mesh().nearest_processed_vertex;
-  if (input_vertex < 0 || input_vertex >= static_cast<int>(map.size()))
-    throw InvalidInputException(file.path() + ": --from-input vertex " + std::to_string(input_vertex) +
-                                " is outside the input mesh's " + std::to_string(map.size()) + " vertices");
-  return map[input_vertex];
-}
-
 // The colours, legend and markers of one field.
 struct FieldPicture {
   std::vector<Rgb> sample_colours;
@@ -201,8 +193,7 @@ RasterImage render_results(const ResultFileReader& file, const RenderOptions& op
     throw InvalidInputException(file.path() + ": unknown field '" + options.field +
                                 "' (available: slippability, sfe, pairs)");
   const ResultsMesh results = read_results_mesh(file);
-  const int from_vertex = options.from_input_vertex >= 0 ? processed_vertex_of_input(file, options.from_input_vertex)
-                                                         : options.from_vertex;
+  const int from_vertex = resolve_from_vertex(file, options.from);
   FieldPicture picture;
   if (options.field == "slippability") picture = slippability_picture(file);
   else if (options.field == "sfe") picture = sfe_picture(file, results, from_vertex, options.clip_quantile);
@@ -221,7 +212,7 @@ RasterImage render_results(const ResultFileReader& file, const RenderOptions& op
 }
 
 int run_render(const std::string& results_path, const RenderOptions& options, const std::string& png_path) {
-  if (options.field == "sfe" && options.from_vertex < 0 && options.from_input_vertex < 0) {
+  if (options.field == "sfe" && !options.from.given()) {
     std::fprintf(stderr, "rsym: error: render --field sfe needs --from VERTEX (a processed-mesh vertex index) "
                          "or --from-input VERTEX (an input-file vertex index)\n");
     return kExitUsage;
@@ -242,14 +233,9 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
   render->add_option("--field", line.options.field, "slippability, sfe (needs --from) or pairs")
       ->check(CLI::IsMember({"slippability", "sfe", "pairs"}))
       ->capture_default_str();
-  render->add_option("--from", line.options.from_vertex,
-                     "processed-mesh vertex (row of /mesh/vertices) the sfe distance is measured from; "
-                     "for pairs, whose images are marked")
-      ->check(CLI::NonNegativeNumber);
-  render->add_option("--from-input", line.options.from_input_vertex,
-                     "like --from, but a vertex index of the input mesh file (mapped to the nearest processed vertex)")
-      ->check(CLI::NonNegativeNumber)
-      ->excludes("--from");
+  add_from_vertex_options(*render, line.options.from,
+                          "processed-mesh vertex (row of /mesh/vertices) the sfe distance is measured from; "
+                          "for pairs, whose images are marked");
   render->add_option("--clip-quantile", line.options.clip_quantile,
                      "sfe: the colour bar's red end is this quantile of the distances (1 = the largest)")
       ->check(finite_range(0.5, 1.0))

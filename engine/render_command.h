@@ -31,10 +31,8 @@ namespace rsym {
 
 struct RenderOptions {
   std::string field = "slippability";  // slippability | sfe | pairs
-  int from_vertex = -1;                 // a processed-mesh vertex (/mesh/vertices row); -1: none.
-                                        // Required by sfe, optional for pairs, ignored otherwise
-  int from_input_vertex = -1;           // instead of from_vertex: a vertex of the INPUT mesh file,
-                                        // mapped by /mesh/nearest_processed_vertex
+  FromVertexOption from;                // --from / --from-input (engine/vertex_fields.h): required
+                                        // by sfe, optional for pairs, ignored otherwise
   double clip_quantile = kDefaultSfeClipQuantile;  // sfe: the colour bar ends (red) at this
                                         // quantile of the distances, larger ones saturate; 1 = the
                                         // largest (vertex_fields.h says why the median)

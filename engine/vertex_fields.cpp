@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <CLI/CLI.hpp>
+
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
@@ -73,12 +75,116 @@ int checked_from_vertex(const ResultFileReader& file, const ResultsMesh& results
   return sample;
 }
 
-SfeDistanceColours sfe_distance_colours(const ResultFileReader& file, const ResultsMesh& results, int from_vertex,
-                                        double clip_quantile) {
+void add_from_vertex_options(CLI::App& command, FromVertexOption& from, const std::string& from_help) {
+  CLI::Option* processed = command.add_option("--from", from.processed_vertex, from_help)->check(CLI::NonNegativeNumber);
+  command
+      .add_option("--from-input", from.input_vertex,
+                  "like --from, but a vertex index of the input mesh file (mapped to the nearest processed vertex)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(processed);
+}
+
+int resolve_from_vertex(const ResultFileReader& file, const FromVertexOption& from) {
+  if (from.input_vertex < 0) return from.processed_vertex;
+  const std::vector<int>& map = file.mesh().nearest_processed_vertex;
+  if (from.input_vertex >= static_cast<int>(map.size()))
+    throw InvalidInputException(file.path() + ": --from-input vertex " + std::to_string(from.input_vertex) +
+                                " is outside the input mesh's " + std::to_string(map.size()) + " vertices");
+  return map[from.input_vertex];
+}
+
+const std::vector<int>& checked_input_vertex(const ResultFileReader& file) {
+  const ResultMesh& mesh = file.mesh();
+  const std::vector<int>& input_vertex = mesh.input_vertex;
+  const int num_input = static_cast<int>(mesh.nearest_processed_vertex.size());
+  if (input_vertex.size() != static_cast<std::size_t>(mesh.mesh.num_vertices()))
+    throw InvalidInputException(file.path() + ": /mesh/input_vertex has " + std::to_string(input_vertex.size()) +
+                                " entries for " + std::to_string(mesh.mesh.num_vertices()) + " vertices");
+  for (std::size_t v = 0; v < input_vertex.size(); ++v)
+    if (input_vertex[v] < 0 || input_vertex[v] >= num_input)
+      throw InvalidInputException(file.path() + ": /mesh/input_vertex entry " + std::to_string(v) + " is " +
+                                  std::to_string(input_vertex[v]) + ", outside [0, " + std::to_string(num_input) +
+                                  ")");
+  return input_vertex;
+}
+
+InputUnitsMesh input_units_mesh(const ResultFileReader& file) {
+  const std::vector<int>& input_vertex = checked_input_vertex(file);
+  const ResultMesh& processed = file.mesh();
+  const int num_v = processed.mesh.num_vertices();
+  const int num_input = static_cast<int>(processed.nearest_processed_vertex.size());
+  // A bijection: as many input as processed vertices and no input vertex hit twice.
+  bool bijection = num_input == num_v;
+  std::vector<char> hit(num_input, 0);
+  for (int v = 0; bijection && v < num_v; ++v) {
+    bijection = !hit[input_vertex[v]];
+    hit[input_vertex[v]] = 1;
+  }
+  InputUnitsMesh out;
+  out.on_input_ids = bijection;
+  out.mesh.faces = processed.mesh.faces;
+  if (bijection) {
+    out.processed_vertex.resize(num_v);
+    for (int v = 0; v < num_v; ++v) out.processed_vertex[input_vertex[v]] = v;
+    for (int f = 0; f < out.mesh.num_faces(); ++f)
+      for (int c = 0; c < 3; ++c) out.mesh.faces(f, c) = input_vertex[processed.mesh.faces(f, c)];
+  } else {
+    out.processed_vertex.resize(num_v);
+    for (int v = 0; v < num_v; ++v) out.processed_vertex[v] = v;
+  }
+  const double scale = file.header().area_scale;
+  out.mesh.vertices.resize(num_v, 3);
+  out.input_vertex.resize(num_v);
+  for (int u = 0; u < num_v; ++u) {
+    const int v = out.processed_vertex[u];
+    out.mesh.vertices.row(u) = processed.mesh.vertices.row(v) / scale;
+    out.input_vertex[u] = input_vertex[v];
+  }
+  return out;
+}
+
+std::vector<int> sample_image_counts(const ResultFileReader& file, int num_samples) {
+  std::vector<int> counts(num_samples, 0);
+  if (!file.has_discrete()) return counts;
+  const Eigen::MatrixXd& pairs = file.discrete().pairs;
+  std::vector<std::pair<int, int>> distinct;
+  distinct.reserve(pairs.rows());
+  for (Eigen::Index p = 0; p < pairs.rows(); ++p)
+    distinct.emplace_back(static_cast<int>(pairs(p, 0)), static_cast<int>(pairs(p, 1)));
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  for (const auto& [sample, image] : distinct)
+    if (sample >= 0 && sample < num_samples) ++counts[sample];
+  return counts;
+}
+
+std::vector<std::array<int, 3>> input_vertex_pairs(const ResultFileReader& file) {
+  std::vector<std::array<int, 3>> rows;
+  if (!file.has_discrete()) return rows;
+  const std::vector<int>& input_vertex = checked_input_vertex(file);
+  const std::vector<int>& sample_vertex = file.samples().vertex;
+  const Eigen::MatrixXd& pairs = file.discrete().pairs;
+  rows.reserve(pairs.rows());
+  for (Eigen::Index p = 0; p < pairs.rows(); ++p) {
+    const int sample = static_cast<int>(pairs(p, 0)), image = static_cast<int>(pairs(p, 1));
+    rows.push_back({input_vertex[sample_vertex[sample]], input_vertex[sample_vertex[image]],
+                    static_cast<int>(pairs(p, 2))});
+  }
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return rows;
+}
+
+Eigen::VectorXd sfe_distances_from_vertex(const ResultFileReader& file, const ResultsMesh& results, int from_vertex) {
   SymmetryFactoredEmbedding embedding;
   embedding.coordinates = file.embedding().coordinates;
   const int from_sample = checked_from_vertex(file, results, from_vertex);
-  const Eigen::VectorXd distance = sfe_distance_from(embedding, from_sample);
+  return sfe_distance_from(embedding, from_sample);
+}
+
+SfeDistanceColours sfe_distance_colours(const ResultFileReader& file, const ResultsMesh& results, int from_vertex,
+                                        double clip_quantile) {
+  const Eigen::VectorXd distance = sfe_distances_from_vertex(file, results, from_vertex);
   const double largest = quantile_of_finite(distance, 1.0);
   SfeDistanceColours out;
   out.maximum = quantile_of_finite(distance, clip_quantile);

@@ -1,7 +1,7 @@
-// The per-vertex fields rsym shows on the processed mesh of a results file (docs/FORMAT.md):
-// `rsym export` writes them as PLY vertex colours, `rsym render` as pictures. Every field is
-// a sample field spread to the vertices by nearest sample (kernels/nearest_sample.h), so both
-// commands colour a vertex the same way.
+// The per-vertex fields rsym shows on the mesh of a results file (docs/FORMAT.md): `rsym
+// export` writes them as PLY vertex colours and scalar properties, `rsym render` as pictures.
+// Every field is a sample field spread to the vertices by nearest sample
+// (kernels/nearest_sample.h), so both commands give a vertex the same value.
 #pragma once
 
 #include <array>
@@ -14,6 +14,10 @@
 #include "io/raster_image.h"
 #include "io/result_reader.h"
 #include "kernels/triangle_mesh.h"
+
+namespace CLI {
+class App;
+}
 
 namespace rsym {
 
@@ -48,6 +52,52 @@ Rgb distance_colour(double t);
 // The sample owning processed-mesh vertex `vertex` (the --from of export and render). Throws
 // InvalidInputException naming the file when the vertex is out of range or has no sample.
 int checked_from_vertex(const ResultFileReader& file, const ResultsMesh& results, int vertex);
+
+// The point a distance field is measured from, named on the command line either way.
+struct FromVertexOption {
+  int processed_vertex = -1;  // --from: a processed-mesh vertex (row of /mesh/vertices); -1: not given
+  int input_vertex = -1;      // --from-input: a vertex of the INPUT mesh file; -1: not given
+  bool given() const { return processed_vertex >= 0 || input_vertex >= 0; }
+};
+
+// Adds --from (help `from_help`) and --from-input (the same point by its input-file vertex
+// index; excludes --from) to `command`, bound to `from`, which must outlive parsing.
+void add_from_vertex_options(CLI::App& command, FromVertexOption& from, const std::string& from_help);
+
+// The processed vertex `from` names: --from as given, --from-input through
+// /mesh/nearest_processed_vertex, -1 when neither is given. Throws InvalidInputException
+// naming the file when the input vertex is out of range.
+int resolve_from_vertex(const ResultFileReader& file, const FromVertexOption& from);
+
+// The results mesh in the INPUT file's units: the processed coordinates divided by the file's
+// area_scale (preparation only scales, so this inverts it up to rounding). When /mesh/input_vertex
+// is a bijection (the processed mesh is the input's vertices, not remeshed, none dropped or
+// split) the mesh is on the input's vertex ids: vertex u is input vertex u, the faces renumbered
+// to match (in the processed, consistent orientation). Otherwise it stays the processed mesh.
+struct InputUnitsMesh {
+  TriangleMesh mesh;                  // V_out x 3 (input units), F x 3
+  bool on_input_ids = false;          // vertex u is input-file vertex u
+  std::vector<int> processed_vertex;  // V_out: the processed vertex of each output vertex
+  std::vector<int> input_vertex;      // V_out: the input-file vertex of each output vertex (nearest)
+};
+// Throws InvalidInputException naming the file when /mesh/input_vertex is missing, of the wrong
+// length or out of range.
+InputUnitsMesh input_units_mesh(const ResultFileReader& file);
+
+// /mesh/input_vertex, checked: one entry per processed vertex, each in [0, V_input).
+const std::vector<int>& checked_input_vertex(const ResultFileReader& file);
+
+// Per sample, the number of distinct images it has over /discrete/pairs (0 without /discrete).
+std::vector<int> sample_image_counts(const ResultFileReader& file, int num_samples);
+
+// The distinct (input_vertex, image_input_vertex, map) rows of /discrete/pairs, the samples
+// mapped to input-file vertices through /samples/vertex and /mesh/input_vertex, sorted
+// lexicographically. Empty without /discrete.
+std::vector<std::array<int, 3>> input_vertex_pairs(const ResultFileReader& file);
+
+// The SFE distance (the file's embedding) from the sample owning processed vertex `from_vertex`
+// to every sample (S values). Throws as checked_from_vertex, and when the file has no /sfe.
+Eigen::VectorXd sfe_distances_from_vertex(const ResultFileReader& file, const ResultsMesh& results, int from_vertex);
 
 // The SFE distance (paper Section 4.2; the file's embedding) from the sample owning `from_vertex`
 // to every sample, as colours: distance / maximum through distance_colour, where maximum is

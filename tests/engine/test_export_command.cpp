@@ -1,0 +1,248 @@
+// `rsym export` on hand-made results files whose answers are known: the PLY is in the input's
+// units and on the input's vertex ids when the processed mesh is the input's vertices (a
+// permutation here), and the processed mesh with an input_vertex property otherwise; its scalar
+// properties (slippability, mu1..mu3, sfe_distance, image_count) are the nearest sample's; the
+// csv and json pair lists are the distinct pairs on input ids, sorted; --from-input names the
+// same point as --from.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "engine/exit_codes.h"
+#include "engine/export_command.h"
+#include "io/result_file.h"
+#include "tests/support/run_command.h"
+
+using namespace rsym;
+using namespace rsym::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A tetrahedron whose processed vertex v is input vertex input_vertex[v], scaled by 2; every
+// vertex is a sample, in the order of sample_vertex.
+struct Synthetic {
+  TriangleMesh mesh;
+  std::vector<int> input_vertex = {2, 0, 3, 1};
+  std::vector<int> nearest_processed_vertex = {1, 3, 0, 2};
+  std::vector<int> sample_vertex = {3, 0, 1, 2};
+  Eigen::MatrixXd eigenvalues = Eigen::MatrixXd(4, 6);
+  std::vector<std::uint8_t> slippability = {0, 1, 2, 3};
+  Eigen::MatrixXd embedding = Eigen::MatrixXd(4, 2);
+  double area_scale = 2;
+
+  Synthetic() {
+    mesh.vertices.resize(4, 3);
+    mesh.vertices << 0, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0, 2;
+    mesh.faces.resize(4, 3);
+    mesh.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+    for (int s = 0; s < 4; ++s)
+      for (int j = 0; j < 6; ++j) eigenvalues(s, j) = 0.125 * (s + 1) + 0.5 * j;
+    embedding << 0, 0, 3, 4, 6, 8, 0, 1;
+  }
+};
+
+void write_synthetic(const std::string& path, const Synthetic& d) {
+  ResultHeader header;
+  header.rsym_version = "9.9.9";
+  header.created_utc = "2026-12-13T10:00:00Z";
+  header.input_sha256 = std::string(64, 'a');
+  header.parameters_json = "{}";
+  header.area_scale = d.area_scale;
+  ResultFileWriter writer(path);
+  writer.write_header(header);
+  writer.write_mesh(d.mesh, d.input_vertex, d.nearest_processed_vertex);
+  writer.write_samples(d.sample_vertex, std::vector<double>(6 * d.sample_vertex.size(), 0.0));
+  const std::vector<int> disk_size(d.sample_vertex.size(), 10);
+  const std::vector<double> mean_eigenvalue(d.sample_vertex.size(), 1.0);
+  SlippageRecord slippage;
+  slippage.eigenvalues = &d.eigenvalues;
+  slippage.slippability = &d.slippability;
+  slippage.disk_size = &disk_size;
+  slippage.mean_eigenvalue = &mean_eigenvalue;
+  writer.write_slippage(slippage);
+  DiscreteCandidates candidates;
+  DiscreteRecord discrete;
+  discrete.candidates = &candidates;
+  writer.begin_discrete(discrete);
+  // Map 0 lists (0, 1) twice; map 1 repeats (0, 1) and maps 2 to 3 and 1.
+  writer.append_grown_map({0, 1, 0.5, 1, 0.1}, 3, 0.01, {{0, 1, 0.01f}, {1, 0, 0.01f}, {0, 1, 0.02f}});
+  writer.append_grown_map({2, 3, 0.5, 1, 0.1}, 3, 0.01, {{2, 3, 0.0f}, {0, 1, 0.0f}, {2, 1, 0.0f}});
+  writer.end_discrete();
+  writer.write_embedding(d.embedding, Eigen::VectorXd::Ones(2), 0.03);
+  writer.commit();
+}
+
+// A binary little-endian PLY as read back: per vertex property name, its values as doubles.
+struct PlyData {
+  std::vector<std::string> comments;
+  std::vector<std::string> vertex_properties;  // in file order, x y z first
+  std::map<std::string, std::vector<double>> vertex;
+  std::vector<std::array<int, 3>> faces;
+};
+
+PlyData read_ply(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in);
+  PlyData ply;
+  std::vector<std::string> types;
+  int num_vertices = 0, num_faces = 0;
+  for (std::string line; std::getline(in, line) && line != "end_header";) {
+    std::istringstream words(line);
+    std::string word, type, name;
+    words >> word;
+    if (word == "comment") ply.comments.push_back(line.substr(8));
+    if (word == "element") {
+      words >> name;
+      (name == "vertex" ? num_vertices : num_faces) = [&] { int n; words >> n; return n; }();
+    }
+    if (word == "property" && num_faces == 0 && line.find("list") == std::string::npos) {
+      words >> type >> name;
+      types.push_back(type);
+      ply.vertex_properties.push_back(name);
+    }
+  }
+  for (int v = 0; v < num_vertices; ++v)
+    for (std::size_t p = 0; p < types.size(); ++p) {
+      double value = 0;
+      if (types[p] == "uchar") {
+        std::uint8_t x;
+        in.read(reinterpret_cast<char*>(&x), 1);
+        value = x;
+      } else if (types[p] == "int") {
+        std::int32_t x;
+        in.read(reinterpret_cast<char*>(&x), 4);
+        value = x;
+      } else {
+        REQUIRE(types[p] == "float");
+        float x;
+        in.read(reinterpret_cast<char*>(&x), 4);
+        value = x;
+      }
+      ply.vertex[ply.vertex_properties[p]].push_back(value);
+    }
+  for (int f = 0; f < num_faces; ++f) {
+    std::uint8_t corners = 0;
+    std::array<int, 3> face{};
+    in.read(reinterpret_cast<char*>(&corners), 1);
+    REQUIRE(corners == 3);
+    in.read(reinterpret_cast<char*>(face.data()), 12);
+    ply.faces.push_back(face);
+  }
+  REQUIRE(in);
+  CHECK(in.peek() == EOF);
+  return ply;
+}
+
+CommandResult run_export(const fs::path& results, const std::string& arguments, const fs::path& out) {
+  return run_command(rsym_binary() + " export " + results.string() + " " + arguments + " -o " + out.string(),
+                     out.parent_path() / "run");
+}
+
+}  // namespace
+
+TEST_CASE("export ply: input ids and units, the nearest sample's fields", "[export]") {
+  const fs::path dir = fresh_directory("export-ply");
+  const Synthetic d;
+  const fs::path results = dir / "tetra.h5";
+  write_synthetic(results.string(), d);
+  const fs::path ply_path = dir / "tetra.ply";
+  const CommandResult r = run_export(results, "--from-input 0", ply_path);
+  INFO(r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  CHECK(r.out.find("input vertex ids") != std::string::npos);
+  CHECK_FALSE(fs::exists(ply_path.string() + ".tmp"));
+  const PlyData ply = read_ply(ply_path);
+  CHECK(ply.vertex_properties == std::vector<std::string>{"x", "y", "z", "red", "green", "blue", "slippability",
+                                                          "mu1", "mu2", "mu3", "sfe_distance", "image_count"});
+  // Distinct images per sample: 0 -> {1}, 1 -> {0}, 2 -> {1, 3}, 3 -> {}.
+  const int images[] = {1, 1, 2, 0};
+  // Input vertex 0 is processed vertex 1, sample 2: the SFE distances are from embedding row 2.
+  const Eigen::RowVector2d from = d.embedding.row(2);
+  for (int u = 0; u < 4; ++u) {
+    INFO("input vertex " << u);
+    const int p = d.nearest_processed_vertex[u];
+    const int s = static_cast<int>(std::find(d.sample_vertex.begin(), d.sample_vertex.end(), p) - d.sample_vertex.begin());
+    for (int c = 0; c < 3; ++c) CHECK(ply.vertex.at(std::string(1, "xyz"[c]))[u] == d.mesh.vertices(p, c) / d.area_scale);
+    CHECK(ply.vertex.at("slippability")[u] == d.slippability[s]);
+    for (int k = 0; k < 3; ++k) CHECK(ply.vertex.at("mu" + std::to_string(k + 1))[u] == float(d.eigenvalues(s, k)));
+    CHECK(ply.vertex.at("sfe_distance")[u] == Approx((d.embedding.row(s) - from).norm()));
+    CHECK(ply.vertex.at("image_count")[u] == images[s]);
+    const Rgb colour = kSlippabilityColours[d.slippability[s]];
+    CHECK(ply.vertex.at("red")[u] == colour.r);
+    CHECK(ply.vertex.at("blue")[u] == colour.b);
+  }
+  // The faces are the processed ones renumbered to input ids.
+  REQUIRE(ply.faces.size() == 4);
+  for (int f = 0; f < 4; ++f)
+    for (int c = 0; c < 3; ++c) CHECK(ply.faces[f][c] == d.input_vertex[d.mesh.faces(f, c)]);
+
+  // --from names the same point as --from-input 0: processed vertex 1.
+  const fs::path by_processed = dir / "by-processed.ply";
+  REQUIRE(run_export(results, "--from 1 --field sfe", by_processed).exit_code == kExitSuccess);
+  CHECK(read_ply(by_processed).vertex.at("sfe_distance") == ply.vertex.at("sfe_distance"));
+  // Out of range, and both at once.
+  const CommandResult far = run_export(results, "--from-input 4", dir / "far.ply");
+  CHECK(far.exit_code == kExitInvalidInput);
+  CHECK(far.err.find("--from-input vertex 4") != std::string::npos);
+  CHECK(run_export(results, "--from 0 --from-input 0", dir / "both.ply").exit_code == kExitUsage);
+  CHECK(run_export(results, "--field sfe", dir / "none.ply").exit_code == kExitUsage);
+  CHECK_FALSE(fs::exists(dir / "far.ply"));
+}
+
+TEST_CASE("export ply: a processed mesh that is not the input's vertices keeps its ids", "[export]") {
+  const fs::path dir = fresh_directory("export-processed");
+  Synthetic d;
+  d.input_vertex = {4, 0, 3, 1};  // input vertex 2 was dropped (isolated)
+  d.nearest_processed_vertex = {1, 3, 2, 2, 0};
+  const fs::path results = dir / "dropped.h5";
+  write_synthetic(results.string(), d);
+  const fs::path ply_path = dir / "dropped.ply";
+  const CommandResult r = run_export(results, "", ply_path);
+  INFO(r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  CHECK(r.out.find("processed mesh") != std::string::npos);
+  const PlyData ply = read_ply(ply_path);
+  CHECK(ply.vertex_properties.back() == "input_vertex");
+  CHECK(ply.vertex.count("sfe_distance") == 0);
+  CHECK(ply.comments.back().find("not the input's vertices") != std::string::npos);
+  for (int v = 0; v < 4; ++v) {
+    CHECK(ply.vertex.at("input_vertex")[v] == d.input_vertex[v]);
+    CHECK(ply.vertex.at("y")[v] == d.mesh.vertices(v, 1) / d.area_scale);
+  }
+  for (int f = 0; f < 4; ++f)
+    for (int c = 0; c < 3; ++c) CHECK(ply.faces[f][c] == d.mesh.faces(f, c));
+}
+
+TEST_CASE("export csv and json: distinct pairs on input ids, sorted", "[export]") {
+  const fs::path dir = fresh_directory("export-pairs");
+  const Synthetic d;
+  const fs::path results = dir / "tetra.h5";
+  write_synthetic(results.string(), d);
+  // Sample s is processed vertex sample_vertex[s], input vertex input_vertex of that:
+  // samples 0..3 are input vertices 1, 2, 0, 3.
+  const std::string expected_csv =
+      "input_vertex,image_input_vertex,map\n"
+      "0,2,1\n"   // (2, 1) of map 1
+      "0,3,1\n"   // (2, 3)
+      "1,2,0\n"   // (0, 1) of map 0, listed twice
+      "1,2,1\n"   // (0, 1) of map 1
+      "2,1,0\n";  // (1, 0)
+  const CommandResult csv = run_export(results, "--format csv", dir / "pairs.csv");
+  INFO(csv.err);
+  REQUIRE(csv.exit_code == kExitSuccess);
+  CHECK(read_text(dir / "pairs.csv") == expected_csv);
+  CHECK(csv.out.find("5 distinct pairs") != std::string::npos);
+  REQUIRE(run_export(results, "--format json", dir / "pairs.json").exit_code == kExitSuccess);
+  CHECK(read_text(dir / "pairs.json") ==
+        "{\"columns\": [\"input_vertex\", \"image_input_vertex\", \"map\"],\n \"rows\": [\n  [0, 2, 1],\n  [0, 3, 1],\n"
+        "  [1, 2, 0],\n  [1, 2, 1],\n  [2, 1, 0]\n ]}\n");
+  CHECK(pairs_json({}) == "{\"columns\": [\"input_vertex\", \"image_input_vertex\", \"map\"],\n \"rows\": []}\n");
+  CHECK(run_export(results, "--format xml", dir / "pairs.xml").exit_code == kExitUsage);
+}
