@@ -42,3 +42,7 @@ set_tests_properties(docker_runtime PROPERTIES LABELS delivery SKIP_RETURN_CODE 
 # tools/hash-results.py, the bitwise check of result files, on a built-in shape at 1 and 2 threads.
 add_test(NAME hash_results COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_hash_results.sh $<TARGET_FILE:rsym>)
 set_tests_properties(hash_results PROPERTIES TIMEOUT 300)
+
+# tools/rsym_results.py, the Python reader, against `rsym export` and h5py on a built-in shape.
+add_test(NAME rsym_results COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rsym_results.sh $<TARGET_FILE:rsym>)
+set_tests_properties(rsym_results PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
