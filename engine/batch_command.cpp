@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <set>
-#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -65,72 +64,56 @@ struct PlannedShape {
   bool up_to_date = false;  // --resume and the results file matches: skipped
 };
 
-std::string format_duration(double seconds) {
-  char text[32];
-  const long s = std::lround(std::max(0.0, seconds));
-  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
-  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%lds", s);
-  return text;
-}
-
-// Shapes done / total, the stage of each shape in flight, and an ETA from the mean time per
-// closed shape; refreshed by a thread while the graph runs.
+// Shapes done / total, what each shape in flight is doing (engine/progress.h), and an ETA from
+// the measured rate; refreshed by a thread while the graph runs.
 class BatchProgress {
  public:
   BatchProgress(const std::vector<ShapePtr>& shapes, bool enabled)
-      : shapes_(shapes), closed_(shapes.size()), line_(enabled, 10.0), start_(Clock::now()) {}
+      : shapes_(shapes), closed_(shapes.size()), started_(shapes.size()), start_(Clock::now()),
+        ticker_(enabled, [this] { return text(); }) {}
 
-  void start() {
-    thread_ = std::thread([this] {
-      std::unique_lock<std::mutex> lock(mutex_);
-      while (!stop_) {
-        line_.show(text());
-        wake_.wait_for(lock, line_.on_terminal() ? std::chrono::milliseconds(250) : std::chrono::seconds(1));
-      }
-    });
-  }
-  void stop() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
-    line_.clear();
-  }
-  ~BatchProgress() { stop(); }
+  void start() { ticker_.start(); }
+  void stop() { ticker_.stop(); }
 
   void closed(std::size_t index, bool failed) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // A shape closed before the progress thread saw it start counts from the batch's start.
+      const Clock::time_point started = started_[index].value_or(start_);
+      closed_seconds_ += std::chrono::duration<double>(Clock::now() - started).count();
+    }
     closed_[index] = true;
     ++num_closed_;
     if (failed) ++num_failed_;
   }
   // Prints a message line without garbling the live line.
-  void message(const std::string& text) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    line_.clear();
-    std::fprintf(stderr, "%s\n", text.c_str());
-    std::fflush(stderr);
-  }
+  void message(const std::string& text) { ticker_.line().message(text); }
 
  private:
-  std::string text() const {
+  std::string text() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = Clock::now();
     const std::size_t total = shapes_.size(), done = num_closed_;
     std::string text = "rsym batch: " + std::to_string(done) + "/" + std::to_string(total) + " shapes";
     if (num_failed_) text += " (" + std::to_string(num_failed_.load()) + " failed)";
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (done > 0 && done < total) text += ", ETA " + format_duration(elapsed / done * (total - done));
-    text += ", elapsed " + format_duration(elapsed);
-    // Last, as a terminal line is cut at the terminal's width.
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
     std::string in_flight;
+    std::vector<double> ages;
     int shown = 0, more = 0;
     for (std::size_t i = 0; i < total; ++i) {
-      const int stage = shapes_[i]->current_stage;
-      if (stage < 0 || closed_[i]) continue;
-      if (shown++ < 3) in_flight += (in_flight.empty() ? "" : ", ") + shapes_[i]->job.name + " " + stage_name(stage);
+      const ShapeProgress progress = shape_progress(*shapes_[i]);
+      if (progress.stage < 0 || closed_[i]) continue;
+      if (!started_[i]) started_[i] = now;
+      ages.push_back(std::chrono::duration<double>(now - *started_[i]).count());
+      if (shown++ < 3)
+        in_flight += (in_flight.empty() ? "" : "; ") + shapes_[i]->job.name + " " + stage_progress_text(progress);
       else ++more;
     }
+    const double mean_shape_seconds = done ? closed_seconds_ / static_cast<double>(done) : 0.0;
+    if (const auto eta = batch_eta_seconds(total, done, elapsed, mean_shape_seconds, ages))
+      text += ", ETA " + format_duration(*eta);
+    text += ", elapsed " + format_duration(elapsed);
+    // Last, as a terminal line is cut at the terminal's width.
     if (!in_flight.empty()) text += "; in flight: " + in_flight;
     if (more) text += " +" + std::to_string(more);
     return text;
@@ -139,12 +122,11 @@ class BatchProgress {
   const std::vector<ShapePtr>& shapes_;
   std::vector<std::atomic<bool>> closed_;
   std::atomic<std::size_t> num_closed_{0}, num_failed_{0};
-  ProgressLine line_;
+  std::mutex mutex_;                                     // started_ and closed_seconds_
+  std::vector<std::optional<Clock::time_point>> started_;  // when the progress thread first saw each shape run
+  double closed_seconds_ = 0;                            // the closed shapes' run times, summed
   Clock::time_point start_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stop_ = false;
-  std::thread thread_;
+  ProgressTicker ticker_;  // last: its thread reads the members above
 };
 
 // The summary this run starts from: the latest record of every shape it does not run, a

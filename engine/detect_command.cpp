@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <vector>
 
@@ -88,6 +89,7 @@ void add_detect_command(CLI::App& app, DetectCommand& detect) {
   command->add_option("--threads", detect.threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 4096))->capture_default_str();
   command->add_flag("-q,--quiet", detect.quiet, "no progress line and no summary");
+  command->add_flag("-v,--verbose", detect.verbose, "also print every parameter (as JSON) at the start");
   detect.command = command;
 }
 
@@ -100,18 +102,26 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   job.name = job.input;
   job.command_line = command_line;
   if (!detect.quiet) {
-    std::printf("rsym %s: detect %s -o %s, threads %d, parameters %s\n", RSYM_VERSION,
-                job.input.c_str(), job.output_path.c_str(), parallelism,
-                job.parameters.to_json().c_str());
+    std::printf("rsym %s: detect %s -o %s, threads %d", RSYM_VERSION, job.input.c_str(), job.output_path.c_str(),
+                parallelism);
+    if (detect.verbose) std::printf(", parameters %s", job.parameters.to_json().c_str());
+    std::printf("\n");
     std::fflush(stdout);
   }
-  ProgressLine progress(!detect.quiet);
+  const ShapePtr running = std::make_shared<ShapeState>(job);
+  const auto start = std::chrono::steady_clock::now();
+  ProgressTicker progress(!detect.quiet, [&] {
+    return "rsym: " + job.name + ": " + stage_progress_text(shape_progress(*running)) + ", elapsed " +
+           format_duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  });
   DetectGraphOptions options;
   options.max_shapes_in_flight = 1;
-  options.progress = &progress;
+  options.progress = &progress.line();
   options.interrupted = &interrupted;
-  const std::vector<ShapePtr> results = run_detect_graph({job}, options);
-  const ShapeState& shape = *results.front();
+  progress.start();
+  run_detect_graph(std::vector<ShapePtr>{running}, options);
+  progress.stop();
+  const ShapeState& shape = *running;
   if (shape.status() != ShapeStatus::kDone) {
     std::fprintf(stderr, "rsym: error: %s\n", shape.error().c_str());
     return exit_code_for(shape.status());

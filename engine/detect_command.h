@@ -15,6 +15,7 @@ struct DetectCommand {
   ShapeJob job;
   int threads = 0;     // 0: all cores
   bool quiet = false;  // no progress line and no summary
+  bool verbose = false;  // the start-up line lists every parameter (JSON)
   CLI::App* command = nullptr;
 };
 

@@ -134,6 +134,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
               [mesh = shape->halfedge.get()] { return LocalGeodesicSolver(*mesh); });
         });
         shape->geodesics_started = Clock::now();
+        shape->progress.samples = num_rows;
         emit_sample_blocks(shape, num_rows, shape->job.parameters.rows_per_block, shape->num_blocks,
                            shape->blocks_remaining, out);
       });
@@ -177,11 +178,13 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         run_job(shape, kStageSlippage, interrupted, [&] {
           analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, job.begin, job.end,
                                    shape.slippage);
+          shape.progress.disks_done += job.end - job.begin;
         });
         if (--shape.slippage_blocks_remaining == 0) {  // the shape's last disk block
           if (!shape.failed()) {
             shape.slippability = classify_slippability(
                 shape.slippage.eigenvalues, shape.job.parameters.effective_slippage_threshold());
+            shape.progress.non_slippable = std::count(shape.slippability.begin(), shape.slippability.end(), 0);
           }
           shape.slippage_solvers.reset();
           shape.stage_seconds[kStageSlippage] += seconds_since(shape.slippage_started);
@@ -192,6 +195,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   // Section 4.1: candidate pairs and seeds, from the non-slippable samples.
   ShapeStage find_candidates(graph, flow::unlimited, [&](ShapePtr shape) {
     run_stage(*shape, kStageCandidates, interrupted, [&] { find_candidates_stage(*shape); });
+    shape->progress.seeds = static_cast<long long>(shape->candidates.seeds.size());
     return shape;
   });
 
@@ -200,17 +204,23 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   SeedWavePlanner plan_seed_wave(
       graph, flow::unlimited, [&](ShapePtr shape, SeedWavePlanner::output_ports_type& out) {
         ShapeState& state = *shape;
-        if (state.growing_started == Clock::time_point()) state.growing_started = Clock::now();
+        if (state.growing_started == Clock::time_point()) {
+          state.growing_started = Clock::now();
+          if (!state.failed()) state.current_stage = kStageRegionGrowing;
+        }
         if (!state.wave.empty()) {
           run_job(state, kStageRegionGrowing, nullptr, [&] {
-            std::get<1>(out).try_put(
-                WriterMessage{shape, WriterMessage::kGrownMaps, state.waves_done++, keep_new_maps(state)});
+            auto kept = keep_new_maps(state);
+            state.progress.maps_kept += static_cast<long long>(kept->size());
+            std::get<1>(out).try_put(WriterMessage{shape, WriterMessage::kGrownMaps, state.waves_done++, kept});
           });
         }
         run_job(state, kStageRegionGrowing, interrupted, [&] {
           if (state.coverage) choose_next_wave(state);
+          state.progress.seeds_explained = state.seeds_explained;
         });
         if (state.failed() || state.wave.empty()) {
+          state.progress.pairs = static_cast<long long>(state.symmetric_pairs.size());
           state.wave.clear();
           state.growers.reset();
           state.stage_seconds[kStageRegionGrowing] += seconds_since(state.growing_started);
@@ -230,6 +240,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
       ShapeState::WaveSlot& slot = shape.wave[job.slot];
       slot.grown = solver.grow(slot.grown.seed);
       slot.pairs = solver.symmetric_pairs(slot.grown);
+      ++shape.progress.seeds_grown;
+      shape.progress.samples_grown += static_cast<long long>(slot.grown.region.size());
     });
     if (--shape.wave_jobs_remaining == 0) std::get<0>(out).try_put(job.shape);  // the wave is grown
   });
@@ -246,7 +258,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
 
   ResultWriter write_results(
       graph, flow::serial, [&](const WriterMessage& message, ResultWriter::output_ports_type& out) {
-        if (!result_streams.write(message, options.progress)) return;
+        if (!result_streams.write(message)) return;
         ShapeState& shape = *message.shape;
         shape.table = GeodesicTable();  // everything is in the file now
         shape.mark_done();

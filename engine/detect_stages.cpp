@@ -42,8 +42,11 @@ void fail_from_current_exception(ShapeState& shape, int stage) {
 void warn(ShapeState& shape, const DetectGraphOptions& options, const std::string& message) {
   shape.warnings.push_back(message);
   if (options.print_warnings) {
-    if (options.progress) options.progress->clear();
-    std::fprintf(stderr, "rsym: warning: %s\n", message.c_str());
+    if (options.progress) {
+      options.progress->message("rsym: warning: " + message);
+    } else {
+      std::fprintf(stderr, "rsym: warning: %s\n", message.c_str());
+    }
   }
 }
 

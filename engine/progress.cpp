@@ -1,17 +1,83 @@
 #include "engine/progress.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include "engine/shape_state.h"
+
 namespace rsym {
+
+ShapeProgress shape_progress(const ShapeState& shape) {
+  const ShapeProgressCounters& c = shape.progress;
+  ShapeProgress p;
+  p.stage = shape.current_stage;
+  p.samples = c.samples;
+  p.rows_done = shape.rows_done;
+  p.disks_done = c.disks_done;
+  p.non_slippable = c.non_slippable;
+  p.seeds = c.seeds;
+  p.seeds_grown = c.seeds_grown;
+  p.seeds_explained = c.seeds_explained;
+  p.samples_grown = c.samples_grown;
+  p.max_grown_samples = shape.job.parameters.max_grown_samples;
+  p.maps_kept = c.maps_kept;
+  p.pairs = c.pairs;
+  return p;
+}
+
+std::string stage_progress_text(const ShapeProgress& p) {
+  const auto n = [](long long value) { return std::to_string(value); };
+  switch (p.stage) {
+    case kStageRead: return "reading the mesh";
+    case kStagePrepare: return "preparing the mesh";
+    case kStageSample: return "sampling";
+    case kStageGeodesics: return "geodesics " + n(p.rows_done) + "/" + n(p.samples) + " rows";
+    case kStageSlippage: return "slippage " + n(p.disks_done) + "/" + n(p.samples) + " disks";
+    case kStageCandidates: return "candidates: matching among " + n(p.non_slippable) + " non-slippable samples";
+    case kStageRegionGrowing: {
+      std::string text = "region_growing " + n(p.samples_grown);
+      if (p.max_grown_samples > 0) text += "/" + n(p.max_grown_samples);
+      text += " samples grown, " + n(p.seeds_grown) + "/" + n(p.seeds) + " seeds";
+      if (p.seeds_explained > 0) text += " (" + n(p.seeds_explained) + " explained)";
+      return text + ", " + n(p.maps_kept) + " maps kept";
+    }
+    case kStageEmbedding: return "embedding " + n(p.pairs) + " pairs over " + n(p.samples) + " samples";
+    case kStageWrite: return "writing";
+    default: return "waiting";
+  }
+}
+
+std::string format_duration(double seconds) {
+  char text[32];
+  const long s = std::lround(std::max(0.0, seconds));
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(text, sizeof text, "%lds", s);
+  return text;
+}
+
+std::optional<double> batch_eta_seconds(std::size_t total, std::size_t closed, double elapsed_seconds,
+                                        double mean_shape_seconds, const std::vector<double>& in_flight_ages) {
+  if (closed == 0 || closed >= total || !(elapsed_seconds > 0)) return std::nullopt;
+  constexpr double kMostOfAShape = 0.9;
+  double remaining = static_cast<double>(total - closed);
+  if (mean_shape_seconds > 0)
+    for (double age : in_flight_ages) remaining -= std::clamp(age / mean_shape_seconds, 0.0, kMostOfAShape);
+  const double rate = static_cast<double>(closed) / elapsed_seconds;
+  return std::max(0.0, remaining) / rate;
+}
 
 ProgressLine::ProgressLine(bool enabled, double plain_interval_seconds)
     : active_(enabled && isatty(STDERR_FILENO)),
       plain_(enabled && !active_ && plain_interval_seconds > 0),
       plain_interval_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(plain_interval_seconds))) {}
+          std::chrono::duration<double>(plain_interval_seconds))),
+      shown_(plain_),
+      last_(std::chrono::steady_clock::now()) {}
 
 void ProgressLine::show(const std::string& text, bool force) {
   if (!active_ && !plain_) return;
@@ -39,6 +105,42 @@ void ProgressLine::clear() {
   if (shown_) std::fprintf(stderr, "\r\033[K");
   shown_ = false;
   std::fflush(stderr);
+}
+
+void ProgressLine::message(const std::string& text) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (active_ && shown_) {
+    std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+  std::fprintf(stderr, "%s\n", text.c_str());
+  std::fflush(stderr);
+}
+
+ProgressTicker::ProgressTicker(bool enabled, std::function<std::string()> text)
+    : line_(enabled, kPlainProgressSeconds), text_(std::move(text)) {}
+
+ProgressTicker::~ProgressTicker() { stop(); }
+
+void ProgressTicker::start() {
+  if (!line_.enabled()) return;
+  thread_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+      line_.show(text_());
+      wake_.wait_for(lock, line_.on_terminal() ? std::chrono::milliseconds(250) : std::chrono::seconds(1));
+    }
+  });
+}
+
+void ProgressTicker::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  line_.clear();
 }
 
 }  // namespace rsym

@@ -93,7 +93,7 @@ void write_timing(ResultFileWriter& file, const ShapeState& shape, double curren
 
 }  // namespace
 
-bool ResultStreams::write(const WriterMessage& message, ProgressLine* progress) {
+bool ResultStreams::write(const WriterMessage& message) {
   ShapeState& shape = *message.shape;
   if (closed_.count(&shape)) return false;  // a late block of a closed shape
   OpenFile& slot = open_[&shape];
@@ -127,13 +127,6 @@ bool ResultStreams::write(const WriterMessage& message, ProgressLine* progress) 
         write_grown_maps(file, shape, *next->second);
         slot.pending_maps.erase(next);
         ++slot.next_wave;
-      }
-      if (progress) {
-        char line[256];
-        std::snprintf(line, sizeof line, "rsym: %s: geodesic rows %lld/%zu, seeds %zu/%zu, maps %lld",
-                      shape.job.name.c_str(), shape.rows_done.load(), shape.samples.sample_vertex.size(),
-                      shape.next_seed, shape.seed_order.size(), shape.maps_found);
-        progress->show(line);
       }
       if (finishing) {
         write_embedding(file, shape);

@@ -9,7 +9,6 @@
 #include <set>
 #include <vector>
 
-#include "engine/progress.h"
 #include "engine/shape_state.h"
 #include "io/result_file.h"
 
@@ -31,7 +30,7 @@ class ResultStreams {
   // then commits its file, or abandons it (removes the temporary) when the shape has failed.
   // A write failure marks the shape failed. Returns true when the message closed the shape;
   // messages for a closed shape are ignored. Not thread-safe: one serial node calls it.
-  bool write(const WriterMessage& message, ProgressLine* progress);
+  bool write(const WriterMessage& message);
 
  private:
   // Blocks of one stream (geodesic rows, grown maps) reach the file in block order.

@@ -15,6 +15,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include "engine/detect_parameters.h"
+#include "engine/progress.h"
 #include "io/mesh_preparation.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/geodesic_table.h"
@@ -112,6 +113,7 @@ struct ShapeState {
 
   std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape
   std::atomic<int> current_stage{-1};  // the stage last entered (-1: not started), for progress
+  ShapeProgressCounters progress;      // the other live counts the progress line shows
   std::vector<std::string> warnings;
 
   // The first failure wins; later stages see failed() and pass the shape on untouched.

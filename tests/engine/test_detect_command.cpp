@@ -19,6 +19,7 @@
 #include "io/result_reader.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/mesh_files.h"
+#include "tests/support/ply_file.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
@@ -308,25 +309,14 @@ TEST_CASE("export writes a PLY with the paper's slippability colours", "[engine]
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   REQUIRE(fs::exists(ply));
-  // Parse the binary PLY: header, then V x (3 float + 3 uchar), then F x (uchar + 3 int).
-  std::ifstream in(ply, std::ios::binary);
-  std::string line;
-  long vertices = -1, faces = -1;
-  while (std::getline(in, line) && line != "end_header") {
-    if (line.rfind("element vertex ", 0) == 0) vertices = std::stol(line.substr(15));
-    if (line.rfind("element face ", 0) == 0) faces = std::stol(line.substr(13));
-  }
+  const PlyData data = read_ply(ply);
   const ResultFileReader file(out.string());
-  REQUIRE(vertices == file.mesh().mesh.num_vertices());
-  REQUIRE(faces == file.mesh().mesh.num_faces());
+  const long vertices = file.mesh().mesh.num_vertices();
+  REQUIRE(data.vertex.at("red").size() == static_cast<std::size_t>(vertices));
+  REQUIRE(data.faces.size() == static_cast<std::size_t>(file.mesh().mesh.num_faces()));
   std::map<std::array<int, 3>, long> colours;
-  for (long v = 0; v < vertices; ++v) {
-    char record[15];
-    in.read(record, 15);
-    colours[{static_cast<unsigned char>(record[12]), static_cast<unsigned char>(record[13]),
-             static_cast<unsigned char>(record[14])}]++;
-  }
-  REQUIRE(in);
+  for (long v = 0; v < vertices; ++v)
+    colours[{int(data.vertex.at("red")[v]), int(data.vertex.at("green")[v]), int(data.vertex.at("blue")[v])}]++;
   // Per-sample classes spread to vertices: every colour is one of the four of the paper.
   const std::set<std::array<int, 3>> paper = {{255, 255, 255}, {220, 30, 30}, {30, 170, 40}, {30, 70, 220}};
   for (const auto& [colour, count] : colours) CHECK(paper.count(colour) == 1);

@@ -18,6 +18,7 @@
 #include "engine/exit_codes.h"
 #include "io/result_reader.h"
 #include "kernels/shape_generators.h"
+#include "tests/support/ply_file.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
@@ -220,22 +221,17 @@ TEST_CASE("export --field sfe colours the other tips blue and the body red, as F
                                       dir / "run");
   INFO(r.err);
   REQUIRE(r.exit_code == kExitSuccess);
-  // Binary PLY: header, then V x (3 float + 3 uchar).
-  std::ifstream in(ply, std::ios::binary);
-  std::string line;
-  while (std::getline(in, line) && line != "end_header") {
-  }
+  // The PLY is on the input's vertex ids (the generated mesh is not remeshed).
+  const PlyData data = read_ply(ply);
+  REQUIRE(r.out.find("input vertex ids") != std::string::npos);
+  const std::vector<int>& input_vertex = ResultFileReader(results.string()).mesh().input_vertex;
   const std::size_t num_vertices = out.vertices.size() / 3;
+  REQUIRE(data.vertex.at("red").size() == num_vertices);
   std::vector<std::array<int, 3>> colour(num_vertices);
-  for (std::size_t v = 0; v < num_vertices; ++v) {
-    char record[15];
-    in.read(record, 15);
-    colour[v] = {static_cast<unsigned char>(record[12]), static_cast<unsigned char>(record[13]),
-                 static_cast<unsigned char>(record[14])};
-  }
-  REQUIRE(in);
+  for (std::size_t v = 0; v < num_vertices; ++v)
+    colour[v] = {int(data.vertex.at("red")[v]), int(data.vertex.at("green")[v]), int(data.vertex.at("blue")[v])};
   for (int tip : tips) {
-    const auto& c = colour[out.sample_vertex[tip]];
+    const auto& c = colour[input_vertex[out.sample_vertex[tip]]];
     INFO("tip vertex colour " << c[0] << "," << c[1] << "," << c[2]);
     CHECK(c[2] > c[0]);  // blue: SFE distance near 0
   }
