@@ -7,6 +7,7 @@ Exits 0 when every check holds, 1 with the failed check otherwise.
 """
 
 import os
+import shutil
 import subprocess
 import sys
 
@@ -114,5 +115,25 @@ check(np.array_equal(distance, np.linalg.norm(embedding - embedding[s], axis=1))
 check(distance[s] == 0 and distance.max() > 0, "distance 0 at the point, positive elsewhere")
 check(np.array_equal(ply["sfe_distance"], distance[vs].astype(np.float32)), "PLY sfe_distance")
 r.close()
+
+# A processed mesh that is not the input's vertices (here: processed vertex 1 also maps to input
+# vertex 0, as after a remeshing): the reader and the PLY keep the processed ids, in input units.
+moved = os.path.join(work, "moved.h5")
+shutil.copy(h5, moved)
+with h5py.File(moved, "r+") as f:
+    f["mesh/input_vertex"][1] = f["mesh/input_vertex"][0]
+    processed_faces = f["mesh/faces"][:]
+moved_ply = os.path.join(work, "moved.ply")
+summary = run("export", moved, "-o", moved_ply)
+check("processed mesh" in summary, "the export says it wrote the processed mesh")
+m = rsym_results.open(moved)
+check(not m.on_input_ids, "a non-bijective input_vertex is not on input ids")
+check(np.array_equal(m.vertices, vertices / scale), "processed vertices in input units")
+check(np.array_equal(m.faces, processed_faces), "processed faces")
+moved_vertex, moved_faces = read_ply(moved_ply)
+check(np.array_equal(moved_vertex["input_vertex"], m.input_vertex), "PLY input_vertex is the reader's")
+check(m.input_vertex[1] == m.input_vertex[0], "the edited map shows")
+check(np.array_equal(moved_faces, processed_faces), "PLY faces are the processed ones")
+m.close()
 print(f"test_rsym_results: {len(pairs)} distinct pairs of {len(raw_pairs)} rows, {len(vs)} vertices: "
       "reader, export and h5py agree")
