@@ -25,6 +25,7 @@
 #include "engine/detect_options.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
+#include "io/output_file.h"
 #include "io/result_reader.h"
 #include "io/sha256.h"
 
@@ -252,7 +253,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
       shape.job = manifest_shape_job(*entry, data_root, batch.parameters,
                                      (results / shape.context.output).string(), command_line);
       fs::create_directories(results / entry->set);
-      fs::remove(shape.job.output_path + ".tmp");  // left by a killed run
+      remove_stale_temporaries(shape.job.output_path);  // left by a killed run
       if (batch.resume) {
         const std::string reason = stale_reason(shape.job.output_path, shape.job.input, shape.job.parameters);
         shape.up_to_date = reason.empty();

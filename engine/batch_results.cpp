@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/index_file.h"
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -40,21 +41,14 @@ std::vector<SummaryLine> read_summary_file(const std::string& path) {
 }
 
 void write_summary_file(const std::string& path, const std::vector<SummaryLine>& records) {
-  const std::string tmp = path + ".tmp";
+  TemporaryOutput tmp(path);
   {
-    std::ofstream out(tmp, std::ios::trunc);
+    std::ofstream out(tmp.path(), std::ios::trunc);
     for (const SummaryLine& record : records) out << record.json << '\n';
     out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw OutputException(tmp + ": cannot write");
-    }
+    if (!out) throw OutputException(path + ": cannot write " + tmp.path());
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw OutputException(path + ": cannot rename " + tmp + ": " + std::strerror(e));
-  }
+  tmp.commit();
 }
 
 SummaryAppender::SummaryAppender(const std::string& path) : path_(path) {

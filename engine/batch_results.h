@@ -27,7 +27,7 @@ struct SummaryLine {
 // InvalidInputException when the file exists but cannot be read.
 std::vector<SummaryLine> read_summary_file(const std::string& path);
 
-// Replaces `path` by these records (written to path.tmp, then renamed). Throws OutputException.
+// Replaces `path` by these records (written to a temporary, then renamed). Throws OutputException.
 void write_summary_file(const std::string& path, const std::vector<SummaryLine>& records);
 
 // Appends records to a summary file, each with one write(2) on an O_APPEND descriptor, so a

@@ -82,7 +82,7 @@ void add_detect_command(CLI::App& app, DetectCommand& detect) {
   command->add_option("mesh", detect.job.input, "Mesh file, or builtin:NAME (see `rsym shapes`)")
       ->required();
   command->add_option("-o,--output", detect.job.output_path,
-                      "Output HDF5 file (written as OUT.tmp, then renamed)")
+                      "Output HDF5 file (written as OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
   add_detect_parameter_options(*command, detect.job.parameters);
   command->add_option("--threads", detect.threads, "worker threads (0 = all cores)")

@@ -254,7 +254,7 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
                      "sfe: the colour bar's red end is this quantile of the distances (1 = the largest)")
       ->check(finite_range(0.5, 1.0))
       ->capture_default_str();
-  render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp, then renamed)")->required();
+  render->add_option("-o,--output", line.png_path, "output PNG (written as OUT.tmp.<pid>.<random>, then renamed)")->required();
   render->add_option("--view", line.view, "camera azimuth,elevation in degrees")
       ->expected(2)
       ->delimiter(',')

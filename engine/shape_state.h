@@ -30,7 +30,7 @@ namespace rsym {
 struct ShapeJob {
   std::string name;          // how messages name the shape (file name or builtin name)
   std::string input;         // mesh path, or "builtin:NAME" for a generated shape
-  std::string output_path;   // final HDF5 path; written as output_path + ".tmp" first
+  std::string output_path;   // final HDF5 path; written to a temporary first (io/output_file.h)
   std::string command_line;  // stored in the file
   DetectParameters parameters;
 };

@@ -8,6 +8,10 @@ namespace rsym::hdf5_internal {
 
 void init_hdf5() {
   static const bool done = [] {
+    // No library shutdown at exit(): a file whose close failed (disk full) stays in HDF5's
+    // identifier table, and H5_term_library crashes closing it again. Every file rsym opens is
+    // closed explicitly, so nothing is left for the shutdown to flush.
+    H5dont_atexit();
     H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we build our own one-line messages
     return true;

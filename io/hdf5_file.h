@@ -113,9 +113,10 @@ class AppendableDataset : public hdf5_detail::AppendableBase {
 
 // Writes an HDF5 file.
 //
-// Mode::Create (default): the file is written as PATH.tmp (created or truncated) and renamed to
+// Mode::Create (default): the file is written as a temporary unique to the run
+// (PATH.tmp.<pid>.<random>, io/output_file.h), created exclusively, and renamed to
 // PATH by a successful close(). If the writer is destroyed without close() (an exception
-// unwinding, a failed write), PATH.tmp is removed and PATH is left untouched, so an incomplete
+// unwinding, a failed write), the temporary is removed and PATH is left untouched, so an incomplete
 // file never appears under the final name.
 //
 // Mode::Edit (for `rsym reclassify`): opens an existing PATH read-write, in place (not
@@ -136,7 +137,7 @@ class Hdf5Writer {
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
-  // Flushes every open AppendableDataset, closes the file and (Mode::Create) renames PATH.tmp
+  // Flushes every open AppendableDataset, closes the file and (Mode::Create) renames the temporary
   // to PATH. Throws OutputException on any error, including a deferred flush error. Idempotent.
   void close();
   bool is_open() const;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/hdf5_internal.h"
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -197,9 +198,15 @@ Hdf5Writer::Hdf5Writer(const std::string& path, Mode mode) : path_(path), mode_(
     throw OutputException(path + ": the HDF5 library lacks the deflate or shuffle filter");
   Handle fapl = file_access_plist();
   if (mode == Mode::Create) {
-    tmp_path_ = path + ".tmp";
-    state_->file = H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-    if (state_->file < 0) throw OutputException(path + ": cannot create file " + tmp_path_ + hdf5_reason());
+    // A name unique to this run (io/output_file.h), created exclusively: a second run writing
+    // the same PATH gets its own temporary and never truncates this one.
+    tmp_path_ = register_temporary(path);
+    state_->file = H5Fcreate(tmp_path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get());
+    if (state_->file < 0) {
+      const std::string reason = hdf5_reason();
+      discard_temporary(tmp_path_);  // H5Fcreate can fail after creating an empty file (disk full)
+      throw OutputException(path + ": cannot create file " + tmp_path_ + reason);
+    }
   } else {
     tmp_path_ = path;
     std::error_code ec;
@@ -244,7 +251,7 @@ void Hdf5Writer::close_quietly() noexcept {
   H5Fclose(state_->file);
   H5Eclear2(H5E_DEFAULT);
   state_->file = -1;
-  if (mode_ == Mode::Create) std::remove(tmp_path_.c_str());
+  if (mode_ == Mode::Create) discard_temporary(tmp_path_);
 }
 
 void Hdf5Writer::close() {
@@ -266,14 +273,10 @@ void Hdf5Writer::close() {
   if (r < 0 && err.empty()) err = path_ + ": cannot close file" + hdf5_reason();
   H5Eclear2(H5E_DEFAULT);
   if (!err.empty()) {
-    if (mode_ == Mode::Create) std::remove(tmp_path_.c_str());
+    if (mode_ == Mode::Create) discard_temporary(tmp_path_);
     throw OutputException(err);
   }
-  if (mode_ == Mode::Create && std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp_path_.c_str());
-    throw OutputException(path_ + ": cannot rename " + tmp_path_ + " to " + path_ + ": " + std::strerror(e));
-  }
+  if (mode_ == Mode::Create) commit_temporary(tmp_path_, path_);
 }
 
 void Hdf5Writer::check_values(const std::string& path, std::size_t n_values, std::size_t cols) const {

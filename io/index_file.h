@@ -20,7 +20,7 @@ struct IndexLink {
   std::string target_file;  // relative to the index file's directory, e.g. "set/shape.h5"
 };
 
-// Writes the index (as PATH.tmp, renamed to PATH on success) with root attributes
+// Writes the index (as a temporary, io/output_file.h, renamed to PATH on success) with root attributes
 // rsym_version and shapes (the number of links). Throws OutputException.
 void write_index_file(const std::string& path, const std::vector<IndexLink>& links,
                       const std::string& rsym_version);

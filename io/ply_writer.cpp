@@ -4,14 +4,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
 
 void write_colored_ply(const std::string& path, const TriangleMesh& mesh, const std::vector<std::uint8_t>& rgb) {
-  const std::string temporary = path + ".tmp";
+  TemporaryOutput temporary(path);
   {
-    std::ofstream out(temporary, std::ios::binary);
+    std::ofstream out(temporary.path(), std::ios::binary);
     if (!out) throw OutputException(path + ": cannot be created");
     out << "ply\nformat binary_little_endian 1.0\ncomment written by rsym\n"
         << "element vertex " << mesh.num_vertices() << "\n"
@@ -33,17 +34,9 @@ void write_colored_ply(const std::string& path, const TriangleMesh& mesh, const 
       out.write(reinterpret_cast<const char*>(index), sizeof index);
     }
     out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw OutputException(path + ": write failed");
-    }
+    if (!out) throw OutputException(path + ": write failed");
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw OutputException(path + ": cannot be renamed into place (" + error.message() + ")");
-  }
+  temporary.commit();
 }
 
 }  // namespace rsym

@@ -10,6 +10,7 @@
 
 #include <png.h>
 
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -319,27 +320,21 @@ RasterImage downsampled(const RasterImage& image, int factor) {
 // png_image::message, so no setjmp/longjmp crosses C++ frames.
 void write_png(const std::string& path, const RasterImage& image) {
   if (image.width() < 1 || image.height() < 1) throw OutputException(path + ": empty image");
-  const std::string temporary = path + ".tmp";
+  TemporaryOutput temporary(path);
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width());
   png.height = static_cast<png_uint_32>(image.height());
   png.format = PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_file(&png, temporary.c_str(), /*convert_to_8bit=*/0, image.bytes().data(),
+  const int ok = png_image_write_to_file(&png, temporary.path().c_str(), /*convert_to_8bit=*/0, image.bytes().data(),
                                          /*row_stride=*/3 * image.width(), /*colormap=*/nullptr);
   if (!ok) {
     const std::string reason = png.message;
     png_image_free(&png);
-    std::remove(temporary.c_str());
     throw OutputException(path + ": cannot write PNG (" + reason + ")");
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw OutputException(path + ": cannot be renamed into place (" + error.message() + ")");
-  }
+  temporary.commit();
 }
 
 RasterImage read_png(const std::string& path) {

@@ -146,7 +146,7 @@ RasterImage downsampled(const RasterImage& image, int factor);
 
 // ---- PNG --------------------------------------------------------------------------------------
 
-// Writes an 8-bit RGB PNG (maximum zlib compression) to PATH.tmp and renames it to PATH, so an
+// Writes an 8-bit RGB PNG (maximum zlib compression) to a temporary (io/output_file.h) and renames it to PATH, so an
 // incomplete PNG never appears under PATH. Throws OutputException (message "PATH: problem").
 void write_png(const std::string& path, const RasterImage& image);
 

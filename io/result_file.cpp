@@ -191,14 +191,14 @@ void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, dou
 }
 
 void ResultFileWriter::commit() {
-  file_->close();  // renames PATH.tmp to PATH
+  file_->close();  // renames the temporary to PATH
   finished_ = true;
 }
 
 void ResultFileWriter::abandon() {
   discrete_.reset();
   streams_.reset();
-  file_.reset();  // the writer removes PATH.tmp when destroyed unclosed
+  file_.reset();  // the writer removes the temporary when destroyed unclosed
   finished_ = true;
 }
 

@@ -1,6 +1,6 @@
 // The rsym results file (docs/FORMAT.md), written incrementally by the engine's single
 // serial writer node: header and mesh first, geodesic rows in blocks as they are computed,
-// then the row offsets. Everything goes to PATH.tmp, renamed to PATH by commit(), so an
+// then the row offsets. Everything goes to a temporary unique to the run (io/output_file.h), renamed to PATH by commit(), so an
 // interrupted run never leaves a file that looks finished.
 #pragma once
 
@@ -54,9 +54,9 @@ struct DiscreteRecord {
 
 class ResultFileWriter {
  public:
-  // Creates final_path + ".tmp"; throws OutputException when it cannot.
+  // Creates the temporary of final_path; throws OutputException when it cannot.
   explicit ResultFileWriter(const std::string& final_path);
-  ~ResultFileWriter();  // abandons (removes the .tmp) unless committed
+  ~ResultFileWriter();  // abandons (removes the temporary) unless committed
 
   void write_header(const ResultHeader& header);
   // mesh: V x 3 / F x 3; input_vertex: V; nearest_processed_vertex: V_input.
@@ -93,9 +93,9 @@ class ResultFileWriter {
   // The /timing group: one float64 attribute `<stage>_seconds` per (stage, wall seconds).
   void write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds);
 
-  // Closes and renames PATH.tmp to PATH.
+  // Closes and renames the temporary to PATH.
   void commit();
-  // Closes and removes PATH.tmp (a failed or interrupted shape leaves nothing behind).
+  // Closes and removes the temporary (a failed or interrupted shape leaves nothing behind).
   void abandon();
 
   const std::string& final_path() const { return final_path_; }

@@ -1,32 +1,25 @@
 #include "io/text_file.h"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
 
 void write_text_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
+  TemporaryOutput temporary(path);
   {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    if (!out) throw OutputException(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
+    std::ofstream out(temporary.path(), std::ios::trunc | std::ios::binary);
+    if (!out)
+      throw OutputException(path + ": cannot create " + temporary.path() + " (" + std::strerror(errno) + ")");
     out << text;
     out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw OutputException(path + ": cannot write " + tmp);
-    }
+    if (!out) throw OutputException(path + ": cannot write " + temporary.path());
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw OutputException(path + ": cannot rename " + tmp + " (" + std::strerror(e) + ")");
-  }
+  temporary.commit();
 }
 
 }  // namespace rsym
