@@ -253,6 +253,7 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
       shape.job = manifest_shape_job(*entry, data_root, batch.parameters,
                                      (results / shape.context.output).string(), command_line);
       fs::create_directories(results / entry->set);
+      check_output_is_not_input(shape.job.output_path, {shape.job.input});
       remove_stale_temporaries(shape.job.output_path);  // left by a killed run
       if (batch.resume) {
         const std::string reason = stale_reason(shape.job.output_path, shape.job.input, shape.job.parameters);
@@ -264,6 +265,9 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
   } catch (const fs::filesystem_error& e) {
     std::fprintf(stderr, "rsym: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
     return kExitOutputFailed;
+  } catch (const InvalidInputException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitInvalidInput;
   }
 
   std::unique_ptr<SummaryAppender> appender;

@@ -13,6 +13,8 @@
 #include "engine/detect_options.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
+#include "io/output_file.h"
+#include "kernels/errors.h"
 
 namespace rsym {
 namespace {
@@ -97,6 +99,12 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, parallelism);
 
   ShapeJob& job = detect.job;
+  try {
+    check_output_is_not_input(job.output_path, {job.input});
+  } catch (const InvalidInputException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitInvalidInput;
+  }
   job.name = job.input;
   job.command_line = command_line;
   if (!detect.quiet) {
@@ -112,6 +120,10 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   options.interrupted = &interrupted;
   const std::vector<ShapePtr> results = run_detect_graph({job}, options);
   const ShapeState& shape = *results.front();
+  if (shape.status() == ShapeStatus::kCancelled) {
+    std::fprintf(stderr, "rsym: %s\n", interrupted_message(job.output_path).c_str());
+    return kExitInterrupted;
+  }
   if (shape.status() != ShapeStatus::kDone) {
     std::fprintf(stderr, "rsym: error: %s\n", shape.error().c_str());
     return exit_code_for(shape.status());

@@ -15,6 +15,7 @@
 #include "engine/dataset_manifest.h"
 #include "engine/eval_report.h"
 #include "engine/exit_codes.h"
+#include "engine/interrupt.h"
 #include "engine/vertex_fields.h"
 #include "io/result_reader.h"
 #include "io/symmetry_truth.h"
@@ -141,6 +142,7 @@ int run_eval_command(const EvalCommand& eval) {
       throw InvalidInputException(eval.results_dir + ": no such results directory");
     const std::string report_dir =
         eval.report_dir.empty() ? (fs::path(eval.results_dir) / "eval").string() : eval.report_dir;
+    install_exit_on_interrupt(report_dir);
     const std::map<std::string, std::string> statuses = batch_statuses(eval.results_dir);
     EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, eval.max_pairs,
                               SymmetryEvaluationOptions{}};

@@ -7,7 +7,9 @@
 
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
+#include "engine/interrupt.h"
 #include "engine/vertex_fields.h"
+#include "io/output_file.h"
 #include "io/ply_writer.h"
 #include "io/result_reader.h"
 #include "kernels/errors.h"
@@ -34,7 +36,9 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
 int run_export_command(const ExportCommand& export_command) {
   const std::string& results_path = export_command.results_path;
   const std::string& field = export_command.field;
+  install_exit_on_interrupt(export_command.ply_path);
   return run_reporting_errors([&] {
+    check_output_is_not_input(export_command.ply_path, {results_path});
     const ResultFileReader file(results_path);
     if (field != "slippability" && field != "sfe")
       throw InvalidInputException(results_path + ": unknown field '" + field + "' (available: slippability, sfe)");

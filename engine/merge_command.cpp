@@ -10,6 +10,7 @@
 
 #include "engine/batch_results.h"
 #include "engine/exit_codes.h"
+#include "engine/interrupt.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -34,6 +35,7 @@ void add_merge_command(CLI::App& app, MergeCommand& merge) {
 
 int run_merge_command(MergeCommand& merge) {
   const fs::path results(merge.results_dir);
+  install_exit_on_interrupt((results / summary_file_name(0, 0)).string());
   std::error_code error;
   if (!fs::is_directory(results, error)) {
     std::fprintf(stderr, "rsym: error: %s: not a directory\n", merge.results_dir.c_str());

@@ -10,6 +10,8 @@
 
 #include "engine/cli_checks.h"
 #include "engine/command_errors.h"
+#include "engine/interrupt.h"
+#include "io/output_file.h"
 #include "engine/vertex_fields.h"
 #include "kernels/errors.h"
 #include "kernels/symmetry_factored_embedding.h"
@@ -226,7 +228,9 @@ int run_render(const std::string& results_path, const RenderOptions& options, co
                          "or --from-input VERTEX (an input-file vertex index)\n");
     return kExitUsage;
   }
+  install_exit_on_interrupt(png_path);
   return run_reporting_errors([&] {
+    check_output_is_not_input(png_path, {results_path});
     const ResultFileReader file(results_path);
     const RasterImage figure = render_results(file, options);
     write_png(png_path, figure);

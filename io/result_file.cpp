@@ -214,6 +214,10 @@ void ResultFileUpdater::write_slippability(const std::vector<std::uint8_t>& clas
   file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThresholdRule, rule);
 }
 
+void ResultFileUpdater::write_discrete_threshold(double threshold) {
+  file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, threshold);
+}
+
 void ResultFileUpdater::write_discrete_pairs(const std::vector<double>& rows) {
   file_->write_dataset(schema::discrete::kPairs, rows, 4);
 }

@@ -114,7 +114,8 @@ class ResultFileWriter {
   bool finished_ = false;
 };
 
-// Edits an existing results file in place (Hdf5Writer::Mode::Edit: not atomic). Opening a
+// Edits an existing results file in place (Hdf5Writer::Mode::Edit: not atomic; `rsym
+// reclassify` therefore edits a temporary copy and renames it). Opening a
 // missing or non-HDF5 file throws InvalidInputException naming it; writes throw
 // OutputException. Changes are on disk after close() (or the destructor, quietly).
 class ResultFileUpdater {
@@ -125,6 +126,8 @@ class ResultFileUpdater {
   // Replaces /slippage/slippability (S classes) and the threshold and threshold_rule attributes
   // (`rsym reclassify`); nothing else changes.
   void write_slippability(const std::vector<std::uint8_t>& classes, double threshold, const std::string& rule);
+  // Sets /discrete's slippage_threshold attribute: the threshold the discrete stages ran at.
+  void write_discrete_threshold(double threshold);
   // Replaces /discrete/pairs with rows of (sample, image, map id, stretch): rows.size() / 4 pairs.
   void write_discrete_pairs(const std::vector<double>& rows);
   // Replaces the /sfe group's embedding (S x K), eigenvalues (K) and sigma.

@@ -231,6 +231,11 @@ std::optional<std::int64_t> ResultFileReader::discrete_count(const std::string& 
   return file_->read_int_attribute(schema::discrete::kGroup, name);
 }
 
+std::optional<double> ResultFileReader::discrete_threshold() const {
+  if (!file_->has_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold)) return std::nullopt;
+  return file_->read_double_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold);
+}
+
 bool ResultFileReader::has_embedding() const { return file_->has(schema::sfe::kEmbedding); }
 
 const ResultEmbedding& ResultFileReader::embedding() const {

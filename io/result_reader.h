@@ -115,6 +115,8 @@ class ResultFileReader {
   // /discrete/pairs exists (the discrete stages ran).
   bool has_discrete() const;
   const ResultDiscrete& discrete() const;  // requires pairs
+  // /discrete's slippage_threshold attribute (set by `rsym reclassify`), if present.
+  std::optional<double> discrete_threshold() const;
   // The int64 attribute `name` of /discrete (discrete_counts in engine/shape_state.h), if present.
   std::optional<std::int64_t> discrete_count(const std::string& name) const;
 

@@ -77,6 +77,8 @@ constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
 constexpr const char* kMaps = "/discrete/maps";
 constexpr const char* kPairs = "/discrete/pairs";
 constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
+// Attribute written by `rsym reclassify`: the slippage threshold /discrete was made at.
+constexpr const char* kSlippageThreshold = "slippage_threshold";
 }  // namespace discrete
 
 namespace sfe {

@@ -22,7 +22,7 @@ pending=()
 detect() {
   local name=$1 input=$2 threshold=$3
   "$RSYM" detect -q "$input" -o "$SCRATCH/$name.h5"
-  if [ "$threshold" != default ]; then "$RSYM" reclassify "$SCRATCH/$name.h5" --threshold "$threshold"; fi
+  if [ "$threshold" != default ]; then "$RSYM" reclassify "$SCRATCH/$name.h5" --threshold "$threshold" --in-place; fi
 }
 
 # The processed vertex extreme in a direction, among vertices passing a filter (Python

@@ -275,14 +275,33 @@ TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without r
   // The cube's flat faces dominate: mostly 3-slippable at the default threshold.
   CHECK(std::count(before.begin(), before.end(), 3) > static_cast<long>(before.size() / 2));
   const double threshold = 1e-3;
-  const CommandResult r = run_command(rsym_binary() + " reclassify " + out.string() + " --threshold 1e-3", dir / "run");
+  const fs::path copy = dir / "cube-1e-3.h5";
+  // Neither -o nor --in-place, or -o naming the input: refused, the input untouched.
+  CHECK(run_command(rsym_binary() + " reclassify " + out.string() + " --threshold 1e-3", dir / "run").exit_code ==
+        kExitUsage);
+  const CommandResult same = run_command(
+      rsym_binary() + " reclassify " + out.string() + " --threshold 1e-3 -o " + (dir / "." / "cube.h5").string(), dir / "run");
+  CHECK(same.exit_code == kExitInvalidInput);
+  CHECK(same.err.find("same file as the input") != std::string::npos);
+  const CommandResult r =
+      run_command(rsym_binary() + " reclassify " + out.string() + " --threshold 1e-3 -o " + copy.string(), dir / "run");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find("3-slippable") != std::string::npos);
-  const ResultFileReader file(out.string());
+  // /discrete was made at the detect run's threshold: noted and recorded.
+  CHECK(r.out.find("/discrete was made at slippage threshold") != std::string::npos);
+  {
+    const ResultFileReader original(out.string());
+    CHECK(original.slippage().slippability == before);
+  }
+  const ResultFileReader file(copy.string());
   const auto& after = file.slippage().slippability;
   CHECK(file.slippage().threshold == threshold);
   CHECK(file.slippage().threshold_rule == "rsym reclassify --threshold");
+  REQUIRE(file.discrete_threshold());
+  CHECK(*file.discrete_threshold() > threshold);
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);
   REQUIRE(after.size() == before.size());
   std::size_t changed = 0;
   for (std::size_t s = 0; s < after.size(); ++s) {
@@ -296,7 +315,13 @@ TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without r
   REQUIRE(eigenvalues_after.size() == eigenvalues.size());
   CHECK(std::memcmp(eigenvalues_after.data(), eigenvalues.data(), sizeof(double) * eigenvalues.size()) == 0);
 
-  const CommandResult bad = run_command(rsym_binary() + " reclassify " + (dir / "nope.h5").string() + " --threshold 1", dir / "run");
+  // --in-place: the same relabelling, replacing the original by a complete copy.
+  REQUIRE(run_command(rsym_binary() + " reclassify " + out.string() + " --threshold 1e-3 --in-place", dir / "run")
+              .exit_code == 0);
+  CHECK(ResultFileReader(out.string()).slippage().slippability == after);
+
+  const CommandResult bad =
+      run_command(rsym_binary() + " reclassify " + (dir / "nope.h5").string() + " --threshold 1 --in-place", dir / "run");
   CHECK(bad.exit_code == kExitInvalidInput);
 }
 

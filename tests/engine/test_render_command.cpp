@@ -84,7 +84,7 @@ TEST_CASE("render slippability: class colours in the samples' proportions, a leg
   const fs::path results = copy_of_cube(dir);
   // A threshold at which edges and corners carry classes 0, 1 and 2 (the default one leaves
   // the cube almost entirely 3-slippable).
-  REQUIRE(run_command(rsym_binary() + " reclassify " + results.string() + " --threshold 3e-3", dir / "run").exit_code ==
+  REQUIRE(run_command(rsym_binary() + " reclassify " + results.string() + " --threshold 3e-3 --in-place", dir / "run").exit_code ==
           kExitSuccess);
   const fs::path png = dir / "cube.png", bare_png = dir / "bare.png";
   const CommandResult r = render(results, "--field slippability", png);
