@@ -71,6 +71,7 @@ int run_reclassify_command(const ReclassifyCommand& reclassify) {
     std::optional<double> discrete_at;
     {
       const ResultFileReader file(input);
+      file.validate();  // the copy carries every group on
       classes = classify_slippability(file.slippage().eigenvalues, reclassify.threshold);
       if (file.has_discrete()) discrete_at = discrete_threshold(file);
     }

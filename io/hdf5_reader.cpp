@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/hdf5_internal.h"
+#include "io/input_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -19,9 +20,10 @@ using namespace hdf5_internal;
 
 Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
   init_hdf5();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InvalidInputException(path + ": file not found");
-  if (std::filesystem::is_directory(path, ec)) throw InvalidInputException(path + ": is a directory, not an HDF5 file");
+  const std::string problem = input_file_problem(path);
+  if (problem == "no such file") throw InvalidInputException(path + ": file not found");
+  if (problem == "is a directory") throw InvalidInputException(path + ": is a directory, not an HDF5 file");
+  if (!problem.empty()) throw InvalidInputException(path + ": " + problem);
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 == 0) throw InvalidInputException(path + ": not an HDF5 file");
   if (is_hdf5 < 0) throw InvalidInputException(path + ": cannot open file" + hdf5_reason());
@@ -107,6 +109,16 @@ std::size_t Hdf5Reader::element_count(const std::string& path) const {
   Handle space(H5Dget_space(d.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
+  // A dataset's declared shape is not bounded by its storage (unwritten chunks read as the fill
+  // value), so a damaged or hostile file could make read() allocate without limit. Deflate
+  // expands at most ~1032:1, so no dataset rsym writes holds more than 2048 bytes per byte of
+  // file; anything larger is refused before allocating.
+  std::error_code size_error;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path_, size_error);
+  const long double declared_bytes = static_cast<long double>(n) * 8;
+  if (!size_error && declared_bytes > 2048.0L * file_bytes + (1u << 20))
+    throw InvalidInputException(path_ + ": dataset " + p + " declares " + std::to_string(n) +
+                                " values, more than a file of " + std::to_string(file_bytes) + " bytes can hold");
   return static_cast<std::size_t>(n);
 }
 

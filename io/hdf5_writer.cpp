@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/hdf5_internal.h"
+#include "io/input_file.h"
 #include "io/output_file.h"
 #include "kernels/errors.h"
 
@@ -209,8 +210,9 @@ Hdf5Writer::Hdf5Writer(const std::string& path, Mode mode) : path_(path), mode_(
     }
   } else {
     tmp_path_ = path;
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw InvalidInputException(path + ": file not found");
+    const std::string problem = input_file_problem(path);
+    if (problem == "no such file") throw InvalidInputException(path + ": file not found");
+    if (!problem.empty()) throw InvalidInputException(path + ": " + problem);
     const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
     if (is_hdf5 == 0) throw InvalidInputException(path + ": not an HDF5 file");
     if (is_hdf5 < 0) throw InvalidInputException(path + ": cannot open file" + hdf5_reason());

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "io/input_file.h"
 #include "io/mesh_format_readers.h"
 #include "io/mesh_reader_common.h"
 
@@ -33,34 +34,13 @@ std::string size_limit_text() {
   return str(static_cast<long long>(kMaxMeshFileBytes)) + " bytes (2 GiB)";
 }
 
-// How a file that is not regular is named in messages.
-const char* file_type_name(std::filesystem::file_type type) {
-  switch (type) {
-    case std::filesystem::file_type::fifo:
-      return "a FIFO";
-    case std::filesystem::file_type::character:
-      return "a character device";
-    case std::filesystem::file_type::block:
-      return "a block device";
-    case std::filesystem::file_type::socket:
-      return "a socket";
-    default:
-      return "of an unknown type";
-  }
-}
-
 std::string read_whole_file(const std::string& path, const ErrorReporter& errors) {
   namespace fs = std::filesystem;
   // The path is only stat()ed until it is known to be a regular file: opening a FIFO blocks
   // until a writer appears, and a device such as /dev/zero never ends.
-  std::error_code status_error;
-  const fs::file_status status = fs::status(path, status_error);
-  if (status.type() == fs::file_type::not_found) errors.fail("no such file");
-  if (status_error) errors.fail("cannot be read: " + status_error.message());
-  if (status.type() == fs::file_type::directory) errors.fail("is a directory, not a mesh file");
-  if (status.type() != fs::file_type::regular) {
-    errors.fail(std::string("not a regular file (") + file_type_name(status.type()) + ")");
-  }
+  const std::string problem = input_file_problem(path);
+  if (problem == "is a directory") errors.fail("is a directory, not a mesh file");
+  if (!problem.empty()) errors.fail(problem);
   std::error_code size_error;
   const std::uintmax_t expected_size = fs::file_size(path, size_error);
   if (!size_error && expected_size > kMaxMeshFileBytes) {

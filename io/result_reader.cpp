@@ -1,5 +1,6 @@
 #include "io/result_reader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "io/hdf5_file.h"
@@ -27,6 +28,24 @@ std::string string_if_present(const Hdf5Reader& file, const char* object, const 
 
 double double_if_present(const Hdf5Reader& file, const char* object, const char* name) {
   return file.has_attribute(object, name) ? file.read_double_attribute(object, name) : 0.0;
+}
+
+// Throws "FILE: DATASET has a non-finite value at row R" for a NaN or infinity.
+template <class Values>
+void require_finite(const std::string& file, const char* dataset, const Values& values, std::size_t columns) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(values.size()); ++i)
+    if (!std::isfinite(values.data()[i]))
+      throw InvalidInputException(file + ": " + dataset + " has a non-finite value at row " +
+                                  std::to_string(i / std::max<std::size_t>(columns, 1)));
+}
+
+// Throws "FILE: DATASET has N rows for M samples" unless an optional dataset is absent (empty)
+// or has `expected` rows.
+void require_rows(const std::string& file, const char* dataset, std::size_t rows, std::size_t expected,
+                  const char* of_what) {
+  if (rows != 0 && rows != expected)
+    throw InvalidInputException(file + ": " + dataset + " has " + std::to_string(rows) + " rows for " +
+                                std::to_string(expected) + " " + of_what);
 }
 
 void require_columns(const Hdf5Reader& file, const char* dataset, std::size_t columns) {
@@ -58,7 +77,18 @@ Eigen::MatrixXd read_table_if_present(const Hdf5Reader& file, const char* datase
 }  // namespace
 
 ResultFileReader::ResultFileReader(const std::string& path)
-    : path_(path), file_(std::make_unique<Hdf5Reader>(path)) {}
+    : path_(path), file_(std::make_unique<Hdf5Reader>(path)) {
+  if (!file_->has_attribute(schema::root::kGroup, schema::root::kFormatVersion))
+    throw InvalidInputException(path_ + ": no format_version attribute (not an rsym results file)");
+  const std::int64_t version = format_version();
+  std::string readable;
+  for (int known : kReadableResultFormatVersions) {
+    if (version == known) return;
+    readable += (readable.empty() ? "" : ", ") + std::to_string(known);
+  }
+  throw InvalidInputException(path_ + ": format_version " + std::to_string(version) +
+                              " is not one this rsym reads (" + readable + ")");
+}
 ResultFileReader::~ResultFileReader() = default;
 ResultFileReader::ResultFileReader(ResultFileReader&&) noexcept = default;
 ResultFileReader& ResultFileReader::operator=(ResultFileReader&&) noexcept = default;
@@ -107,6 +137,7 @@ const ResultMesh& ResultFileReader::mesh() const {
   require_columns(f, schema::mesh::kVertices, 3);
   require_columns(f, schema::mesh::kFaces, 3);
   const std::vector<double> vertices = f.read<double>(schema::mesh::kVertices);
+  require_finite(path_, schema::mesh::kVertices, vertices, 3);
   const std::vector<std::int32_t> faces = f.read<std::int32_t>(schema::mesh::kFaces);
   ResultMesh out;
   out.mesh.vertices = Eigen::Map<const VertexMatrix>(vertices.data(), vertices.size() / 3, 3);
@@ -118,6 +149,7 @@ const ResultMesh& ResultFileReader::mesh() const {
       throw InvalidInputException(path_ + ": " + schema::mesh::kFaces + " has vertex index " + std::to_string(v) +
                                   " out of range [0, " + std::to_string(num_v) + ")");
   out.input_vertex = to_int(read_if_present<std::int32_t>(f, schema::mesh::kInputVertex));
+  require_rows(path_, schema::mesh::kInputVertex, out.input_vertex.size(), num_v, "vertices");
   out.nearest_processed_vertex = to_int(f.read<std::int32_t>(schema::mesh::kNearestProcessedVertex));
   const std::vector<int>& nearest = out.nearest_processed_vertex;
   for (std::size_t i = 0; i < nearest.size(); ++i)
@@ -143,7 +175,9 @@ const ResultSamples& ResultFileReader::samples() const {
   if (!out.tangent_frame.empty() && out.tangent_frame.size() != 6 * out.vertex.size())
     throw InvalidInputException(path_ + ": " + schema::samples::kTangentFrame + " is not " +
                                 std::to_string(out.vertex.size()) + " x 6");
+  require_finite(path_, schema::samples::kTangentFrame, out.tangent_frame, 6);
   out.boundary_distance = read_if_present<float>(f, schema::samples::kBoundaryDistance);
+  require_rows(path_, schema::samples::kBoundaryDistance, out.boundary_distance.size(), out.vertex.size(), "samples");
   samples_ = std::move(out);
   return *samples_;
 }
@@ -163,6 +197,18 @@ const ResultGeodesics& ResultFileReader::geodesics() const {
                                 std::to_string(nnz) + " entries of " + schema::geodesics::kNeighbor);
   if (out.distance.size() != nnz || out.direction.size() != 2 * nnz)
     throw InvalidInputException(path_ + ": " + schema::geodesics::kGroup + " datasets differ in length");
+  const std::size_t num_samples = rows_of(schema::samples::kVertex);
+  if (out.offsets.size() != num_samples + 1)
+    throw InvalidInputException(path_ + ": " + schema::geodesics::kOffsets + " has " +
+                                std::to_string(out.offsets.size()) + " values for " + std::to_string(num_samples) +
+                                " samples (needs samples + 1)");
+  if (!std::is_sorted(out.offsets.begin(), out.offsets.end()))
+    throw InvalidInputException(path_ + ": " + schema::geodesics::kOffsets + " is not non-decreasing");
+  require_finite(path_, schema::geodesics::kDistance, out.distance, 1);
+  for (std::int32_t k : out.neighbor)
+    if (k < 0 || static_cast<std::size_t>(k) >= num_samples)
+      throw InvalidInputException(path_ + ": " + schema::geodesics::kNeighbor + " has sample index " +
+                                  std::to_string(k) + " outside [0, " + std::to_string(num_samples) + ")");
   geodesics_ = std::move(out);
   return *geodesics_;
 }
@@ -175,6 +221,7 @@ const ResultSlippage& ResultFileReader::slippage() const {
   const std::size_t num_samples = rows_of(schema::samples::kVertex);
   ResultSlippage out;
   out.eigenvalues = read_matrix(f, schema::slippage::kEigenvalues, num_samples, 0);
+  require_finite(path_, schema::slippage::kEigenvalues, out.eigenvalues, 1);
   out.slippability = f.read<std::uint8_t>(schema::slippage::kSlippability);
   if (out.slippability.size() != num_samples)
     throw InvalidInputException(path_ + ": " + schema::slippage::kSlippability + " has " +
@@ -185,6 +232,8 @@ const ResultSlippage& ResultFileReader::slippage() const {
       throw InvalidInputException(path_ + ": " + schema::slippage::kSlippability + " has class " + std::to_string(t));
   out.disk_size = to_int(read_if_present<std::int32_t>(f, schema::slippage::kDiskSize));
   out.mean_eigenvalue = read_if_present<double>(f, schema::slippage::kMeanEigenvalue);
+  require_rows(path_, schema::slippage::kDiskSize, out.disk_size.size(), num_samples, "samples");
+  require_rows(path_, schema::slippage::kMeanEigenvalue, out.mean_eigenvalue.size(), num_samples, "samples");
   const char* group = schema::slippage::kGroup;
   if (f.has_attribute(group, schema::slippage::kThreshold))
     out.threshold = f.read_double_attribute(group, schema::slippage::kThreshold);
@@ -218,7 +267,12 @@ const ResultDiscrete& ResultFileReader::discrete() const {
       throw InvalidInputException(path_ + ": " + schema::discrete::kPairs + " row " + std::to_string(p) +
                                   " has a sample index outside [0, " + std::to_string(num_samples) + ")");
   }
+  require_finite(path_, schema::discrete::kPairs, out.pairs, 4);
   out.candidate_samples = to_int(read_if_present<std::int32_t>(f, schema::discrete::kCandidateSamples));
+  for (int s : out.candidate_samples)
+    if (s < 0 || static_cast<std::size_t>(s) >= num_samples)
+      throw InvalidInputException(path_ + ": " + schema::discrete::kCandidateSamples + " has sample index " +
+                                  std::to_string(s) + " outside [0, " + std::to_string(num_samples) + ")");
   out.candidates = read_table_if_present(f, schema::discrete::kCandidates);
   out.maps = read_table_if_present(f, schema::discrete::kMaps);
   out.epsilon = double_if_present(f, schema::discrete::kGroup, schema::discrete::kEpsilon);
@@ -248,9 +302,24 @@ const ResultEmbedding& ResultFileReader::embedding() const {
   out.coordinates = read_matrix(f, schema::sfe::kEmbedding, rows_of(schema::samples::kVertex), 0);
   const std::vector<double> eigenvalues = read_if_present<double>(f, schema::sfe::kEigenvalues);
   out.eigenvalues = Eigen::Map<const Eigen::VectorXd>(eigenvalues.data(), static_cast<Eigen::Index>(eigenvalues.size()));
+  require_finite(path_, schema::sfe::kEmbedding, out.coordinates, static_cast<std::size_t>(out.coordinates.cols()));
+  require_finite(path_, schema::sfe::kEigenvalues, out.eigenvalues, 1);
+  if (!eigenvalues.empty() && out.eigenvalues.size() != out.coordinates.cols())
+    throw InvalidInputException(path_ + ": " + schema::sfe::kEigenvalues + " has " +
+                                std::to_string(eigenvalues.size()) + " values for the " +
+                                std::to_string(out.coordinates.cols()) + " columns of " + schema::sfe::kEmbedding);
   out.sigma = double_if_present(f, schema::sfe::kGroup, schema::sfe::kSigma);
   embedding_ = std::move(out);
   return *embedding_;
+}
+
+void ResultFileReader::validate() const {
+  mesh();
+  samples();
+  slippage();
+  if (file_->has(schema::geodesics::kOffsets)) geodesics();
+  if (has_discrete()) discrete();
+  if (has_embedding()) embedding();
 }
 
 std::vector<std::optional<double>> ResultFileReader::stage_seconds(const std::vector<std::string>& stages) const {

@@ -124,6 +124,10 @@ class ResultFileReader {
   bool has_embedding() const;
   const ResultEmbedding& embedding() const;  // requires embedding ("FILE: no /sfe/embedding (...)")
 
+  // Reads and checks every group the file has (mesh, samples, slippage, and geodesics,
+  // discrete, sfe when present), for commands that pass the whole file on (`rsym reclassify`).
+  void validate() const;
+
   // Wall seconds of each stage (/timing "<stage>_seconds"), nullopt where absent.
   std::vector<std::optional<double>> stage_seconds(const std::vector<std::string>& stages) const;
 

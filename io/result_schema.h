@@ -5,7 +5,10 @@
 
 namespace rsym {
 
+// The version the writer stamps in format_version.
 constexpr int kResultFormatVersion = 1;
+// Every format_version the reader (io/result_reader.h) accepts; other files are refused.
+constexpr int kReadableResultFormatVersions[] = {1};
 
 // The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
 constexpr const char* kSlippageNormalization =

@@ -42,3 +42,11 @@ set_tests_properties(docker_runtime PROPERTIES LABELS delivery SKIP_RETURN_CODE 
 # tools/hash-results.py, the bitwise check of result files, on a built-in shape at 1 and 2 threads.
 add_test(NAME hash_results COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_hash_results.sh $<TARGET_FILE:rsym>)
 set_tests_properties(hash_results PROPERTIES TIMEOUT 300)
+
+# Fault tests of the command line (tests/engine/test_faults.sh; docs/FAULTS.md): one CTest
+# entry per part; 77 means the part cannot run here (no tmpfs mount, no h5py).
+foreach(part disk-full concurrent same-file special signals corrupt)
+  add_test(NAME faults_${part}
+           COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_faults.sh ${part} $<TARGET_FILE:rsym>)
+  set_tests_properties(faults_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
