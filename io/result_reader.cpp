@@ -6,6 +6,7 @@
 #include "io/hdf5_file.h"
 #include "io/result_schema.h"
 #include "kernels/errors.h"
+#include "kernels/slippage_analysis.h"
 
 namespace rsym {
 namespace {
@@ -221,7 +222,6 @@ const ResultSlippage& ResultFileReader::slippage() const {
   const std::size_t num_samples = rows_of(schema::samples::kVertex);
   ResultSlippage out;
   out.eigenvalues = read_matrix(f, schema::slippage::kEigenvalues, num_samples, 0);
-  require_finite(path_, schema::slippage::kEigenvalues, out.eigenvalues, 1);
   out.slippability = f.read<std::uint8_t>(schema::slippage::kSlippability);
   if (out.slippability.size() != num_samples)
     throw InvalidInputException(path_ + ": " + schema::slippage::kSlippability + " has " +
@@ -234,6 +234,16 @@ const ResultSlippage& ResultFileReader::slippage() const {
   out.mean_eigenvalue = read_if_present<double>(f, schema::slippage::kMeanEigenvalue);
   require_rows(path_, schema::slippage::kDiskSize, out.disk_size.size(), num_samples, "samples");
   require_rows(path_, schema::slippage::kMeanEigenvalue, out.mean_eigenvalue.size(), num_samples, "samples");
+  // NaN marks a disk too small for the analysis (docs/FORMAT.md); anything else must be finite.
+  const int min_disk_size = SlippageOptions{}.min_disk_size;
+  for (Eigen::Index s = 0; s < out.eigenvalues.rows(); ++s)
+    for (Eigen::Index j = 0; j < out.eigenvalues.cols(); ++j) {
+      const double mu = out.eigenvalues(s, j);
+      const bool small_disk = !out.disk_size.empty() && out.disk_size[s] < min_disk_size;
+      if (!std::isfinite(mu) && !(std::isnan(mu) && small_disk))
+        throw InvalidInputException(path_ + ": " + schema::slippage::kEigenvalues + " has a non-finite value at row " +
+                                    std::to_string(s) + (std::isnan(mu) ? " (a disk of enough samples)" : ""));
+    }
   const char* group = schema::slippage::kGroup;
   if (f.has_attribute(group, schema::slippage::kThreshold))
     out.threshold = f.read_double_attribute(group, schema::slippage::kThreshold);

@@ -1,6 +1,7 @@
 #include "kernels/seed_coverage.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "kernels/angles.h"
 #include "kernels/errors.h"
@@ -9,8 +10,11 @@ namespace rsym {
 
 SeedCoverage::SeedCoverage(const GeodesicTable& table, const SeedCoverageOptions& options)
     : table_(table), options_(options), mapped_(table.num_rows()) {
-  if (!(options.position_tolerance > 0) || !(options.angle_tolerance >= 0))
-    throw InvalidInputException("seed coverage: position_tolerance must be > 0 and angle_tolerance >= 0");
+  // A tolerance of 0 is valid: on a mesh so coarse that no two samples are within the table
+  // radius (a tetrahedron), the sample spacing, and with it the tolerance, is 0, and only a
+  // seed with exactly the image f(s') is explained.
+  if (!(options.position_tolerance >= 0) || !(options.angle_tolerance >= 0))
+    throw std::invalid_argument("seed coverage: the position and angle tolerances must be finite and >= 0");
 }
 
 bool SeedCoverage::covers(const RegionGrowingSeed& seed) const {

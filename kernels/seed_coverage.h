@@ -22,7 +22,7 @@ namespace rsym {
 
 struct SeedCoverageOptions {
   // Geodesic distance (mesh units) between t' and f(s') under which the targets agree.
-  // Required (> 0); the engine uses 2 sample spacings (the accuracy the tests ask of an image).
+  // Required (>= 0; 0 when the table has no two samples in range); the engine uses 2 sample spacings (the accuracy the tests ask of an image).
   double position_tolerance = 0;
   // Largest difference (radians) between angle' and f's frame rotation at s'. 30 degrees: the
   // seeds' alignments are refined to a few degrees (discrete_candidates.h), and distinct

@@ -45,7 +45,7 @@ set_tests_properties(hash_results PROPERTIES TIMEOUT 300)
 
 # Fault tests of the command line (tests/engine/test_faults.sh; docs/FAULTS.md): one CTest
 # entry per part; 77 means the part cannot run here (no tmpfs mount, no h5py).
-foreach(part disk-full concurrent same-file special signals corrupt)
+foreach(part disk-full concurrent same-file special signals coarse corrupt)
   add_test(NAME faults_${part}
            COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_faults.sh ${part} $<TARGET_FILE:rsym>)
   set_tests_properties(faults_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

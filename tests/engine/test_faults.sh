@@ -6,6 +6,7 @@
 #   special      a FIFO or /dev/zero as input never blocks and is refused
 #   signals      SIGINT/SIGTERM/SIGHUP during detect, render, export, reclassify: exit 130 and
 #                no temporary, or (if the run finished first) exit 0 and a complete file
+#   coarse       a tetrahedron and an 8-vertex cube (coarser than r) run, and their files read
 #   corrupt      damaged results files (NaN, short datasets, bad indices, huge declared
 #                shapes, an unknown format_version): exit 3, one line naming file and dataset
 #
@@ -136,6 +137,18 @@ signals)
   check_complete "$work/r.h5"  # in place: the original or the relabelled copy, never a file without classes
   [ "$interrupted" -ge 3 ] || fail "only $interrupted of the runs were interrupted"
   ;;
+coarse)
+  printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$work/tet.off"
+  printf 'OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n%s' \
+    "$(printf '3 %s\n' '0 2 1' '0 3 2' '4 5 6' '4 6 7' '0 1 5' '0 5 4' '1 2 6' '1 6 5' '2 3 7' '2 7 6' '3 0 4' '3 4 7')" \
+    >"$work/cube8.off"
+  for shape in tet cube8; do
+    run "$rsym" detect -q "$work/$shape.off" -o "$work/$shape.h5"
+    [ "$rc" = 0 ] || fail "detect $shape: exit $rc: $(cat "$work/err")"
+    run "$rsym" export "$work/$shape.h5" -o "$work/$shape.ply"
+    [ "$rc" = 0 ] || fail "export $shape: exit $rc: $(cat "$work/err")"
+  done
+  ;;
 corrupt)
   "$python" -c 'import h5py' 2>/dev/null || skip "no h5py"
   "$rsym" detect -q builtin:cube -o "$work/r.h5" >/dev/null 2>&1 || fail "setup detect"
@@ -156,7 +169,8 @@ PY
     done
   done <<'CASES'
 nan-vertex|v = f["mesh/vertices"]; a = v[...]; a[0, 1] = np.nan; v[...] = a|/mesh/vertices has a non-finite value
-nan-eigenvalue|v = f["slippage/eigenvalues"]; a = v[...]; a[3, 0] = np.inf; v[...] = a|/slippage/eigenvalues has a non-finite value
+nan-eigenvalue|v = f["slippage/eigenvalues"]; a = v[...]; a[3, 0] = np.nan; v[...] = a|/slippage/eigenvalues has a non-finite value at row 3 (a disk of enough samples)
+inf-eigenvalue|v = f["slippage/eigenvalues"]; a = v[...]; a[3, 0] = np.inf; v[...] = a|/slippage/eigenvalues has a non-finite value
 short-eigenvalues|a = f["slippage/eigenvalues"][:-5]; del f["slippage/eigenvalues"]; f["slippage/eigenvalues"] = a|/slippage/eigenvalues is not
 short-disk-size|a = f["slippage/disk_size"][:-1]; del f["slippage/disk_size"]; f["slippage/disk_size"] = a|/slippage/disk_size has
 bad-face|v = f["mesh/faces"]; a = v[...]; a[2, 2] = 1 << 30; v[...] = a|/mesh/faces has vertex index
