@@ -29,11 +29,16 @@ inline CLI::Validator finite_range(double min, double max) {
       "FLOAT in " + description);
 }
 
+// Only decimal digits: no sign, no spaces (strtoull skips leading spaces and accepts " -1").
+inline bool is_unsigned_integer_text(const std::string& text) {
+  return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+}
+
 // A whole number written without a sign (for unsigned options).
 inline CLI::Validator unsigned_integer_text() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+        if (!is_unsigned_integer_text(text))
           return "'" + text + "' is not a non-negative whole number";
         return std::string();
       },

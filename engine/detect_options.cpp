@@ -55,7 +55,7 @@ void apply_parameter_override(DetectParameters& parameters, const std::string& k
     errno = 0;
     if (field.unsigned_integer) {
       const unsigned long long number = std::strtoull(begin, &end, 10);
-      if (value.empty() || *end || errno || value[0] == '-')
+      if (!is_unsigned_integer_text(value) || *end || errno)
         throw std::invalid_argument(assignment + ": not a non-negative integer");
       parameters.*field.unsigned_integer = number;
       return;

@@ -119,8 +119,8 @@ class AppendableDataset : public hdf5_detail::AppendableBase {
 // unwinding, a failed write), the temporary is removed and PATH is left untouched, so an incomplete
 // file never appears under the final name.
 //
-// Mode::Edit (for `rsym reclassify`): opens an existing PATH read-write, in place (not
-// atomic: if the process dies in the middle, the file may be damaged). A missing or non-HDF5
+// Mode::Edit: opens an existing PATH read-write, in place (not atomic: if the process dies in
+// the middle, the file may be damaged; `rsym reclassify` therefore edits a temporary copy). A missing or non-HDF5
 // PATH throws InvalidInputException. HDF5 does not reclaim the space of a replaced dataset;
 // `h5repack` does.
 //

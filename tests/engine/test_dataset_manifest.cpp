@@ -90,6 +90,14 @@ TEST_CASE("every overridable parameter is named as in to_json() and changes its 
   DetectParameters p;
   CHECK_THROWS_WITH(apply_parameter_override(p, "R", "1"), Catch::Contains("unknown parameter 'R'"));
   CHECK_THROWS_WITH(apply_parameter_override(p, "seed", "-1"), Catch::Contains("seed=-1: not a non-negative integer"));
+  // strtoull skips spaces and wraps " -1" and "+1" silently: only digits are a seed.
+  for (const char* bad : {" -1", "+1", " 7"}) CHECK_THROWS_AS(apply_parameter_override(p, "seed", bad), std::invalid_argument);
+  CHECK(p.seed == DetectParameters().seed);
+  // NaN and infinities are refused for every real parameter.
+  for (const DetectParameterField& field : detect_parameter_table())
+    if (field.settable() && field.real)
+      for (const char* bad : {"nan", "NaN", "inf", "-inf"})
+        CHECK_THROWS_AS(apply_parameter_override(p, field.key, bad), std::invalid_argument);
   CHECK_THROWS_WITH(apply_parameter_override(p, "max_faces", "1e5"), Catch::Contains("max_faces=1e5: not an integer"));
   CHECK_THROWS_WITH(apply_parameter_override(p, "radius_fraction", "0.1x"),
                     Catch::Contains("radius_fraction=0.1x: not a number"));
