@@ -111,6 +111,10 @@ void remove_stale_temporaries(const std::string& final_path) {
   std::error_code error;
   for (const fs::directory_entry& entry : fs::directory_iterator(directory, error)) {
     const std::string name = entry.path().filename().string();
+    if (name == prefix.substr(0, prefix.size() - 1)) {  // FINAL.tmp, the name older versions used
+      fs::remove(entry.path(), error);
+      continue;
+    }
     if (name.compare(0, prefix.size(), prefix) != 0) continue;
     const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
     if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) fs::remove(entry.path(), error);

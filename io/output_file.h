@@ -45,7 +45,7 @@ class TemporaryOutput {
 };
 
 // Removes the temporaries of final_path left by runs that were killed (SIGKILL, power loss):
-// FINAL.tmp.<pid>.* whose process no longer exists. Temporaries of live runs are kept.
+// FINAL.tmp.<pid>.* whose process no longer exists, and a plain FINAL.tmp. Temporaries of live runs are kept.
 void remove_stale_temporaries(const std::string& final_path);
 
 // Async-signal-safe: removes every registered temporary not yet committed or discarded.

@@ -260,7 +260,7 @@ TEST_CASE("batch killed with SIGKILL and resumed has every shape once and valid 
   REQUIRE(records_at_kill < data.good.size());
   // What a kill in the writer leaves besides: a temporary results file.
   fs::create_directories(results / "tori");
-  std::ofstream(results / "tori" / "s5.h5.tmp") << "partial";
+  std::ofstream(results / "tori" / "s5.h5.tmp.999999999.0123456789abcdef") << "partial";  // its process is gone
 
   const CommandResult r = run_rsym(batch_arguments(data, results, "--resume"), data.dir / "resume");
   INFO(r.out << r.err);

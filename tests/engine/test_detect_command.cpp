@@ -299,7 +299,7 @@ TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without r
   CHECK(file.slippage().threshold == threshold);
   CHECK(file.slippage().threshold_rule == "rsym reclassify --threshold");
   REQUIRE(file.discrete_threshold());
-  CHECK(*file.discrete_threshold() > threshold);
+  CHECK(*file.discrete_threshold() == *ResultFileReader(out.string()).slippage().threshold);  // the detect run's
   for (const fs::directory_entry& entry : fs::directory_iterator(dir))
     CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);
   REQUIRE(after.size() == before.size());

@@ -305,21 +305,28 @@ TEST_CASE("Hdf5 zero-row datasets", "[io][hdf5]") {
   CHECK(r.read<std::int64_t>("/geodesics/offsets") == std::vector<std::int64_t>{0, 0, 0});
 }
 
-TEST_CASE("Hdf5Writer writes PATH.tmp and renames it on close", "[io][hdf5]") {
+TEST_CASE("Hdf5Writer writes PATH.tmp.<pid>.<random> and renames it on close", "[io][hdf5]") {
   TempDir tmp;
   const std::string path = tmp.file("out.h5");
   const std::vector<double> v = {1, 2, 3};
+  // The temporaries of PATH in its directory.
+  const auto temporaries = [&] {
+    int n = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(fs::path(path).parent_path()))
+      n += e.path().filename().string().rfind("out.h5.tmp.", 0) == 0;
+    return n;
+  };
   {
     Hdf5Writer w(path);
     w.write_dataset("/x", v);
-    CHECK(fs::exists(path + ".tmp"));
+    CHECK(temporaries() == 1);
     CHECK_FALSE(fs::exists(path));
     CHECK(w.is_open());
     w.close();
     CHECK_FALSE(w.is_open());
     w.close();  // idempotent
     CHECK(fs::exists(path));
-    CHECK_FALSE(fs::exists(path + ".tmp"));
+    CHECK(temporaries() == 0);
   }
   // A writer destroyed without close() (an exception unwinding) leaves the old file untouched.
   try {
@@ -328,7 +335,7 @@ TEST_CASE("Hdf5Writer writes PATH.tmp and renames it on close", "[io][hdf5]") {
     throw std::runtime_error("stage failed");
   } catch (const std::runtime_error&) {
   }
-  CHECK_FALSE(fs::exists(path + ".tmp"));
+  CHECK(temporaries() == 0);
   Hdf5Reader r(path);
   CHECK(r.read<double>("/x") == v);
 
