@@ -14,6 +14,8 @@
 #include "engine/detect_options.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
+#include "io/output_file.h"
+#include "kernels/errors.h"
 
 namespace rsym {
 namespace {
@@ -83,7 +85,7 @@ void add_detect_command(CLI::App& app, DetectCommand& detect) {
   command->add_option("mesh", detect.job.input, "Mesh file, or builtin:NAME (see `rsym shapes`)")
       ->required();
   command->add_option("-o,--output", detect.job.output_path,
-                      "Output HDF5 file (written as OUT.tmp, then renamed)")
+                      "Output HDF5 file (written as OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
   add_detect_parameter_options(*command, detect.job.parameters);
   command->add_option("--threads", detect.threads, "worker threads (0 = all cores)")
@@ -99,6 +101,12 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, parallelism);
 
   ShapeJob& job = detect.job;
+  try {
+    check_output_is_not_input(job.output_path, {job.input});
+  } catch (const InvalidInputException& e) {
+    std::fprintf(stderr, "rsym: error: %s\n", e.what());
+    return kExitInvalidInput;
+  }
   job.name = job.input;
   job.command_line = command_line;
   if (!detect.quiet) {
@@ -122,6 +130,10 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   run_detect_graph(std::vector<ShapePtr>{running}, options);
   progress.stop();
   const ShapeState& shape = *running;
+  if (shape.status() == ShapeStatus::kCancelled) {
+    std::fprintf(stderr, "rsym: %s\n", interrupted_message(job.output_path).c_str());
+    return kExitInterrupted;
+  }
   if (shape.status() != ShapeStatus::kDone) {
     std::fprintf(stderr, "rsym: error: %s\n", shape.error().c_str());
     return exit_code_for(shape.status());

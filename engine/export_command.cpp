@@ -9,6 +9,8 @@
 
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
+#include "engine/interrupt.h"
+#include "io/output_file.h"
 #include "io/ply_writer.h"
 #include "io/result_reader.h"
 #include "io/text_file.h"
@@ -119,7 +121,7 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
   add_from_vertex_options(*command, export_command.from,
                           "the processed-mesh vertex (row of /mesh/vertices) SFE distances are measured from "
                           "(the ply's sfe_distance and --field sfe)");
-  command->add_option("-o,--output", export_command.output_path, "output file (written as OUT.tmp, then renamed)")
+  command->add_option("-o,--output", export_command.output_path, "output file (written to OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
   command->callback([&export_command] {
     if (export_command.format == "ply" && export_command.field == "sfe" && !export_command.from.given())
@@ -130,7 +132,9 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
 
 int run_export_command(const ExportCommand& export_command) {
   const std::string& results_path = export_command.results_path;
+  install_exit_on_interrupt(export_command.output_path);
   return run_reporting_errors([&] {
+    check_output_is_not_input(export_command.output_path, {results_path});
     const ResultFileReader file(results_path);
     if (export_command.field != "slippability" && export_command.field != "sfe")
       throw InvalidInputException(results_path + ": unknown field '" + export_command.field +

@@ -5,7 +5,10 @@
 
 namespace rsym {
 
+// The version the writer stamps in format_version.
 constexpr int kResultFormatVersion = 1;
+// Every format_version the reader (io/result_reader.h) accepts; other files are refused.
+constexpr int kReadableResultFormatVersions[] = {1};
 
 // The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
 constexpr const char* kSlippageNormalization =
@@ -77,6 +80,8 @@ constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
 constexpr const char* kMaps = "/discrete/maps";
 constexpr const char* kPairs = "/discrete/pairs";
 constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
+// Attribute written by `rsym reclassify`: the slippage threshold /discrete was made at.
+constexpr const char* kSlippageThreshold = "slippage_threshold";
 }  // namespace discrete
 
 namespace sfe {
