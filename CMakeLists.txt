@@ -17,6 +17,25 @@ endif()
 
 option(RSYM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RSYM_BUILD_BENCH "Build the benchmarks under bench/" ON)
+# Checked builds, each in a build tree of its own (never the Release tree the results come from).
+# RSYM_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer on every target
+# (tools/run-sanitizers.sh); any report aborts the process, so a finding fails its test.
+# RSYM_FUZZ: the libFuzzer targets of tests/fuzz (clang only, tools/fuzz.sh); the libraries
+# get coverage instrumentation and the same sanitizers.
+option(RSYM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(RSYM_FUZZ "Build the libFuzzer targets under tests/fuzz/ (needs clang)" OFF)
+if(RSYM_SANITIZE OR RSYM_FUZZ)
+  set(RSYM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                           -fno-omit-frame-pointer)
+  add_compile_options(${RSYM_SANITIZER_FLAGS})
+  add_link_options(${RSYM_SANITIZER_FLAGS})
+endif()
+if(RSYM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RSYM_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Debian bookworm packages only (see .ci/install-deps); nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -58,6 +77,9 @@ target_link_libraries(rsym PRIVATE rsym_engine)
 if(RSYM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RSYM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(RSYM_BUILD_BENCH)
   add_subdirectory(bench)
