@@ -107,6 +107,20 @@ std::size_t Hdf5Reader::element_count(const std::string& path) const {
   Handle space(H5Dget_space(d.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
+  // The dataspace is only a header field: a damaged one can claim terabytes, which read()
+  // would allocate before HDF5 finds the data missing. rsym writes every value, at best
+  // compressed by deflate, whose ratio never exceeds 1032:1, so a dataset cannot hold more
+  // bytes than 1032 times the file's size.
+  constexpr double kMaxDeflateRatio = 1032;
+  Handle stored(H5Dget_type(d.get()), H5Tclose);
+  hsize_t file_bytes = 0;
+  if (H5Fget_filesize(file_, &file_bytes) < 0)
+    throw InvalidInputException(path_ + ": cannot read the file size" + hdf5_reason());
+  const double bytes = static_cast<double>(n) * static_cast<double>(H5Tget_size(stored.get()));
+  if (bytes > kMaxDeflateRatio * static_cast<double>(file_bytes))
+    throw InvalidInputException(path_ + ": dataset " + p + " claims " + std::to_string(n) +
+                                " values, more than a file of " + std::to_string(file_bytes) +
+                                " bytes can hold");
   return static_cast<std::size_t>(n);
 }
 

@@ -20,7 +20,12 @@ targets=${RSYM_FUZZ_TARGETS:-$(sed -n '/^set(RSYM_FUZZ_TARGETS/,/)/p' tests/fuzz
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j "$(nproc)" --target $targets
 # The targets that read through a file write it here (tmpfs when there is one).
-[ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=/dev/shm
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+# A failed allocation behaves as in a normal build (malloc returns NULL, new throws): HDF5
+# asks for terabytes when a damaged file says so and handles the NULL; a bad_alloc that
+# escapes rsym still stops the target. Leaks inside libhdf5 itself: tests/fuzz/lsan.supp.
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1
+export LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$PWD/tests/fuzz/lsan.supp
 
 status=0
 printf '%-22s %12s %8s %10s  %s\n' target executions seconds "exec/s" result > build-fuzz/fuzz-summary.txt
