@@ -16,13 +16,15 @@ RUN apt-get update \
       hdf5-tools python3 python3-h5py python3-numpy \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-# Only what the build and the tests read (the manifest tests parse datasets.txt): no build
-# trees, results, .git or CI files.
+# Only what the build and the tests read (the manifest tests parse datasets.txt, the
+# hash_results test runs tools/hash-results.py): no build trees, results, .git or CI files.
 COPY CMakeLists.txt datasets.txt ./
 COPY kernels/ kernels/
 COPY io/ io/
 COPY engine/ engine/
 COPY tests/ tests/
+# The hash_results test runs this script on the files rsym writes.
+COPY tools/hash-results.py tools/
 # The tests run as an unprivileged user, as the image does; as root the unreadable-file test
 # of the mesh reader would only skip. The benchmarks are not part of the image.
 # Labels excluded from CTest: "delivery" checks the CI host (Dockerfile lint, package lists,
