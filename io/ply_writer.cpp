@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/output_file.h"
 #include "kernels/errors.h"
 
 namespace rsym {
@@ -46,9 +47,9 @@ void write_ply(const std::string& path, const TriangleMesh& mesh, const std::vec
       throw std::invalid_argument("write_ply: property " + property.name + " has " +
                                   std::to_string(value_count(property)) + " values for " +
                                   std::to_string(mesh.num_vertices()) + " vertices");
-  const std::string temporary = path + ".tmp";
+  TemporaryOutput temporary(path);
   {
-    std::ofstream out(temporary, std::ios::binary);
+    std::ofstream out(temporary.path(), std::ios::binary);
     if (!out) throw OutputException(path + ": cannot be created");
     out << "ply\nformat binary_little_endian 1.0\ncomment written by rsym\n";
     for (const std::string& comment : comments) out << "comment " << comment << "\n";
@@ -71,17 +72,9 @@ void write_ply(const std::string& path, const TriangleMesh& mesh, const std::vec
       out.write(reinterpret_cast<const char*>(index), sizeof index);
     }
     out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw OutputException(path + ": write failed");
-    }
+    if (!out) throw OutputException(path + ": write failed");
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw OutputException(path + ": cannot be renamed into place (" + error.message() + ")");
-  }
+  temporary.commit();
 }
 
 void write_colored_ply(const std::string& path, const TriangleMesh& mesh, const std::vector<std::uint8_t>& rgb) {

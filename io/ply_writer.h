@@ -18,7 +18,7 @@ struct PlyVertexProperty {
 };
 
 // mesh: V x 3 / F x 3; properties: each with V values, written after x, y, z (float) in the
-// given order. Written to PATH.tmp and renamed, so a failed write leaves nothing. Throws
+// given order. Written to a temporary (io/output_file.h) and renamed, so a failed write leaves nothing. Throws
 // OutputException; std::invalid_argument when a property does not have V values.
 void write_ply(const std::string& path, const TriangleMesh& mesh, const std::vector<PlyVertexProperty>& properties,
                const std::vector<std::string>& comments = {});

@@ -191,14 +191,14 @@ void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, dou
 }
 
 void ResultFileWriter::commit() {
-  file_->close();  // renames PATH.tmp to PATH
+  file_->close();  // renames the temporary to PATH
   finished_ = true;
 }
 
 void ResultFileWriter::abandon() {
   discrete_.reset();
   streams_.reset();
-  file_.reset();  // the writer removes PATH.tmp when destroyed unclosed
+  file_.reset();  // the writer removes the temporary when destroyed unclosed
   finished_ = true;
 }
 
@@ -212,6 +212,10 @@ void ResultFileUpdater::write_slippability(const std::vector<std::uint8_t>& clas
   file_->write_dataset(schema::slippage::kSlippability, classes);
   file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThreshold, threshold);
   file_->write_attribute(schema::slippage::kGroup, schema::slippage::kThresholdRule, rule);
+}
+
+void ResultFileUpdater::write_discrete_threshold(double threshold) {
+  file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, threshold);
 }
 
 void ResultFileUpdater::write_discrete_pairs(const std::vector<double>& rows) {

@@ -115,12 +115,18 @@ class ResultFileReader {
   // /discrete/pairs exists (the discrete stages ran).
   bool has_discrete() const;
   const ResultDiscrete& discrete() const;  // requires pairs
+  // /discrete's slippage_threshold attribute (set by `rsym reclassify`), if present.
+  std::optional<double> discrete_threshold() const;
   // The int64 attribute `name` of /discrete (discrete_counts in engine/shape_state.h), if present.
   std::optional<std::int64_t> discrete_count(const std::string& name) const;
 
   // /sfe/embedding exists (some pairs were found).
   bool has_embedding() const;
   const ResultEmbedding& embedding() const;  // requires embedding ("FILE: no /sfe/embedding (...)")
+
+  // Reads and checks every group the file has (mesh, samples, slippage, and geodesics,
+  // discrete, sfe when present), for commands that pass the whole file on (`rsym reclassify`).
+  void validate() const;
 
   // Wall seconds of each stage (/timing "<stage>_seconds"), nullopt where absent.
   std::vector<std::optional<double>> stage_seconds(const std::vector<std::string>& stages) const;
