@@ -11,7 +11,6 @@
 
 #include "engine/cli_checks.h"
 #include "engine/command_errors.h"
-#include "engine/detect_parameters.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
 #include "io/output_file.h"
@@ -30,15 +29,12 @@ void print_histogram(const std::vector<std::uint8_t>& classes, double threshold)
               threshold, count[0], count[1], count[2], count[3], classes.size());
 }
 
-// The slippage threshold /discrete was made at: a previous reclassify's record, else the detect
-// run's (its `parameters` hold the threshold in force); nullopt when neither is readable.
+// The slippage threshold /discrete was made at: a previous reclassify's record, else the one
+// the detect run classified with (/slippage's threshold attribute, the value in force);
+// nullopt when neither is stored.
 std::optional<double> discrete_threshold(const ResultFileReader& file) {
   if (std::optional<double> recorded = file.discrete_threshold()) return recorded;
-  try {
-    return parameters_from_json(file.header().parameters_json).slippage_threshold;
-  } catch (const std::invalid_argument&) {
-    return std::nullopt;
-  }
+  return file.slippage().threshold;
 }
 
 }  // namespace
