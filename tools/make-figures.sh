@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# Regenerates every figure under docs/figures/ with `rsym detect`, `rsym reclassify` and
-# `rsym render` (docs/RENDER.md says which threshold and view each one uses).
+# Regenerates every figure under docs/figures/ with `rsym detect`, `rsym reclassify` (Fig. 3
+# only) and `rsym render` (docs/RENDER.md says which view each one uses). Every figure is at the
+# default parameters unless its caption says otherwise.
 #   tools/make-figures.sh [RSYM_BINARY]       (default: build/rsym)
-# Needs the benchmark data under the data root $DATASETS (default set below), and
+# Needs the benchmark data under the data root $DATASETS (default: ../shared/datasets next to
+# the checkout, as in datasets.txt), and
 # /usr/bin/python3 with h5py to pick the marked vertices of the SFE / pairs figures. Figures of
 # fields a results file does not hold (/sfe/embedding, /discrete/pairs: written by the discrete
 # stages of `rsym detect`) are reported as pending, not faked.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RSYM=${1:-build/rsym}
-DATASETS=${DATASETS:-/work/shared/datasets}
+DATASETS=${DATASETS:-$(pwd)/../shared/datasets}
 OUT=docs/figures
 SCRATCH=$(mktemp -d)
 trap 'rm -rf "$SCRATCH"' EXIT
@@ -17,12 +19,16 @@ mkdir -p "$OUT"
 SIZE=(--width 600 --height 600)
 pending=()
 
-# detect NAME INPUT THRESHOLD: $SCRATCH/NAME.h5, relabelled at THRESHOLD (or kept at the
-# default rule when THRESHOLD is "default").
+# detect NAME INPUT [OPTIONS...]: $SCRATCH/NAME.h5.
 detect() {
-  local name=$1 input=$2 threshold=$3
-  "$RSYM" detect -q "$input" -o "$SCRATCH/$name.h5"
-  if [ "$threshold" != default ]; then "$RSYM" reclassify "$SCRATCH/$name.h5" --threshold "$threshold" --in-place; fi
+  local name=$1 input=$2
+  shift 2
+  "$RSYM" detect -q "$input" -o "$SCRATCH/$name.h5" "$@"
+}
+
+# The slippage threshold a results file was classified with (/slippage's attribute).
+threshold_of() {
+  /usr/bin/python3 -c "import h5py,sys; print(repr(float(h5py.File(sys.argv[1],'r')['/slippage'].attrs['threshold'])))" "$1"
 }
 
 # The processed vertex extreme in a direction, among vertices passing a filter (Python
@@ -71,17 +77,30 @@ render() {
   "$RSYM" render "$SCRATCH/$name.h5" --field "$field" "${SIZE[@]}" -o "$OUT/$output" "$@"
 }
 
-# Fig. 1: the cube. At the default threshold (2.2e-6) almost all of it is 3-slippable; 3e-3
-# shows the 0/1/2-slippable corners. (Edges are intrinsically flat, so they are 3-slippable.)
-detect cube builtin:cube 3e-3
+# Fig. 1: the cube at the default threshold: faces (edges included: intrinsically flat)
+# 3-slippable, the corners 1-slippable (a rotation about a cone point is an exact isometry).
+detect cube builtin:cube
 render cube slippability cube-slippability.png --view 35,30
 
-# Fig. 4: slippability per model, at threshold 1e-2 (at the default threshold nearly every
-# sample of these benchmark shapes is 0-slippable, i.e. white).
-detect octopus "$DATASETS/watertight/Meshes/121.off" 1e-2
+# Fig. 4: slippability per model at the defaults.
+detect octopus "$DATASETS/watertight/Meshes/121.off"
 render octopus slippability octopus-121-slippability.png --view 35,60
-detect cat0 "$DATASETS/tosca_isometric/vtx_5k/cat0.off" 1e-2
+detect cat0 "$DATASETS/tosca_isometric/vtx_5k/cat0.off"
 render cat0 slippability cat0-slippability.png --view -60,20
+
+# Fig. 2: octopus 121 at r = 0.1, 0.2, 0.3 R (slippage only: no discrete stages).
+for f in 0.1 0.2 0.3; do
+  detect "octopus-r$f" "$DATASETS/watertight/Meshes/121.off" --radius-fraction "$f" --max-candidates 0
+  render "octopus-r$f" slippability "octopus-121-slippability-r$f.png" --view 35,60
+done
+
+# Fig. 3: octopus 121 at the default tolerance T, at T / 10 and at T / 100 (reclassified copies).
+T=$(threshold_of "$SCRATCH/octopus-r0.1.h5")
+for divisor in 10 100; do
+  "$RSYM" reclassify "$SCRATCH/octopus-r0.1.h5" -o "$SCRATCH/octopus-t$divisor.h5" \
+    --threshold "$(/usr/bin/python3 -c "print(repr($T / $divisor))")" >/dev/null
+  render "octopus-t$divisor" slippability "octopus-121-slippability-t$divisor.png" --view 35,60
+done
 
 # Fig. 5: SFE distance from a marked point (an arm tip of the octopus, the cat's right front
 # paw); the pairs figures mark the sample with the most detected images, and those images.
