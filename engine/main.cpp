@@ -14,6 +14,7 @@
 #include "engine/reclassify_command.h"
 #include "engine/render_command.h"
 #include "engine/shapes_command.h"
+#include "engine/view_command.h"
 
 namespace {
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   ExportCommand export_command;
   RenderCommandLine render_line;
   ShapesCommand shapes;
+  ViewCommand view;
   const auto command_line = [&] { return joined_command_line(argc, argv); };
   // Registered in this order, which is the order `rsym --help` lists them in.
   const Subcommand subcommands[] = {
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
       {registered(app, export_command, add_export_command), [&] { return run_export_command(export_command); }},
       {add_render_subcommand(app, render_line), [&] { return run_render(render_line); }},
       {registered(app, shapes, add_shapes_command), [&] { return run_shapes_command(shapes); }},
+      {registered(app, view, add_view_command), [&] { return run_view_command(view); }},
   };
 
   try {
