@@ -53,3 +53,7 @@ foreach(part disk-full concurrent same-file special signals coarse corrupt)
            COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_faults.sh ${part} $<TARGET_FILE:rsym>)
   set_tests_properties(faults_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+
+# `rsym view` in headless chromium: the page's self-test against h5py, and a screenshot.
+add_test(NAME view_page COMMAND ${RSYM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_view.sh $<TARGET_FILE:rsym>)
+set_tests_properties(view_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
