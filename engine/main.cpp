@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
       {registered(app, reclassify, add_reclassify_command), [&] { return run_reclassify_command(reclassify); }},
       {registered(app, export_command, add_export_command), [&] { return run_export_command(export_command); }},
       {add_render_subcommand(app, render_line), [&] { return run_render(render_line); }},
-      {registered(app, shapes, add_shapes_command), [&] { return run_shapes_command(shapes); }},
       {registered(app, view, add_view_command), [&] { return run_view_command(view); }},
+      {registered(app, shapes, add_shapes_command), [&] { return run_shapes_command(shapes); }},
   };
 
   try {

@@ -169,9 +169,9 @@ int run_view_command(const ViewCommand& view) {
     const ResultFileReader file(view.results_path);
     const std::string page = view_page(file);
     write_text_file_atomic(view.output_path, page);
-    const ResultSizes sizes = file.sizes();
-    std::printf("wrote %s: %lld vertices, %lld faces, %lld samples, %.1f MB\n", view.output_path.c_str(),
-                sizes.vertices, sizes.faces, sizes.samples, page.size() / 1e6);
+    const TriangleMesh& mesh = file.mesh().mesh;
+    std::printf("wrote %s: %d vertices, %d faces, %zu samples, %.1f MB\n", view.output_path.c_str(),
+                mesh.num_vertices(), mesh.num_faces(), file.samples().vertex.size(), page.size() / 1e6);
     return static_cast<int>(kExitSuccess);
   });
 }

@@ -89,7 +89,10 @@ def png_pixels(path):
 
 
 results, page = os.path.join(work, "cube.h5"), os.path.join(work, "view.html")
-run("detect", "builtin:cube", "-o", results, "--max-grown-samples", "20000", "-q")
+# Spacing 0.4 r: fewer samples (944) than vertices (5,048), so vertices take their nearest
+# sample's colour, and some r-disks hold fewer than 10 samples (NaN eigenvalues, never <= T);
+# the cube still has pairs, maps and an SFE.
+run("detect", "builtin:cube", "-o", results, "--max-grown-samples", "20000", "--spacing-fraction", "0.4", "-q")
 summary = run("view", results, "-o", page)
 check(os.path.exists(page) and not os.path.exists(page + ".tmp"), "view.html not written (or .tmp left)")
 text = open(page, encoding="utf-8").read()
@@ -116,6 +119,8 @@ with h5py.File(results, "r") as f:
     pairs = f["/discrete/pairs"][:].astype(np.int64)
     num_maps = f["/discrete/maps"].shape[0]
 
+check(np.isnan(mu).any(), "no NaN eigenvalues: their classification goes untested")
+
 # The arrays in the page are the file's.
 check(np.array_equal(embedded("vertices", "<f4"), vertices.astype(np.float32).ravel()), "vertices differ")
 check(np.array_equal(embedded("faces", "<u4"), faces.ravel()), "faces differ")
@@ -127,6 +132,7 @@ num_samples = len(sample_vertex)
 check(len(vertex_sample) == len(vertices) and vertex_sample.min() >= -1 and vertex_sample.max() < num_samples,
       "vertexSample out of range")
 check(np.array_equal(vertex_sample[sample_vertex], np.arange(num_samples)), "a sample's vertex is not its own")
+check(num_samples < len(vertices), "every vertex is a sample: the spread to vertices goes untested")
 
 dom = browser("file://" + page + "?selftest=1", "--dump-dom")
 match = re.search(r'<pre id="selftest">(.*?)</pre>', dom, re.S)
