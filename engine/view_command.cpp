@@ -11,7 +11,9 @@
 
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
+#include "engine/interrupt.h"
 #include "engine/vertex_fields.h"
+#include "io/output_file.h"
 #include "io/result_reader.h"
 #include "io/text_file.h"
 #include "kernels/errors.h"
@@ -159,13 +161,15 @@ void add_view_command(CLI::App& app, ViewCommand& view) {
   CLI::App* command = app.add_subcommand(
       "view", "Write a self-contained HTML page to explore a results file in a browser (WebGL, offline)");
   command->add_option("results", view.results_path, "rsym results file (.h5)")->required();
-  command->add_option("-o,--output", view.output_path, "output HTML page (written as OUT.tmp, then renamed)")
+  command->add_option("-o,--output", view.output_path, "output HTML page (written as OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
   view.command = command;
 }
 
 int run_view_command(const ViewCommand& view) {
+  install_exit_on_interrupt(view.output_path);
   return run_reporting_errors([&] {
+    check_output_is_not_input(view.output_path, {view.results_path});
     const ResultFileReader file(view.results_path);
     const std::string page = view_page(file);
     write_text_file_atomic(view.output_path, page);

@@ -22,15 +22,17 @@ class ResultFileReader;
 
 struct ViewCommand {
   std::string results_path;  // rsym results file (.h5)
-  std::string output_path;   // the HTML page (written as OUT.tmp, then renamed)
+  std::string output_path;   // the HTML page (written to a unique temporary, then renamed)
   CLI::App* command = nullptr;
 };
 
 // Registers the `view` subcommand on `app`, bound to `view` (which must outlive parsing).
 void add_view_command(CLI::App& app, ViewCommand& view);
 
-// Writes the page and prints one summary line. Returns an exit code (engine/exit_codes.h):
-// 3 for a missing or malformed results file, 4 when the page cannot be written.
+// Writes the page (io/output_file.h: a temporary renamed when complete) and prints one summary
+// line. Returns an exit code (engine/exit_codes.h): 3 for a missing or malformed results file
+// or an output that is the results file, 4 when the page cannot be written, 130 when
+// interrupted (nothing left behind).
 int run_view_command(const ViewCommand& view);
 
 // The page for `file`: engine/view_page.html with the file's data inserted. Throws

@@ -1,7 +1,8 @@
 // `rsym view` on a hand-made results file with only a mesh, samples and slippage (no pairs,
 // no SFE): the page is written whole (tmp + rename) with the data in place of the template's
 // marker, the stored threshold exactly, the name escaped for a <script>; a missing results
-// file and an unwritable output give the documented exit codes and leave nothing behind.
+// file, an unwritable output and -o naming the results file give the documented exit codes and
+// leave nothing behind.
 // The page itself runs in a browser in tests/tools/test_view.sh.
 #include <catch2/catch.hpp>
 
@@ -18,6 +19,14 @@ using namespace rsym::testing;
 namespace fs = std::filesystem;
 
 namespace {
+
+// No temporary of `final_path` (FINAL.tmp*) is left in its directory.
+bool no_temporary_left(const fs::path& final_path) {
+  if (!fs::exists(final_path.parent_path())) return true;
+  for (const auto& entry : fs::directory_iterator(final_path.parent_path()))
+    if (entry.path().filename().string().rfind(final_path.filename().string() + ".tmp", 0) == 0) return false;
+  return true;
+}
 
 // A tetrahedron, every vertex a sample, two eigenvalue columns per sample.
 void write_tetrahedron(const std::string& path, const std::string& input_path, double threshold) {
@@ -67,7 +76,7 @@ TEST_CASE("view: the page of a file without pairs or SFE", "[view]") {
   INFO(r.err);
   REQUIRE(r.exit_code == kExitSuccess);
   CHECK(r.out.find("4 vertices, 4 faces, 4 samples") != std::string::npos);
-  CHECK_FALSE(fs::exists(page_path.string() + ".tmp"));
+  CHECK(no_temporary_left(page_path));
   const std::string page = read_text(page_path);
   CHECK(page.find("/*@RSYM_DATA@*/") == std::string::npos);
   CHECK(page.find("const RSYM_DATA = {") != std::string::npos);
@@ -90,7 +99,7 @@ TEST_CASE("view: the page of a file without pairs or SFE", "[view]") {
   CHECK(page == view_page(ResultFileReader(results.string())));
 }
 
-TEST_CASE("view: a missing results file and an unwritable page", "[view]") {
+TEST_CASE("view: a missing results file, an unwritable page, -o = the results file", "[view]") {
   const fs::path dir = fresh_directory("view-errors");
   const CommandResult missing = run_view(dir / "none.h5", dir / "none.html");
   CHECK(missing.exit_code == kExitInvalidInput);
@@ -102,5 +111,10 @@ TEST_CASE("view: a missing results file and an unwritable page", "[view]") {
   const CommandResult r = run_view(results, unwritable);
   CHECK(r.exit_code == kExitOutputFailed);
   CHECK(r.err.find("view.html") != std::string::npos);
-  CHECK_FALSE(fs::exists(unwritable.string() + ".tmp"));
+  CHECK(no_temporary_left(unwritable));
+  // -o naming the results file itself is refused before anything is written.
+  const CommandResult same = run_view(results, results);
+  CHECK(same.exit_code == kExitInvalidInput);
+  CHECK(no_temporary_left(results));
+  CHECK(ResultFileReader(results.string()).samples().vertex.size() == 4);
 }

@@ -94,7 +94,8 @@ results, page = os.path.join(work, "cube.h5"), os.path.join(work, "view.html")
 # the cube still has pairs, maps and an SFE.
 run("detect", "builtin:cube", "-o", results, "--max-grown-samples", "20000", "--spacing-fraction", "0.4", "-q")
 summary = run("view", results, "-o", page)
-check(os.path.exists(page) and not os.path.exists(page + ".tmp"), "view.html not written (or .tmp left)")
+check(os.path.exists(page) and not [n for n in os.listdir(work) if n.startswith("view.html.tmp")],
+      "view.html not written (or a temporary left)")
 text = open(page, encoding="utf-8").read()
 print(f"test_view: {summary.strip()} ({os.path.getsize(page)} bytes)")
 
