@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/command_errors.h"
+#include "engine/detect_parameters.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
 #include "engine/vertex_fields.h"
@@ -97,9 +98,13 @@ std::string data_object(const ResultFileReader& file) {
   const int num_mu = std::min<int>(3, static_cast<int>(slippage.eigenvalues.cols()));
   for (int s = 0; s < num_s; ++s)
     for (int k = 0; k < num_mu; ++k) eigenvalues[3 * s + k] = slippage.eigenvalues(s, k);
+  // Files without the attribute (hand-made ones) start at the default stretch rule for the
+  // nominal spacing s.
+  const DetectParameters defaults;
   const double threshold = slippage.threshold
                                ? *slippage.threshold
-                               : default_slippage_threshold(file.header().radius / file.header().intrinsic_radius);
+                               : slippage_threshold_for_stretch(defaults.epsilon_factor * file.header().sample_spacing,
+                                                                file.header().radius, defaults.slippage_slide_length);
 
   std::vector<double> embedding;
   int embedding_columns = 0;

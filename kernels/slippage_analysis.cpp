@@ -157,11 +157,14 @@ int SlippageSolver::assemble(const GeodesicTable& table, int sample) {
 }
 
 // An entry (a -> b) whose direction disagrees with the directions from a to b's nearest disk
-// samples m by more than cut_locus_factor * d(b, m) / d(a, b) lies where the log map of a jumps:
-// b is (nearly) on a's cut locus, reached by two geodesics of almost equal length, and the row
-// of a and the row of b may describe different ones. A pair mixing two geodesics stretches
-// under every motion, isometries included, so such pairs are left out (present_ = 2). On a
-// smooth log map the angle to m differs from the angle to b by at most about d(b, m) / d(a, b).
+// samples m lies where the log map of a jumps: b is (nearly) on a's cut locus, reached by two
+// geodesics of almost equal length, and the row of a and the row of b may describe different
+// ones. A pair mixing two geodesics stretches under every motion, isometries included, so such
+// pairs are left out (present_ = 2). On a smooth log map the turn between the directions to b
+// and to m obeys sin(turn) <= d(b, m) / d(a, b) (the law of sines in the flat case), so an
+// entry is dropped when sin(turn) > rho = cut_locus_factor * d(b, m) / d(a, b), or when the
+// turn exceeds 90 degrees while rho < 1. Comparing the cross and dot products needs no
+// trigonometry.
 void SlippageSolver::mark_cut_locus_entries(const GeodesicTable& table) {
   const int n = n_;
   const int k = options_.cut_locus_neighbors;
@@ -180,15 +183,17 @@ void SlippageSolver::mark_cut_locus_entries(const GeodesicTable& table) {
     for (int b = 0; b < n; ++b) {
       if (present_[base_a + b] != 1) continue;
       const double ux = cos_[base_a + b], uy = sin_[base_a + b];
-      const double dab = distance_[base_a + b];
+      const double reach = distance_[base_a + b] / factor;  // rho < 1 iff d(b, m) < reach
       const std::size_t base_b = static_cast<std::size_t>(b) * n;
       for (int q = 0; q < k; ++q) {
         const int m = nearest_[static_cast<std::size_t>(b) * k + q];
         if (m < 0) break;
         if (m == a || !present_[base_a + m] || !present_[base_b + m]) continue;
+        const double dbm = distance_[base_b + m];
+        if (dbm >= reach) continue;  // rho >= 1: any turn is possible
         const double vx = cos_[base_a + m], vy = sin_[base_a + m];
-        const double turn = std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
-        if (turn > factor * distance_[base_b + m] / dab) {
+        const double cross = std::abs(ux * vy - uy * vx), dot = ux * vx + uy * vy;
+        if (dot < 0 || cross * reach > dbm) {  // sin(turn) > rho  <=>  cross > dbm / reach
           present_[base_a + b] = 2;
           break;
         }

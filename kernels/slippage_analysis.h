@@ -65,9 +65,9 @@ struct SlippageOptions {
   double tolerance = 1e-10;
   int max_iterations = 1000;
   // Pairs across a cut locus are left out of A (SlippageSolver::mark_cut_locus_entries): an
-  // entry a -> b is dropped when the direction to b turns from the directions to b's
-  // cut_locus_neighbors nearest disk samples m by more than cut_locus_factor * d(b, m) / d(a, b).
-  // 0 keeps every pair.
+  // entry a -> b is dropped when the sine of the turn from the direction to b to the direction
+  // to one of b's cut_locus_neighbors nearest disk samples m exceeds
+  // cut_locus_factor * d(b, m) / d(a, b). 0 keeps every pair.
   double cut_locus_factor = 3.0;
   int cut_locus_neighbors = 6;
 };
