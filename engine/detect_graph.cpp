@@ -183,7 +183,6 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         if (--shape.slippage_blocks_remaining == 0) {  // the shape's last disk block
           if (!shape.failed()) {
             run_stage(shape, kStageSlippage, interrupted, [&] { classify_slippage_stage(shape); });
-            shape.progress.non_slippable = std::count(shape.slippability.begin(), shape.slippability.end(), 0);
           }
           shape.slippage_solvers.reset();
           shape.stage_seconds[kStageSlippage] += seconds_since(shape.slippage_started);

@@ -85,6 +85,9 @@ std::vector<Field> make_table() {
            "L / r of the stretch rule: a slippage direction is one along which a slide of L stretches the "
            "disk's distances by at most epsilon (RMS)",
            0.01, 1e6, &P::slippage_slide_length),
+      real("seed_threshold_factor", "--seed-threshold-factor", kCandidates,
+           "seeds are the samples with no normalized eigenvalue <= factor (r / 0.3 R)^2 (a strict tolerance)",
+           0.0, 1e6, &P::seed_threshold_factor),
       integer("slippage_eigenvalues", nullptr, kSlippage, "smallest eigenvalues kept per sample", 0, 0,
               &P::slippage_eigenvalues),
       real("epsilon_factor", "--epsilon-factor", kGrowing,

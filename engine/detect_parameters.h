@@ -22,6 +22,10 @@ struct DetectParameters {
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)
   double slippage_threshold = -1;  // < 0: the stretch rule (slippage_threshold_in_force)
   double slippage_slide_length = 12;  // L / r of the stretch rule (kernels/slippage_analysis.h)
+  double seed_threshold_factor = 2e-5;  // the discrete stage seeds from the samples with no
+                                   // normalized eigenvalue <= factor (r / 0.3 R)^2, a strict
+                                   // tolerance a decade above the true-isometry floor
+                                   // (docs/SLIPPAGE.md, "Seeds of the discrete stage")
   int slippage_eigenvalues = 6;    // smallest eigenvalues of A kept per sample (>= 4)
   double epsilon_factor = 2.0;     // epsilon of Eq. 2 = factor x the samples' actual spacing; every
                                    // disk is checked pair by pair, and a tighter epsilon loses the
@@ -67,6 +71,11 @@ struct DetectParameters {
   // The slippage threshold in force for the discrete stage's epsilon (mesh units): the override,
   // or the stretch rule T = (epsilon / (slippage_slide_length * r))^2.
   double slippage_threshold_in_force(double epsilon) const;
+  // The tolerance the discrete stage's seeds are non-slippable at.
+  double seed_slippage_threshold() const {
+    const double f = radius_fraction / 0.3;
+    return seed_threshold_factor * f * f;
+  }
 
   // Every entry of detect_parameter_table() as one JSON object, in table order, numbers in
   // shortest round-trip form (std::to_chars): {"target_area": 100, "radius_fraction": 0.1, ...}.

@@ -123,7 +123,11 @@ void classify_slippage_stage(ShapeState& shape) {
 // (kernels/candidate_selection.h), then point and direction pruning into seeds.
 void find_candidates_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  const CandidateSelection selection = select_candidates(shape.table, shape.slippability, shape.slippage.eigenvalues,
+  // The seeds are non-slippable at the strict seed tolerance, not at the classes' (stretch rule)
+  // tolerance, at which smooth shapes can have no 0-slippable sample at all.
+  shape.seed_slippability = classify_slippability(shape.slippage.eigenvalues, p.seed_slippage_threshold());
+  shape.progress.non_slippable = std::count(shape.seed_slippability.begin(), shape.seed_slippability.end(), 0);
+  const CandidateSelection selection = select_candidates(shape.table, shape.seed_slippability, shape.slippage.eigenvalues,
                                                          candidate_selection_options(p));
   shape.non_slippable_samples = static_cast<int>(selection.non_slippable.size());
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,

@@ -64,6 +64,7 @@ void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
   DiscreteRecord record;
   record.candidates = &shape.candidates;
   record.epsilon = shape.epsilon;
+  record.slippage_threshold = shape.job.parameters.seed_slippage_threshold();
   file.begin_discrete(record);
 }
 

@@ -143,6 +143,7 @@ void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
   file_->write_dataset(schema::discrete::kCandidateSamples, candidate_samples);
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kEpsilon, record.epsilon);
+  file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, record.slippage_threshold);
   discrete_.reset(new DiscreteStreams{file_->create_appendable<double>(schema::discrete::kMaps, 6),
                                       file_->create_appendable<double>(schema::discrete::kPairs, 4), {}});
 }

@@ -50,6 +50,7 @@ struct SlippageRecord {
 struct DiscreteRecord {
   const DiscreteCandidates* candidates = nullptr;
   double epsilon = 0;
+  double slippage_threshold = 0;  // the tolerance the seeds are non-slippable at
 };
 
 class ResultFileWriter {

@@ -80,7 +80,8 @@ constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
 constexpr const char* kMaps = "/discrete/maps";
 constexpr const char* kPairs = "/discrete/pairs";
 constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
-// Attribute written by `rsym reclassify`: the slippage threshold /discrete was made at.
+// Attribute: the slippage tolerance the discrete stage's seeds are non-slippable at (written
+// by detect, kept by `rsym reclassify`).
 constexpr const char* kSlippageThreshold = "slippage_threshold";
 }  // namespace discrete
 
