@@ -40,6 +40,6 @@ TEST_CASE("a results file whose dataspace claims more values than the file can h
   // /samples/boundary_distance of a 13.7 kB file claims 42,949,672,964 floats (160 GiB).
   const std::string path = std::string(RSYM_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_result_reader/huge-dataspace.hdf5";
   const rsym::ResultFileReader reader(path);
-  CHECK_THROWS_WITH(reader.samples(), Catch::Contains("/samples/boundary_distance claims") &&
+  CHECK_THROWS_WITH(reader.samples(), Catch::Contains("/samples/boundary_distance declares 42949672964 values") &&
                                           Catch::Contains("more than a file of 13736 bytes can hold"));
 }
