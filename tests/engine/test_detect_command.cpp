@@ -300,7 +300,8 @@ TEST_CASE("detect stores the slippage spectrum; reclassify relabels it without r
   CHECK(file.slippage().threshold == threshold);
   CHECK(file.slippage().threshold_rule == "rsym reclassify --threshold");
   REQUIRE(file.discrete_threshold());
-  CHECK(*file.discrete_threshold() == *ResultFileReader(out.string()).slippage().threshold);  // the detect run's
+  // The seeds' tolerance the detect run recorded in /discrete is kept.
+  CHECK(*file.discrete_threshold() == *ResultFileReader(out.string()).discrete_threshold());
   for (const fs::directory_entry& entry : fs::directory_iterator(dir))
     CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);
   REQUIRE(after.size() == before.size());
@@ -346,7 +347,7 @@ TEST_CASE("export writes a PLY with the paper's slippability colours", "[engine]
   const std::set<std::array<int, 3>> paper = {{255, 255, 255}, {220, 30, 30}, {30, 170, 40}, {30, 70, 220}};
   for (const auto& [colour, count] : colours) CHECK(paper.count(colour) == 1);
   CHECK(colours[{30, 70, 220}] > vertices / 2);  // blue (3-slippable) faces dominate
-  CHECK(colours[{255, 255, 255}] > 0);           // white corners
+  CHECK(colours[{220, 30, 30}] > 0);             // red corners (1-slippable: the rotation about a cone point)
 
   const CommandResult bad = run_command(rsym_binary() + " export " + out.string() + " --field nope -o " + (dir / "x.ply").string(), dir / "run");
   CHECK(bad.exit_code == kExitUsage);

@@ -23,7 +23,8 @@ const char* const kLongFormDefaults =
     "\"table_radius_factor\": 2, \"seed\": 1, \"remesh_edge_length\": 0, \"max_faces\": 400000, "
     "\"rows_per_block\": 256, \"R\": 5.6418958354775626, \"r\": 0.56418958354775628, "
     "\"sample_spacing\": 0.056418958354775631, \"table_radius\": 1.1283791670955126, "
-    "\"slippage_threshold\": 2.2222222222222229e-06, \"slippage_eigenvalues\": 6, \"epsilon_factor\": 2, "
+    "\"slippage_threshold\": -1, \"slippage_slide_length\": 12, \"seed_threshold_factor\": 2.0000000000000002e-05, "
+    "\"slippage_eigenvalues\": 6, \"epsilon_factor\": 2, "
     "\"candidate_spacing_fraction\": 1, \"max_candidates\": 400, \"target_spacing_fraction\": 0.25, "
     "\"wks_tolerance\": 0.14999999999999999, \"best_matches\": 8, \"context_rings\": 8, "
     "\"wks_max_energy_factor\": 1, \"alignments_per_pair\": 2, \"growth_radius_factor\": 5, "
@@ -62,7 +63,7 @@ TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine]
   const std::vector<std::string> expected = {
       "target_area", "radius_fraction", "spacing_fraction", "table_radius_factor", "seed", "remesh_edge_length",
       "max_faces", "rows_per_block", "R", "r", "sample_spacing", "table_radius", "slippage_threshold",
-      "slippage_eigenvalues", "epsilon_factor", "candidate_spacing_fraction", "max_candidates",
+      "slippage_slide_length", "seed_threshold_factor", "slippage_eigenvalues", "epsilon_factor", "candidate_spacing_fraction", "max_candidates",
       "target_spacing_fraction", "wks_tolerance", "best_matches", "context_rings", "wks_max_energy_factor",
       "alignments_per_pair", "growth_radius_factor", "max_region", "seeds_per_wave", "coverage_spacings",
       "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "sfe_sigma", "sfe_dimensions"};
@@ -96,7 +97,8 @@ TEST_CASE("to_json prints numbers in shortest round-trip form", "[engine][parame
   CHECK(json.rfind("{\"target_area\": 100, \"radius_fraction\": 0.1, \"spacing_fraction\": 0.1, ", 0) == 0);
   CHECK(json.find("\"wks_tolerance\": 0.15, ") != std::string::npos);
   CHECK(json.find("\"seed\": 1, ") != std::string::npos);
-  CHECK(json.find("\"slippage_threshold\": 2.222222222222223e-06, ") != std::string::npos);
+  CHECK(json.find("\"slippage_threshold\": -1, \"slippage_slide_length\": 12, \"seed_threshold_factor\": 2e-05, ") !=
+        std::string::npos);
   CHECK(json.find("\"sfe_dimensions\": 10}") != std::string::npos);
   CHECK(json.find("0000000") == std::string::npos);
 }
