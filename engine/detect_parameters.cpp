@@ -209,8 +209,11 @@ const std::vector<std::string>& detect_parameter_groups() {
 }
 
 double DetectParameters::slippage_threshold_in_force(double epsilon) const {
-  return slippage_threshold >= 0 ? slippage_threshold
-                                 : slippage_threshold_for_stretch(epsilon, radius(), slippage_slide_length);
+  if (slippage_threshold >= 0) return slippage_threshold;
+  // epsilon is 0 when no two samples are within R_t (a mesh coarser than r): every disk is
+  // then too small to analyse (class 0), whatever the threshold.
+  if (!(epsilon > 0)) return 0;
+  return slippage_threshold_for_stretch(epsilon, radius(), slippage_slide_length);
 }
 
 std::string DetectParameters::to_json() const {
