@@ -125,9 +125,10 @@ void find_candidates_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
   // The seeds are non-slippable at the strict seed tolerance, not at the classes' (stretch rule)
   // tolerance, at which smooth shapes can have no 0-slippable sample at all.
-  shape.seed_slippability = classify_slippability(shape.slippage.eigenvalues, p.seed_slippage_threshold());
-  shape.progress.non_slippable = std::count(shape.seed_slippability.begin(), shape.seed_slippability.end(), 0);
-  const CandidateSelection selection = select_candidates(shape.table, shape.seed_slippability, shape.slippage.eigenvalues,
+  const std::vector<std::uint8_t> seed_classes =
+      classify_slippability(shape.slippage.eigenvalues, p.seed_slippage_threshold());
+  shape.progress.non_slippable = std::count(seed_classes.begin(), seed_classes.end(), 0);
+  const CandidateSelection selection = select_candidates(shape.table, seed_classes, shape.slippage.eigenvalues,
                                                          candidate_selection_options(p));
   shape.non_slippable_samples = static_cast<int>(selection.non_slippable.size());
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,

@@ -93,7 +93,6 @@ struct ShapeState {
   double epsilon = 0;             // Eq. 2, epsilon_factor x sample_spacing (set with the classes)
   double sample_spacing = 0;      // the samples' actual spacing (effective_sample_spacing)
   double slippage_threshold = 0;  // T in force (DetectParameters::slippage_threshold_in_force)
-  std::vector<std::uint8_t> seed_slippability;  // classes at the seed tolerance (find_candidates)
   // plan_seed_wave / grow_regions: seeds best first, grown in waves (engine/detect_graph.cpp)
   std::unique_ptr<tbb::enumerable_thread_specific<RegionGrowingSolver>> growers;
   std::unique_ptr<SeedCoverage> coverage;  // the maps kept so far
@@ -155,7 +154,6 @@ struct ShapeState {
     solvers.reset();
     slippage = SlippageResult();
     slippability = std::vector<std::uint8_t>();
-    seed_slippability = std::vector<std::uint8_t>();
     slippage_solvers.reset();
     candidates = DiscreteCandidates();
     growers.reset();
