@@ -5,7 +5,7 @@
 //     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage       (after the last row block)
 //     -> find_candidates -> plan_seed_wave --(seeds of one wave)--> grow_regions
 //          grow_regions --(wave grown)--> plan_seed_wave --(the wave's new maps)--> write_results
-//     -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last wave)
+//     -> assemble_symmetry_maps -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last wave)
 //   write_results --(shape closed)--> shape_limiter.decrementer()
 // A splitter whose shape has nothing to compute (it failed, or has no samples) hands the shape
 // straight to the next splitter or to finish_shape.
@@ -244,6 +244,12 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
     if (--shape.wave_jobs_remaining == 0) std::get<0>(out).try_put(job.shape);  // the wave is grown
   });
 
+  // The global symmetry maps: the kept partial maps merged, one map per symmetry.
+  ShapeStage assemble_symmetry_maps(graph, flow::unlimited, [&](ShapePtr shape) {
+    run_stage(*shape, kStageSymmetryMaps, interrupted, [&] { assemble_symmetry_maps_stage(*shape); });
+    return shape;
+  });
+
   // Section 4.2: the symmetry-factored embedding of all pairs.
   ShapeStage embed_symmetries(graph, flow::unlimited, [&](ShapePtr shape) {
     run_stage(*shape, kStageEmbedding, interrupted, [&] { embed_symmetries_stage(*shape); });
@@ -282,7 +288,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   flow::make_edge(flow::output_port<0>(plan_seed_wave), grow_regions);
   flow::make_edge(flow::output_port<0>(grow_regions), plan_seed_wave);  // the wave loop
   flow::make_edge(flow::output_port<1>(plan_seed_wave), write_results);
-  flow::make_edge(flow::output_port<2>(plan_seed_wave), embed_symmetries);
+  flow::make_edge(flow::output_port<2>(plan_seed_wave), assemble_symmetry_maps);
+  flow::make_edge(assemble_symmetry_maps, embed_symmetries);
   flow::make_edge(embed_symmetries, finish_shape);
   flow::make_edge(finish_shape, write_results);
   flow::make_edge(flow::output_port<0>(write_results), shape_limiter.decrementer());

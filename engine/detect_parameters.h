@@ -61,6 +61,8 @@ struct DetectParameters {
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
                                    // work, not on the seeds; it binds on every benchmark set (README).
+  double symmetry_map_min_domain = 0.5;  // a merged map is a symmetry map when it covers this
+                                   // fraction of the samples (kernels/symmetry_maps.h)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

@@ -11,9 +11,11 @@
 #include "io/mesh_reader.h"
 #include "io/sha256.h"
 #include "kernels/candidate_selection.h"
+#include "kernels/nearest_sample.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/seed_order.h"
 #include "kernels/shape_generators.h"
+#include "kernels/symmetry_maps.h"
 
 namespace rsym {
 namespace {
@@ -151,18 +153,26 @@ void find_candidates_stage(ShapeState& shape) {
 std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
   auto kept = std::make_shared<std::vector<GrownMap>>();
   for (ShapeState::WaveSlot& slot : shape.wave) {
-    shape.samples_grown += static_cast<long long>(slot.grown.region.size());
-    if (slot.pairs.empty()) continue;
+    const long long size = static_cast<long long>(slot.grown.region.size());
+    shape.samples_grown += size;
+    if (slot.pairs.empty()) {
+      shape.samples_grown_failed += size;
+      shape.progress.samples_grown_failed += size;
+      continue;
+    }
     if (shape.coverage->covers(slot.grown.seed)) {
+      shape.samples_grown_failed += size;
+      shape.progress.samples_grown_failed += size;
       ++shape.maps_redundant;
       continue;
     }
     shape.coverage->add(slot.grown);
     for (const SymmetricSamplePair& pair : slot.pairs) shape.symmetric_pairs.push_back({pair.sample, pair.image});
     kept->push_back({slot.grown.seed, static_cast<int>(slot.grown.region.size()), slot.grown.max_stretch,
-                     std::move(slot.pairs)});
+                     std::move(slot.pairs), std::move(slot.grown.region), std::move(slot.grown.image)});
   }
   shape.wave.clear();
+  shape.kept_maps.push_back(kept);
   return kept;
 }
 
@@ -178,7 +188,7 @@ void choose_next_wave(ShapeState& shape) {
     }
     const DetectParameters& p = shape.job.parameters;
     if ((p.max_seeds_grown > 0 && shape.seeds_grown >= p.max_seeds_grown) ||
-        (p.max_grown_samples > 0 && shape.samples_grown >= p.max_grown_samples)) {
+        (p.max_grown_samples > 0 && shape.samples_grown_failed >= p.max_grown_samples)) {
       shape.seeds_over_cap = static_cast<long long>(shape.seed_order.size() - shape.next_seed + 1);
       shape.next_seed = shape.seed_order.size();
       break;
@@ -187,6 +197,39 @@ void choose_next_wave(ShapeState& shape) {
     slot.grown.seed = seed;
     shape.wave.push_back(std::move(slot));
     ++shape.seeds_grown;
+  }
+}
+
+// The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
+// input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
+// edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
+void assemble_symmetry_maps_stage(ShapeState& shape) {
+  std::vector<PartialMapView> views;
+  for (const auto& wave : shape.kept_maps)
+    for (const GrownMap& map : *wave) views.push_back({map.seed.orientation, &map.region, &map.image});
+  shape.symmetry_maps.clear();
+  if (views.empty()) return;
+  const std::vector<SymmetryMap> maps =
+      assemble_symmetry_maps(shape.table, views, symmetry_map_options(shape.job.parameters, shape.epsilon));
+  if (maps.empty()) return;
+  const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
+  const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;
+  const std::vector<int>& input_of_processed = shape.prepared.input_vertex;
+  for (const SymmetryMap& map : maps) {
+    SymmetryMapRecord record;
+    record.orientation = map.orientation;
+    record.domain_samples = map.domain_size;
+    record.image.assign(processed_of_input.size(), -1);
+    for (std::size_t u = 0; u < processed_of_input.size(); ++u) {
+      const int processed = processed_of_input[u];
+      const int sample = processed >= 0 ? nearest_sample[static_cast<std::size_t>(processed)] : -1;
+      const int image = sample >= 0 ? map.image[static_cast<std::size_t>(sample)] : -1;
+      if (image < 0) continue;
+      record.image[u] = input_of_processed[static_cast<std::size_t>(shape.samples.sample_vertex[static_cast<std::size_t>(image)])];
+      ++record.domain_vertices;
+    }
+    for (const SymmetryMapMember& member : map.members) record.members.push_back({member.map, member.direction});
+    shape.symmetry_maps.push_back(std::move(record));
   }
 }
 

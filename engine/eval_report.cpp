@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "engine/shape_state.h"
 #include "io/charts.h"
 #include "io/raster_image.h"
 #include "io/text_file.h"
@@ -267,8 +268,11 @@ void write_charts(const std::string& report_dir, const std::vector<SetSummary>& 
 }  // namespace
 
 const std::vector<std::string>& timing_stage_names() {
-  static const std::vector<std::string> names = {"read",       "prepare",    "sample",         "geodesics", "slippage",
-                                                 "candidates", "region_growing", "embedding", "write"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all;
+    for (int stage = 0; stage < kNumStages; ++stage) all.push_back(stage_name(stage));
+    return all;
+  }();
   return names;
 }
 

@@ -64,6 +64,13 @@ CandidateSelectionOptions candidate_selection_options(const DetectParameters& p)
   return options;
 }
 
+SymmetryMapOptions symmetry_map_options(const DetectParameters& p, double epsilon) {
+  SymmetryMapOptions options;
+  options.agreement_distance = 2.0 * epsilon;
+  options.min_domain_fraction = p.symmetry_map_min_domain;
+  return options;
+}
+
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples) {
   SymmetryFactoredEmbeddingOptions options;
   options.sigma = p.sfe_sigma;

@@ -11,6 +11,7 @@
 #include "kernels/isometric_region_growing.h"
 #include "kernels/poisson_sampling.h"
 #include "kernels/seed_coverage.h"
+#include "kernels/symmetry_maps.h"
 #include "kernels/slippage_analysis.h"
 #include "kernels/symmetry_factored_embedding.h"
 
@@ -40,6 +41,10 @@ RegionGrowingOptions region_growing_options(const DetectParameters& p, double sp
 
 // Targets agree within coverage_spacings * spacing (spacing: as for region_growing_options).
 SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spacing);
+
+// Symmetry maps: images agree within 2 epsilon (epsilon: as for region_growing_options); a map
+// is reported when it covers symmetry_map_min_domain of the samples.
+SymmetryMapOptions symmetry_map_options(const DetectParameters& p, double epsilon);
 
 // sigma and diam = 2 R; sfe_dimensions eigenpairs, at most num_samples (the rows of C~).
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples);

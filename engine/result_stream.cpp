@@ -76,6 +76,7 @@ void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vect
 
 void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
   file.end_discrete();
+  file.write_symmetry_maps(shape.symmetry_maps, shape.prepared.nearest_processed_vertex.size());
   file.write_discrete_counts(discrete_counts(shape));
   // No pairs: no embedding (C~ would be the identity), so no /sfe group (docs/FORMAT.md).
   if (shape.embedding.coordinates.cols() > 0)

@@ -17,6 +17,7 @@
 #include "engine/detect_parameters.h"
 #include "engine/progress.h"
 #include "io/mesh_preparation.h"
+#include "io/result_file.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/geodesic_table.h"
 #include "kernels/poisson_sampling.h"
@@ -40,11 +41,11 @@ enum class ShapeStatus { kRunning, kDone, kInvalidInput, kOutputFailed, kSolverF
 
 enum Stage : int {
   kStageRead, kStagePrepare, kStageSample, kStageGeodesics, kStageSlippage, kStageCandidates,
-  kStageRegionGrowing, kStageEmbedding, kStageWrite, kNumStages
+  kStageRegionGrowing, kStageSymmetryMaps, kStageEmbedding, kStageWrite, kNumStages
 };
 inline const char* stage_name(int stage) {
   static const char* names[] = {"read", "prepare", "sample", "geodesics", "slippage",
-                                "candidates", "region_growing", "embedding", "write"};
+                                "candidates", "region_growing", "symmetry_maps", "embedding", "write"};
   return names[stage];
 }
 
@@ -54,6 +55,7 @@ struct GrownMap {
   int region_size = 0;
   double max_stretch = 0;
   std::vector<SymmetricSamplePair> pairs;
+  std::vector<int> region, image;  // V and f on it (GrownRegion), for the symmetry maps
 };
 
 struct ShapeState {
@@ -106,10 +108,14 @@ struct ShapeState {
   std::atomic<int> wave_jobs_remaining{0};
   int waves_done = 0;
   long long seeds_grown = 0, seeds_explained = 0, seeds_over_cap = 0, maps_redundant = 0;
-  long long samples_grown = 0;  // sum of the grown regions' sizes (the growth budget)
+  long long samples_grown = 0;  // sum of the grown regions' sizes
+  long long samples_grown_failed = 0;  // of seeds whose map was not kept (the growth budget)
   std::vector<SymmetricPair> symmetric_pairs;  // of every kept map, for the embedding
+  std::vector<std::shared_ptr<const std::vector<GrownMap>>> kept_maps;  // per wave, in map-id order
   std::chrono::steady_clock::time_point growing_started;
   long long maps_found = 0, pairs_found = 0;  // set by the writer
+  // assemble_symmetry_maps (kernels/symmetry_maps.h), on the input mesh's vertices
+  std::vector<SymmetryMapRecord> symmetry_maps;
   // embed_symmetries (Section 4.2)
   SymmetryFactoredEmbedding embedding;
 
@@ -161,6 +167,8 @@ struct ShapeState {
     seed_order = std::vector<int>();
     wave = std::vector<WaveSlot>();
     symmetric_pairs = std::vector<SymmetricPair>();
+    kept_maps.clear();
+    symmetry_maps = std::vector<SymmetryMapRecord>();
     embedding = SymmetryFactoredEmbedding();
   }
 
@@ -189,9 +197,11 @@ inline std::vector<std::pair<std::string, long long>> discrete_counts(const Shap
           {"seeds_explained", shape.seeds_explained},
           {"seeds_over_cap", shape.seeds_over_cap},
           {"samples_grown", shape.samples_grown},
+          {"samples_grown_failed", shape.samples_grown_failed},
           {"maps_redundant", shape.maps_redundant},
           {"maps", shape.maps_found},
-          {"pairs", shape.pairs_found}};
+          {"pairs", shape.pairs_found},
+          {"symmetry_maps", static_cast<long long>(shape.symmetry_maps.size())}};
 }
 
 }  // namespace rsym

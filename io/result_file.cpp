@@ -172,6 +172,26 @@ void ResultFileWriter::end_discrete() {
   discrete_->pairs.close();
 }
 
+void ResultFileWriter::write_symmetry_maps(const std::vector<SymmetryMapRecord>& maps,
+                                           std::size_t input_vertices) {
+  std::vector<std::int32_t> images, info, members;
+  images.reserve(maps.size() * input_vertices);
+  for (std::size_t g = 0; g < maps.size(); ++g) {
+    const SymmetryMapRecord& map = maps[g];
+    if (map.image.size() != input_vertices)
+      throw std::invalid_argument("write_symmetry_maps: map " + std::to_string(g) + " has " +
+                                  std::to_string(map.image.size()) + " images, not one per input vertex");
+    images.insert(images.end(), map.image.begin(), map.image.end());
+    info.insert(info.end(), {map.orientation, static_cast<std::int32_t>(map.members.size()), map.domain_samples,
+                             map.domain_vertices});
+    for (const SymmetryMapRecord::Member& member : map.members)
+      members.insert(members.end(), {static_cast<std::int32_t>(g), member.map, member.direction});
+  }
+  file_->write_dataset(schema::discrete::kSymmetryMaps, images, input_vertices);
+  file_->write_dataset(schema::discrete::kSymmetryMapInfo, info, 4);
+  file_->write_dataset(schema::discrete::kSymmetryMapMembers, members, 3);
+}
+
 void ResultFileWriter::write_counts(const std::string& group,
                                     const std::vector<std::pair<std::string, long long>>& counts) {
   for (const auto& [name, value] : counts) file_->write_attribute(group, name, static_cast<std::int64_t>(value));

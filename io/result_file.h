@@ -53,6 +53,20 @@ struct DiscreteRecord {
   double slippage_threshold = 0;  // the tolerance the seeds are non-slippable at
 };
 
+// One global symmetry map (kernels/symmetry_maps.h) on the input mesh's vertices: a row of
+// /discrete/symmetry_maps with its row of symmetry_map_info and its member rows.
+struct SymmetryMapRecord {
+  int orientation = 1;      // +1 orientation preserving, -1 reversing
+  int domain_samples = 0;   // samples with an image
+  int domain_vertices = 0;  // input vertices with an image
+  std::vector<int> image;   // V_input: the image input vertex of each input vertex, -1 outside
+  struct Member {
+    int map = 0;        // row of /discrete/maps
+    int direction = 1;  // +1 the map, -1 its inverse
+  };
+  std::vector<Member> members;
+};
+
 class ResultFileWriter {
  public:
   // Creates the temporary of final_path; throws OutputException when it cannot.
@@ -82,6 +96,9 @@ class ResultFileWriter {
   void append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
                         const std::vector<SymmetricSamplePair>& pairs);
   void end_discrete();
+  // /discrete/symmetry_maps, symmetry_map_info and symmetry_map_members (G may be 0; every
+  // map's image has input_vertices entries).
+  void write_symmetry_maps(const std::vector<SymmetryMapRecord>& maps, std::size_t input_vertices);
   // int64 attributes `name` = value on `group`.
   void write_counts(const std::string& group, const std::vector<std::pair<std::string, long long>>& counts);
   // The /discrete counts (write_counts on /discrete).

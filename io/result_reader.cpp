@@ -286,8 +286,51 @@ const ResultDiscrete& ResultFileReader::discrete() const {
   out.candidates = read_table_if_present(f, schema::discrete::kCandidates);
   out.maps = read_table_if_present(f, schema::discrete::kMaps);
   out.epsilon = double_if_present(f, schema::discrete::kGroup, schema::discrete::kEpsilon);
+  read_symmetry_maps(out);
   discrete_ = std::move(out);
   return *discrete_;
+}
+
+void ResultFileReader::read_symmetry_maps(ResultDiscrete& out) const {
+  const Hdf5Reader& f = *file_;
+  namespace d = schema::discrete;
+  out.has_symmetry_maps = f.has(d::kSymmetryMaps);
+  if (!out.has_symmetry_maps) return;
+  const std::size_t input_vertices = rows_of(schema::mesh::kNearestProcessedVertex);
+  const std::size_t num_maps_in_file = f.has(d::kPairs) ? static_cast<std::size_t>(out.maps.rows()) : 0;
+  const auto fail = [&](const char* dataset, const std::string& problem) {
+    throw InvalidInputException(path_ + ": " + dataset + " " + problem);
+  };
+  const std::vector<std::size_t> shape = f.shape(d::kSymmetryMaps);
+  if (shape.size() != 2 || (shape[0] > 0 && shape[1] != input_vertices))
+    fail(d::kSymmetryMaps, "is not a G x " + std::to_string(input_vertices) + " dataset (one column per input vertex)");
+  const std::size_t num_maps = shape[0];
+  const std::vector<std::int32_t> images = num_maps > 0 ? f.read<std::int32_t>(d::kSymmetryMaps) : std::vector<std::int32_t>{};
+  const std::vector<std::int32_t> info = read_if_present<std::int32_t>(f, d::kSymmetryMapInfo);
+  const std::vector<std::int32_t> members = read_if_present<std::int32_t>(f, d::kSymmetryMapMembers);
+  if (info.size() != 4 * num_maps) fail(d::kSymmetryMapInfo, "does not have 4 columns for each of the " + std::to_string(num_maps) + " maps");
+  if (members.size() % 3 != 0) fail(d::kSymmetryMapMembers, "does not have 3 columns");
+  out.symmetry_maps.resize(num_maps);
+  for (std::size_t g = 0; g < num_maps; ++g) {
+    SymmetryMapRecord& map = out.symmetry_maps[g];
+    map.orientation = info[4 * g];
+    map.domain_samples = info[4 * g + 2];
+    map.domain_vertices = info[4 * g + 3];
+    if (map.orientation != 1 && map.orientation != -1) fail(d::kSymmetryMapInfo, "row " + std::to_string(g) + " has an orientation other than +1 or -1");
+    map.image.assign(images.begin() + static_cast<std::ptrdiff_t>(g * input_vertices),
+                     images.begin() + static_cast<std::ptrdiff_t>((g + 1) * input_vertices));
+    for (int v : map.image)
+      if (v < -1 || v >= static_cast<int>(input_vertices))
+        fail(d::kSymmetryMaps, "row " + std::to_string(g) + " has vertex id " + std::to_string(v) + " outside [-1, " +
+                                   std::to_string(input_vertices) + ")");
+  }
+  for (std::size_t k = 0; k + 2 < members.size(); k += 3) {
+    const std::int32_t g = members[k], map = members[k + 1], direction = members[k + 2];
+    if (g < 0 || static_cast<std::size_t>(g) >= num_maps || map < 0 || static_cast<std::size_t>(map) >= num_maps_in_file ||
+        (direction != 1 && direction != -1))
+      fail(d::kSymmetryMapMembers, "row " + std::to_string(k / 3) + " names a map that does not exist");
+    out.symmetry_maps[static_cast<std::size_t>(g)].members.push_back({map, direction});
+  }
 }
 
 std::optional<std::int64_t> ResultFileReader::discrete_count(const std::string& name) const {

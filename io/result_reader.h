@@ -73,6 +73,10 @@ struct ResultDiscrete {
   Eigen::MatrixXd maps;                // M x 6
   Eigen::MatrixXd pairs;               // P x 4: sample, image (both integers in [0, S)), map id, stretch
   double epsilon = 0;
+  // The global symmetry maps, largest domain first; empty when there are none or the file
+  // predates them (has_symmetry_maps says which). Images in [-1, V_input), checked.
+  bool has_symmetry_maps = false;
+  std::vector<SymmetryMapRecord> symmetry_maps;
 };
 
 // /sfe (paper Section 4.2).
@@ -141,6 +145,7 @@ class ResultFileReader {
   mutable std::optional<ResultSamples> samples_;
   mutable std::optional<ResultGeodesics> geodesics_;
   mutable std::optional<ResultSlippage> slippage_;
+  void read_symmetry_maps(ResultDiscrete& out) const;
   mutable std::optional<ResultDiscrete> discrete_;
   mutable std::optional<ResultEmbedding> embedding_;
 };

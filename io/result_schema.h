@@ -79,6 +79,10 @@ constexpr const char* kCandidates = "/discrete/candidates";
 constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
 constexpr const char* kMaps = "/discrete/maps";
 constexpr const char* kPairs = "/discrete/pairs";
+// The global symmetry maps (kernels/symmetry_maps.h) on the input mesh's vertex ids.
+constexpr const char* kSymmetryMaps = "/discrete/symmetry_maps";              // G x V_input int32
+constexpr const char* kSymmetryMapInfo = "/discrete/symmetry_map_info";       // G x 4 int32
+constexpr const char* kSymmetryMapMembers = "/discrete/symmetry_map_members"; // K x 3 int32
 constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
 // Attribute: the slippage tolerance the discrete stage's seeds are non-slippable at (written
 // by detect, kept by `rsym reclassify`).

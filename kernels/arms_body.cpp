@@ -25,6 +25,8 @@ using Tri = SoupTriangle;
 struct ArmsField : ImplicitSurface {
   std::vector<ArmShape> arms;  // one per arm
   double body_r = 1.0, body_rz = 0.6, body_rz_below = 0.6;
+  double body_ripple = 0.0;  // equatorial radius x (1 + ripple cos(lobes (phi - pi / lobes)))
+  int body_lobes = 5;
   double egg = 0.35;
   double s_mid = 2.2, rho = 0.7;
   double blend = 0.15;
@@ -162,7 +164,10 @@ struct ArmsField : ImplicitSurface {
   }
 
   double value(const Vec3& p) const override {
-    const double bx = p.x() / body_r, by = p.y() / body_r, bz = p.z() / (p.z() >= 0 ? body_rz : body_rz_below);
+    double radius = body_r;
+    if (body_ripple != 0.0 && (p.x() != 0.0 || p.y() != 0.0))
+      radius *= 1.0 + body_ripple * std::cos(body_lobes * (std::atan2(p.y(), p.x()) - kPi / body_lobes));
+    const double bx = p.x() / radius, by = p.y() / radius, bz = p.z() / (p.z() >= 0 ? body_rz : body_rz_below);
     // One scale for both halves keeps the field continuous at z = 0 (the zero set is exact).
     double d = (std::sqrt(bx * bx + by * by + bz * bz) - 1.0) * body_rz;
     for (int i = 0; i < arm_count(); ++i) d = smin(d, in_box(i, p) ? arm(i, p) : 1.0, blend);
@@ -199,6 +204,8 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
   field.body_r = design.body_radius;
   field.body_rz = design.body_half_height;
   field.body_rz_below = design.body_half_height_below;
+  field.body_ripple = design.body_ripple;
+  field.body_lobes = design.body_lobes;
   for (const ArmShape& a : arms) {
     if (std::abs(a.bend) > 0.5 * kPi) throw std::invalid_argument("arms_body: |bend angle| must be <= pi/2");
     if (std::abs(a.elevation) > 0.25 * kPi) throw std::invalid_argument("arms_body: |elevation| must be <= pi/4");
@@ -209,10 +216,13 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
   }
   if (!(field.body_r > 0 && field.body_rz > 0 && field.body_rz_below > 0))
     throw std::invalid_argument("arms_body: body sizes must be positive");
+  if (!(std::abs(field.body_ripple) < 0.5) || field.body_lobes < 1)
+    throw std::invalid_argument("arms_body: |body_ripple| must be < 0.5 and body_lobes >= 1");
   field.prepare();
   const int arm_count = field.arm_count();
   // bounding box from the body and sampled arm axes
-  Vec3 lo(-field.body_r, -field.body_r, -std::max(field.body_rz, field.body_rz_below)), hi = -lo;
+  const double body_reach = field.body_r * (1.0 + std::abs(field.body_ripple));
+  Vec3 lo(-body_reach, -body_reach, -std::max(field.body_rz, field.body_rz_below)), hi = -lo;
   for (int i = 0; i < arm_count; ++i)
     for (int q = 0; q <= 100; ++q) {
       const Vec3 p = field.world(i, field.from_straight(i, field.axis_length(i) * q / 100.0, 0, 0));
@@ -272,6 +282,14 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
       rigid = 0;  // the arms differ: no part of them is a copy of another
   out.arm_tip_rigid_length = std::max(rigid, 0.0);
   return out;
+}
+
+ArmsBody arms_body_dihedral(std::uint64_t seed, int target_vertices) {
+  ArmsBodyDesign design;
+  design.arms = identical_arms(5, {});
+  design.body_ripple = 0.15;
+  design.body_lobes = 5;
+  return arms_body(design, seed, target_vertices);
 }
 
 ArmsBody tripod(TripodArms kind, std::uint64_t seed, int target_vertices) {

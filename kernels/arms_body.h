@@ -54,7 +54,18 @@ struct ArmsBodyDesign {
   double body_radius = 1.0;             // equatorial radius of the body
   double body_half_height = 0.6;        // upper half-height
   double body_half_height_below = 0.6;  // lower half-height
+  // The equatorial radius at azimuth phi is body_radius (1 + body_ripple cos(body_lobes (phi -
+  // pi / body_lobes))): with 0 the body is a surface of revolution; with lobes = the number of
+  // evenly spaced arms it bulges between them, and the shape's isometries are the arms'
+  // rotations and mirrors only (no continuous symmetry of the body). |body_ripple| < 0.5.
+  double body_ripple = 0.0;
+  int body_lobes = 5;
 };
+
+// The 5-arm body (arms_body(5)) on a body rippled with 5 lobes of amplitude 0.15 between the
+// arms: its isometry group is the dihedral group D5 (rotations by 2 pi k / 5 about z, and the
+// 5 mirrors through the vertical planes at azimuths pi k / 5), with no continuous part.
+ArmsBody arms_body_dihedral(std::uint64_t seed = 1, int target_vertices = 6000);
 ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_vertices);
 
 // Three thin arms on a small hub (radius 0.1, half-heights 0.08 above and 0.06 below), at

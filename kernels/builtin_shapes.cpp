@@ -42,6 +42,8 @@ const std::vector<Builtin>& builtins() {
        6000, [](int n) { return arms_body(5, 1, n).mesh; }},
       {{"arms-bent", "5 identical arms each bent into its own pose: tips stay intrinsically congruent."},
        6000, [](int n) { return arms_body(5, 1, n, builtin_arm_bend_angles()).mesh; }},
+      {{"arms-dihedral", "5 identical arms on a body with 5 lobes: isometry group D5, no continuous symmetry."},
+       6000, [](int n) { return arms_body_dihedral(1, n).mesh; }},
       {{"tripod", "3 identical thin arms on a small hub (for r = 0.4 R): the tips pair discretely."},
        6000, [](int n) { return tripod(TripodArms::identical, 1, n).mesh; }},
       {{"tripod-distinct", "3 thin arms of distinct thickness on a small hub: no repeated parts at r = 0.4 R."},

@@ -1,0 +1,133 @@
+#include "kernels/symmetry_maps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rsym {
+namespace {
+
+// A partial map or its inverse, as (domain sample, image sample) entries.
+struct DirectedMap {
+  int map = 0;
+  int direction = 1;
+  int orientation = 1;
+  std::vector<int> domain, image;
+};
+
+bool images_agree(const GeodesicTable& table, int a, int b, double tolerance) {
+  if (a == b) return true;
+  const GeodesicTable::Row& row = table.row(a);
+  const int entry = row.find(b);
+  return entry >= 0 && row.distance[static_cast<std::size_t>(entry)] <= tolerance;
+}
+
+}  // namespace
+
+std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, const std::vector<PartialMapView>& maps,
+                                                const SymmetryMapOptions& options) {
+  if (!(options.agreement_distance > 0) || !std::isfinite(options.agreement_distance))
+    throw std::invalid_argument("assemble_symmetry_maps: agreement_distance must be > 0");
+  if (!(options.min_agreement > 0 && options.min_agreement <= 1))
+    throw std::invalid_argument("assemble_symmetry_maps: min_agreement must be in (0, 1]");
+  if (options.max_checks < 1) throw std::invalid_argument("assemble_symmetry_maps: max_checks must be >= 1");
+  if (options.min_overlap < 1) throw std::invalid_argument("assemble_symmetry_maps: min_overlap must be >= 1");
+  if (!(options.min_domain_fraction >= 0 && options.min_domain_fraction <= 1))
+    throw std::invalid_argument("assemble_symmetry_maps: min_domain_fraction must be in [0, 1]");
+  const int num_samples = table.num_rows();
+
+  // Every map forward and inverted. The inverse keeps, for an image sample reached from
+  // several region samples (a fold within epsilon), the one nearest the seed (region order).
+  std::vector<DirectedMap> directed;
+  std::vector<int> inverse_of(static_cast<std::size_t>(num_samples), -1);
+  for (std::size_t m = 0; m < maps.size(); ++m) {
+    const PartialMapView& view = maps[m];
+    if (!view.region || !view.image || view.region->size() != view.image->size())
+      throw std::invalid_argument("assemble_symmetry_maps: map " + std::to_string(m) +
+                                  ": region and image differ in size");
+    DirectedMap forward{static_cast<int>(m), 1, view.orientation, {}, {}};
+    DirectedMap inverse{static_cast<int>(m), -1, view.orientation, {}, {}};
+    for (std::size_t i = 0; i < view.region->size(); ++i) {
+      const int x = (*view.region)[i], y = (*view.image)[i];
+      if (x < 0 || x >= num_samples || y < 0 || y >= num_samples)
+        throw std::invalid_argument("assemble_symmetry_maps: map " + std::to_string(m) + ": sample out of range");
+      forward.domain.push_back(x);
+      forward.image.push_back(y);
+      if (inverse_of[static_cast<std::size_t>(y)] < 0) {
+        inverse_of[static_cast<std::size_t>(y)] = x;
+        inverse.domain.push_back(y);
+        inverse.image.push_back(x);
+      }
+    }
+    for (int y : inverse.domain) inverse_of[static_cast<std::size_t>(y)] = -1;
+    directed.push_back(std::move(forward));
+    directed.push_back(std::move(inverse));
+  }
+  std::vector<int> order(directed.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return directed[static_cast<std::size_t>(a)].domain.size() > directed[static_cast<std::size_t>(b)].domain.size();
+  });
+
+  std::vector<SymmetryMap> assembled;
+  std::vector<std::vector<int>> owners(static_cast<std::size_t>(num_samples));  // assembled maps imaging x
+  std::vector<int> overlap, agree, touched;
+  for (int d : order) {
+    const DirectedMap& map = directed[static_cast<std::size_t>(d)];
+    if (map.domain.empty()) continue;
+    overlap.resize(assembled.size(), 0);
+    agree.resize(assembled.size(), 0);
+    // Agreement is measured on up to max_checks samples spread evenly over the domain (in
+    // growth order, so from the seed outward): the join decision needs fractions, not counts.
+    const std::size_t n = map.domain.size();
+    const std::size_t checks = std::min<std::size_t>(n, static_cast<std::size_t>(options.max_checks));
+    for (std::size_t k = 0; k < checks; ++k) {
+      const std::size_t i = k * n / checks;
+      const int x = map.domain[i];
+      for (int c : owners[static_cast<std::size_t>(x)]) {
+        const SymmetryMap& candidate = assembled[static_cast<std::size_t>(c)];
+        if (candidate.orientation != map.orientation) continue;
+        if (overlap[static_cast<std::size_t>(c)]++ == 0) touched.push_back(c);
+        if (images_agree(table, candidate.image[static_cast<std::size_t>(x)], map.image[i], options.agreement_distance))
+          ++agree[static_cast<std::size_t>(c)];
+      }
+    }
+    int best = -1;
+    std::sort(touched.begin(), touched.end());
+    for (int c : touched) {
+      const int shared = overlap[static_cast<std::size_t>(c)], agreeing = agree[static_cast<std::size_t>(c)];
+      if (shared >= options.min_overlap && agreeing >= options.min_agreement * shared &&
+          (best < 0 || agreeing > agree[static_cast<std::size_t>(best)]))
+        best = c;
+    }
+    for (int c : touched) overlap[static_cast<std::size_t>(c)] = agree[static_cast<std::size_t>(c)] = 0;
+    touched.clear();
+    if (best < 0) {
+      best = static_cast<int>(assembled.size());
+      SymmetryMap fresh;
+      fresh.orientation = map.orientation;
+      fresh.image.assign(static_cast<std::size_t>(num_samples), -1);
+      assembled.push_back(std::move(fresh));
+    }
+    SymmetryMap& target = assembled[static_cast<std::size_t>(best)];
+    target.members.push_back({map.map, map.direction});
+    for (std::size_t i = 0; i < map.domain.size(); ++i) {
+      const int x = map.domain[i];
+      if (target.image[static_cast<std::size_t>(x)] >= 0) continue;
+      target.image[static_cast<std::size_t>(x)] = map.image[i];
+      owners[static_cast<std::size_t>(x)].push_back(best);
+      ++target.domain_size;
+    }
+  }
+
+  std::vector<SymmetryMap> reported;
+  for (SymmetryMap& map : assembled)
+    if (map.domain_size > 0 && map.domain_size >= options.min_domain_fraction * num_samples)
+      reported.push_back(std::move(map));
+  std::stable_sort(reported.begin(), reported.end(),
+                   [](const SymmetryMap& a, const SymmetryMap& b) { return a.domain_size > b.domain_size; });
+  return reported;
+}
+
+}  // namespace rsym
