@@ -46,10 +46,9 @@ struct DetectParameters {
                                    // profiles over R_t, in this many rings, before WKS (0: by WKS
                                    // alone; kernels/geodesic_ring_profile.h)
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
-  double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed: a cost bound;
-                                   // pairs need their whole r-disk inside, so >= 2 r, and mirror
-                                   // maps reach farther than that (docs/DISCRETE.md)
-  int max_region = 4000;           // a grown region stops at this many samples (cost bound)
+  double growth_radius_factor = 0;  // 0: a region grows to its full extent (Section 4.1: "the
+                                   // largest possible size"); > 0 cuts it this many r from its seed
+  int max_region = 0;              // 0: no cap on a region's samples (a cost bound when > 0)
   int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many

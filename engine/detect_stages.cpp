@@ -188,7 +188,7 @@ void choose_next_wave(ShapeState& shape) {
     }
     const DetectParameters& p = shape.job.parameters;
     if ((p.max_seeds_grown > 0 && shape.seeds_grown >= p.max_seeds_grown) ||
-        (p.max_grown_samples > 0 && shape.samples_grown_failed >= p.max_grown_samples)) {
+        (p.max_grown_samples > 0 && shape.samples_grown >= p.max_grown_samples)) {
       shape.seeds_over_cap = static_cast<long long>(shape.seed_order.size() - shape.next_seed + 1);
       shape.next_seed = shape.seed_order.size();
       break;
@@ -210,7 +210,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape) {
   shape.symmetry_maps.clear();
   if (views.empty()) return;
   const std::vector<SymmetryMap> maps =
-      assemble_symmetry_maps(shape.table, views, symmetry_map_options(shape.job.parameters, shape.epsilon));
+      assemble_symmetry_maps(shape.table, views, symmetry_map_options(shape.job.parameters));
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;

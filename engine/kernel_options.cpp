@@ -64,9 +64,9 @@ CandidateSelectionOptions candidate_selection_options(const DetectParameters& p)
   return options;
 }
 
-SymmetryMapOptions symmetry_map_options(const DetectParameters& p, double epsilon) {
+SymmetryMapOptions symmetry_map_options(const DetectParameters& p) {
   SymmetryMapOptions options;
-  options.agreement_distance = 2.0 * epsilon;
+  options.agreement_distance = p.radius();
   options.min_domain_fraction = p.symmetry_map_min_domain;
   return options;
 }

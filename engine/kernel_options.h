@@ -36,15 +36,17 @@ DiscreteCandidatesOptions discrete_candidates_options(const DetectParameters& p)
 
 // Growth at radius r over rows of radius R_t. spacing: the samples' measured spacing
 // (effective_sample_spacing of the rows); epsilon: the stretch tolerance of Eq. 2 in mesh units
-// (epsilon_factor * spacing in the engine). Growth stops growth_radius_factor * r from the seed.
+// (epsilon_factor * spacing in the engine). Growth stops growth_radius_factor * r from the seed (0: never).
 RegionGrowingOptions region_growing_options(const DetectParameters& p, double spacing, double epsilon);
 
 // Targets agree within coverage_spacings * spacing (spacing: as for region_growing_options).
 SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spacing);
 
-// Symmetry maps: images agree within 2 epsilon (epsilon: as for region_growing_options); a map
-// is reported when it covers symmetry_map_min_domain of the samples.
-SymmetryMapOptions symmetry_map_options(const DetectParameters& p, double epsilon);
+// Symmetry maps: images agree within r (the images of a point under two different symmetries
+// lie farther apart, except near their fixed sets, while two partial maps of one symmetry
+// differ by the growth's placement error, several epsilon far from their seeds); a map is
+// reported when it covers symmetry_map_min_domain of the samples.
+SymmetryMapOptions symmetry_map_options(const DetectParameters& p);
 
 // sigma and diam = 2 R; sfe_dimensions eigenpairs, at most num_samples (the rows of C~).
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples);

@@ -40,10 +40,10 @@ std::string stage_progress_text(const ShapeProgress& p) {
     case kStageSlippage: return "slippage " + n(p.disks_done) + "/" + n(p.samples) + " disks";
     case kStageCandidates: return "candidates: matching among " + n(p.non_slippable) + " non-slippable samples";
     case kStageRegionGrowing: {
-      std::string text = "region_growing " + n(p.samples_grown) + " samples grown";
-      if (p.max_grown_samples > 0)
-        text += " (" + n(p.samples_grown_failed) + "/" + n(p.max_grown_samples) + " by failed seeds)";
-      text += ", " + n(p.seeds_grown) + "/" + n(p.seeds) + " seeds";
+      std::string text = "region_growing " + n(p.samples_grown);
+      if (p.max_grown_samples > 0) text += "/" + n(p.max_grown_samples);
+      text += " samples grown (" + n(p.samples_grown_failed) + " by seeds that failed), " + n(p.seeds_grown) + "/" +
+              n(p.seeds) + " seeds";
       if (p.seeds_explained > 0) text += " (" + n(p.seeds_explained) + " explained)";
       return text + ", " + n(p.maps_kept) + " maps kept";
     }

@@ -31,8 +31,8 @@ struct ShapeProgressCounters {
   std::atomic<long long> seeds{0};            // seeds after pruning
   std::atomic<long long> seeds_grown{0};      // seeds whose growth has finished
   std::atomic<long long> seeds_explained{0};  // seeds skipped: a kept map explains them
-  std::atomic<long long> samples_grown{0};    // the grown regions' sizes so far
-  std::atomic<long long> samples_grown_failed{0};  // of seeds whose map was not kept (the budget)
+  std::atomic<long long> samples_grown{0};    // the grown regions' sizes so far (the budget's unit)
+  std::atomic<long long> samples_grown_failed{0};  // of seeds whose map was not kept
   std::atomic<long long> maps_kept{0};        // maps kept so far
   std::atomic<long long> pairs{0};            // the pairs the embedding factors
 };
@@ -49,8 +49,8 @@ struct ShapeProgress {
 ShapeProgress shape_progress(const ShapeState& shape);
 
 // What the current stage has done, in its own unit, e.g. "geodesics 1200/5048 rows",
-// "region_growing 12000 samples grown (3000/250000 by failed seeds), 40/864 seeds (10 explained),
-// 30 maps kept".
+// "region_growing 12000/250000 samples grown (3000 by seeds that failed), 40/864 seeds (10
+// explained), 30 maps kept".
 std::string stage_progress_text(const ShapeProgress& progress);
 
 // "45s", "3m05s", "2h07m".

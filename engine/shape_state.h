@@ -108,8 +108,8 @@ struct ShapeState {
   std::atomic<int> wave_jobs_remaining{0};
   int waves_done = 0;
   long long seeds_grown = 0, seeds_explained = 0, seeds_over_cap = 0, maps_redundant = 0;
-  long long samples_grown = 0;  // sum of the grown regions' sizes
-  long long samples_grown_failed = 0;  // of seeds whose map was not kept (the growth budget)
+  long long samples_grown = 0;  // sum of the grown regions' sizes (the growth budget)
+  long long samples_grown_failed = 0;  // of seeds whose map was not kept
   std::vector<SymmetricPair> symmetric_pairs;  // of every kept map, for the embedding
   std::vector<std::shared_ptr<const std::vector<GrownMap>>> kept_maps;  // per wave, in map-id order
   std::chrono::steady_clock::time_point growing_started;

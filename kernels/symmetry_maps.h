@@ -37,7 +37,7 @@ struct PartialMapView {
 
 struct SymmetryMapOptions {
   // Geodesic distance (mesh units) under which two images of one sample agree. Required (> 0,
-  // at most the table's R_t); the engine uses 2 epsilon of Eq. 2.
+  // at most the table's R_t); the engine uses r.
   double agreement_distance = 0;
   double min_agreement = 0.8;        // fraction of the shared samples whose images agree
   int max_checks = 256;              // domain samples (evenly spread) the agreement is measured on

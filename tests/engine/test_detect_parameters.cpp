@@ -27,9 +27,9 @@ const char* const kLongFormDefaults =
     "\"slippage_eigenvalues\": 6, \"epsilon_factor\": 2, "
     "\"candidate_spacing_fraction\": 1, \"max_candidates\": 400, \"target_spacing_fraction\": 0.25, "
     "\"wks_tolerance\": 0.14999999999999999, \"best_matches\": 8, \"context_rings\": 8, "
-    "\"wks_max_energy_factor\": 1, \"alignments_per_pair\": 2, \"growth_radius_factor\": 5, "
-    "\"max_region\": 4000, \"seeds_per_wave\": 16, \"coverage_spacings\": 2, \"seeds_per_source_turn\": 1, "
-    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"sfe_sigma\": 0.029999999999999999, "
+    "\"wks_max_energy_factor\": 1, \"alignments_per_pair\": 2, \"growth_radius_factor\": 0, "
+    "\"max_region\": 0, \"seeds_per_wave\": 16, \"coverage_spacings\": 2, \"seeds_per_source_turn\": 1, "
+    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"symmetry_map_min_domain\": 0.5, \"sfe_sigma\": 0.029999999999999999, "
     "\"sfe_dimensions\": 10}";
 
 // Every stored field set to a value unlike its default and unlike every other field's, with
@@ -66,7 +66,8 @@ TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine]
       "slippage_slide_length", "seed_threshold_factor", "slippage_eigenvalues", "epsilon_factor", "candidate_spacing_fraction", "max_candidates",
       "target_spacing_fraction", "wks_tolerance", "best_matches", "context_rings", "wks_max_energy_factor",
       "alignments_per_pair", "growth_radius_factor", "max_region", "seeds_per_wave", "coverage_spacings",
-      "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "sfe_sigma", "sfe_dimensions"};
+      "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "symmetry_map_min_domain", "sfe_sigma",
+      "sfe_dimensions"};
   std::vector<std::string> keys;
   std::set<const void*> seen;
   for (const DetectParameterField& field : detect_parameter_table()) {
@@ -206,6 +207,10 @@ TEST_CASE("kernel options carry every detect parameter", "[engine][parameters]")
   CHECK(coverage.position_tolerance == p.coverage_spacings * spacing);
   CHECK(coverage.angle_tolerance == SeedCoverageOptions().angle_tolerance);
 
+  const SymmetryMapOptions maps = symmetry_map_options(p);
+  CHECK(maps.agreement_distance == p.radius());
+  CHECK(maps.min_domain_fraction == p.symmetry_map_min_domain);
+
   SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, 1 << 20);
   CHECK(embedding.sigma == p.sfe_sigma);
   CHECK(embedding.diameter == 2 * p.intrinsic_radius());
@@ -224,6 +229,7 @@ TEST_CASE("default detect parameters give the kernels' own defaults", "[engine][
   CHECK(candidates.context_rings == kernel.context_rings);
   CHECK(candidates.wave_kernel.max_energy_factor == kernel.wave_kernel.max_energy_factor);
   CHECK(region_growing_options(p, 1, 1).max_region == RegionGrowingOptions().max_region);
+  CHECK(symmetry_map_options(p).min_domain_fraction == SymmetryMapOptions().min_domain_fraction);
   CHECK(slippage_options(p).num_eigenvalues == SlippageOptions().num_eigenvalues);
   CHECK(poisson_sampling_options(p).seed == PoissonSamplingOptions().seed);
   const SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, 1 << 20);

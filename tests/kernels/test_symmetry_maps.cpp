@@ -1,0 +1,164 @@
+// Symmetry maps assembled from partial maps (kernels/symmetry_maps.h), on a ring of samples
+// whose symmetries are known exactly: rotations x -> x + k and mirrors x -> k - x (mod N).
+#include <catch2/catch.hpp>
+
+#include <stdexcept>
+#include <vector>
+
+#include "kernels/symmetry_maps.h"
+
+namespace {
+
+using rsym::GeodesicRow;
+using rsym::GeodesicTable;
+
+constexpr int kRing = 120;
+
+int wrap(int x) { return ((x % kRing) + kRing) % kRing; }
+
+// Ring distance, one unit per step; rows reach 10 steps.
+GeodesicTable ring_table() {
+  std::vector<GeodesicRow> rows(kRing);
+  for (int i = 0; i < kRing; ++i)
+    for (int k = 0; k < kRing; ++k) {
+      const int d = std::min(wrap(k - i), wrap(i - k));
+      if (k == i || d > 10) continue;
+      rows[i].neighbor.push_back(k);
+      rows[i].distance.push_back(static_cast<float>(d));
+      rows[i].angle.push_back(0.0f);
+    }
+  return GeodesicTable::from_rows(std::move(rows), 10.0);
+}
+
+// A partial map on the arc [begin, begin + length): x -> x + shift (mirror: shift - x), with
+// `noise` added to every seventh image (an image off by that many steps).
+struct Arc {
+  std::vector<int> region, image;
+};
+Arc arc(int begin, int length, int shift, bool mirror, int noise = 0) {
+  Arc a;
+  for (int i = 0; i < length; ++i) {
+    const int x = wrap(begin + i);
+    a.region.push_back(x);
+    a.image.push_back(wrap((mirror ? shift - x : x + shift) + (i % 7 == 0 ? noise : 0)));
+  }
+  return a;
+}
+
+rsym::SymmetryMapOptions options(double min_domain = 0.0) {
+  rsym::SymmetryMapOptions o;
+  o.agreement_distance = 2.5;
+  o.min_domain_fraction = min_domain;
+  return o;
+}
+
+// The fraction of the map's domain whose image is within `tolerance` steps of x + shift
+// (mirror: shift - x).
+double agreement(const rsym::SymmetryMap& map, int shift, bool mirror, int tolerance = 0) {
+  int domain = 0, agree = 0;
+  for (int x = 0; x < kRing; ++x) {
+    if (map.image[x] < 0) continue;
+    ++domain;
+    const int expected = wrap(mirror ? shift - x : x + shift);
+    if (std::min(wrap(map.image[x] - expected), wrap(expected - map.image[x])) <= tolerance) ++agree;
+  }
+  return domain ? double(agree) / domain : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("partial maps of one rotation merge into one map over their union", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  // Two arcs of the rotation by 30 that overlap on 20 samples, and one that does not touch
+  // them: only the overlapping ones can be recognised as one symmetry.
+  const Arc a = arc(0, 60, 30, false), b = arc(40, 50, 30, false), c = arc(100, 15, 30, false);
+  const std::vector<rsym::PartialMapView> views = {{1, &a.region, &a.image}, {1, &b.region, &b.image},
+                                                   {1, &c.region, &c.image}};
+  const std::vector<rsym::SymmetryMap> maps = rsym::assemble_symmetry_maps(table, views, options());
+  // a + b (and their inverses, the rotation by -30, over the shifted union), then c and its inverse.
+  REQUIRE(maps.size() == 4);
+  CHECK(maps[0].domain_size == 90);
+  CHECK(maps[1].domain_size == 90);
+  const bool first_forward = agreement(maps[0], 30, false) == 1.0;
+  CHECK(agreement(maps[first_forward ? 0 : 1], 30, false) == 1.0);
+  CHECK(agreement(maps[first_forward ? 1 : 0], -30, false) == 1.0);
+  CHECK(maps[0].members.size() == 2);
+  CHECK(maps[2].domain_size == 15);
+  CHECK(maps[3].domain_size == 15);
+  // Every sample of a domain has exactly one image, and the counts say so.
+  for (const rsym::SymmetryMap& map : maps) {
+    int domain = 0;
+    for (int y : map.image) domain += y >= 0;
+    CHECK(domain == map.domain_size);
+  }
+}
+
+TEST_CASE("a map that disagrees, or has the other orientation, stays separate", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  const Arc rotation = arc(0, 80, 30, false);
+  const Arc other_rotation = arc(20, 60, 45, false);  // same domain part, images 15 steps away
+  const Arc mirror = arc(10, 70, 50, true);           // orientation reversing
+  const std::vector<rsym::PartialMapView> views = {
+      {1, &rotation.region, &rotation.image}, {1, &other_rotation.region, &other_rotation.image},
+      {-1, &mirror.region, &mirror.image}};
+  const std::vector<rsym::SymmetryMap> maps = rsym::assemble_symmetry_maps(table, views, options());
+  int rotations_by_30 = 0, rotations_by_45 = 0, mirrors = 0;
+  for (const rsym::SymmetryMap& map : maps) {
+    if (map.orientation == -1) {
+      ++mirrors;
+      CHECK(agreement(map, 50, true) == 1.0);
+      continue;
+    }
+    if (agreement(map, 30, false) == 1.0) ++rotations_by_30;
+    if (agreement(map, 45, false) == 1.0) ++rotations_by_45;
+    CHECK(map.members.size() == 1);  // no rotation joined another
+  }
+  CHECK(rotations_by_30 == 1);
+  CHECK(rotations_by_45 == 1);
+  // The mirror x -> 50 - x is an involution: it and its inverse agree and merge.
+  CHECK(mirrors == 1);
+}
+
+TEST_CASE("noisy members join within the tolerance; the largest member's images win", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  const Arc large = arc(0, 70, 40, false);
+  const Arc noisy = arc(50, 40, 40, false, 2);  // every seventh image 2 steps off: still agrees
+  const Arc far_off = arc(60, 40, 40, false, 8);  // every seventh image 8 steps off: 1 in 7 disagree
+  const std::vector<rsym::PartialMapView> views = {
+      {1, &large.region, &large.image}, {1, &noisy.region, &noisy.image}, {1, &far_off.region, &far_off.image}};
+  const std::vector<rsym::SymmetryMap> maps = rsym::assemble_symmetry_maps(table, views, options());
+  const rsym::SymmetryMap& forward = agreement(maps[0], 40, false, 8) > 0.5 ? maps[0] : maps[1];
+  // All three join (6 of 7 of the far-off member's checked samples agree: above 80 %).
+  CHECK(forward.members.size() == 3);
+  CHECK(forward.domain_size == 100);
+  // Where the large map has an image, it is the one kept: exact on [0, 70).
+  for (int x = 0; x < 70; ++x) CHECK(forward.image[x] == wrap(x + 40));
+}
+
+TEST_CASE("only maps covering min_domain_fraction of the samples are reported", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  const Arc most = arc(0, 100, 60, false), piece = arc(0, 30, 17, false);
+  const std::vector<rsym::PartialMapView> views = {{1, &most.region, &most.image}, {1, &piece.region, &piece.image}};
+  const std::vector<rsym::SymmetryMap> maps = rsym::assemble_symmetry_maps(table, views, options(0.5));
+  // The rotation by 60 = its own inverse on the ring of 120: one map over every sample.
+  REQUIRE(maps.size() == 1);
+  CHECK(maps[0].domain_size == kRing);
+  CHECK(agreement(maps[0], 60, false) == 1.0);
+  CHECK(rsym::assemble_symmetry_maps(table, {{1, &piece.region, &piece.image}}, options(0.5)).empty());
+}
+
+TEST_CASE("assemble_symmetry_maps rejects bad input", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  const Arc a = arc(0, 10, 5, false);
+  std::vector<int> short_image(a.image.begin(), a.image.end() - 1), out_of_range = a.image;
+  out_of_range[3] = kRing;
+  CHECK_THROWS_AS(rsym::assemble_symmetry_maps(table, {{1, &a.region, &short_image}}, options()), std::invalid_argument);
+  CHECK_THROWS_AS(rsym::assemble_symmetry_maps(table, {{1, &a.region, &out_of_range}}, options()),
+                  std::invalid_argument);
+  rsym::SymmetryMapOptions bad = options();
+  bad.agreement_distance = 0;
+  CHECK_THROWS_AS(rsym::assemble_symmetry_maps(table, {{1, &a.region, &a.image}}, bad), std::invalid_argument);
+  bad = options();
+  bad.min_agreement = 1.5;
+  CHECK_THROWS_AS(rsym::assemble_symmetry_maps(table, {{1, &a.region, &a.image}}, bad), std::invalid_argument);
+}
