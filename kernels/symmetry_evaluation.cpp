@@ -50,6 +50,45 @@ double distance_to_nearest(LocalGeodesicSolver& solver, int from, const std::vec
   return nearest_reached(solver, targets, max_distance);
 }
 
+// For each key (from, t): the geodesic distance from vertex `from` to the nearest of
+// targets_of(t) (a const std::vector<int>&), +inf beyond max_distance or when from or t is -1.
+// Keys run in parallel (oneTBB), each independently of the others and of the thread count.
+template <class TargetsOf>
+std::vector<double> nearest_distances(const HalfedgeMesh& mesh, const std::vector<std::pair<int, int>>& keys,
+                                      TargetsOf targets_of, double max_distance, long& solves) {
+  std::vector<double> distance(keys.size(), kInfinity);
+  std::vector<int> key_solves(keys.size(), 0);
+  tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&] { return LocalGeodesicSolver(mesh); });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keys.size(), 16), [&](const auto& range) {
+    LocalGeodesicSolver& solver = solvers.local();
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const auto [from, target] = keys[k];
+      if (from < 0 || target < 0) continue;
+      distance[k] = distance_to_nearest(solver, from, targets_of(target), max_distance, key_solves[k]);
+    }
+  });
+  for (int n : key_solves) solves += n;
+  return distance;
+}
+
+// The distinct keys, sorted, and the index of each key among them.
+std::vector<std::pair<int, int>> distinct_keys(const std::vector<std::pair<int, int>>& keys,
+                                               std::vector<std::size_t>& index) {
+  std::vector<std::pair<int, int>> distinct = keys;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  index.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    index[i] = static_cast<std::size_t>(std::lower_bound(distinct.begin(), distinct.end(), keys[i]) - distinct.begin());
+  return distinct;
+}
+
+double max_error_of(const SymmetryEvaluationOptions& options) {
+  double max_error = options.curve_max;
+  for (double t : options.thresholds) max_error = std::max(max_error, t);
+  return max_error;
+}
+
 RecallSummary summarize_group(const std::vector<double>& sorted_errors, const std::vector<double>& thresholds,
                               const std::vector<double>& curve_thresholds) {
   RecallSummary summary;
@@ -111,14 +150,13 @@ SymmetryEvaluationResult evaluate_symmetry(const HalfedgeMesh& mesh,
 
   SymmetryEvaluationResult result;
   result.sqrt_area = std::sqrt(mesh.total_area());
-  result.max_error = options.curve_max;
-  for (double t : options.thresholds) result.max_error = std::max(result.max_error, t);
+  result.max_error = max_error_of(options);
 
   const std::vector<int> nearest = nearest_sample_of_vertex(mesh, sample_vertex);
   const std::size_t num_pairs = truth_pairs.size();
   result.source_sample.resize(num_pairs);
   result.slippability.resize(num_pairs);
-  // Distinct (T(x), source sample) keys, sorted, and each pair's key.
+  // Each pair's (T(x), source sample) key; errors are computed per distinct key.
   std::vector<std::pair<int, int>> keys(num_pairs);
   for (std::size_t i = 0; i < num_pairs; ++i) {
     const int s = nearest[truth_pairs[i][0]];
@@ -126,9 +164,8 @@ SymmetryEvaluationResult evaluate_symmetry(const HalfedgeMesh& mesh,
     result.slippability[i] = s < 0 ? kNoSlippability : slippability[s];
     keys[i] = {truth_pairs[i][1], s};
   }
-  std::vector<std::pair<int, int>> distinct = keys;
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  std::vector<std::size_t> key_index;
+  const std::vector<std::pair<int, int>> distinct = distinct_keys(keys, key_index);
 
   // Prediction vertices of each sample, sorted and unique.
   std::vector<std::vector<int>> image_vertices(num_samples);
@@ -140,26 +177,61 @@ SymmetryEvaluationResult evaluate_symmetry(const HalfedgeMesh& mesh,
   }
 
   const double max_distance = result.max_error * result.sqrt_area;
-  std::vector<double> key_error(distinct.size(), kInfinity);
-  std::vector<int> key_solves(distinct.size(), 0);
-  tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&] { return LocalGeodesicSolver(mesh); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, distinct.size(), 16), [&](const auto& range) {
-    LocalGeodesicSolver& solver = solvers.local();
-    for (std::size_t k = range.begin(); k != range.end(); ++k) {
-      const auto [target, sample] = distinct[k];
-      if (sample < 0) continue;
-      const double d = distance_to_nearest(solver, target, image_vertices[sample], max_distance, key_solves[k]);
-      key_error[k] = d / result.sqrt_area;
-    }
-  });
-  for (int n : key_solves) result.geodesic_solves += n;
-
+  const std::vector<double> key_distance = nearest_distances(
+      mesh, distinct, [&](int sample) -> const std::vector<int>& { return image_vertices[sample]; }, max_distance,
+      result.geodesic_solves);
   result.error.resize(num_pairs);
-  for (std::size_t i = 0; i < num_pairs; ++i) {
-    const auto it = std::lower_bound(distinct.begin(), distinct.end(), keys[i]);
-    result.error[i] = key_error[it - distinct.begin()];
-  }
+  for (std::size_t i = 0; i < num_pairs; ++i) result.error[i] = key_distance[key_index[i]] / result.sqrt_area;
   result.recall = summarize_recall(result.error, result.slippability, options);
+  return result;
+}
+
+std::vector<double> capped_pair_distances(const HalfedgeMesh& mesh, const std::vector<std::array<int, 2>>& pairs,
+                                          double max_distance, long* solves) {
+  const int num_vertices = mesh.num_vertices();
+  std::vector<std::pair<int, int>> keys(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    for (int v : pairs[i])
+      if (v < -1 || v >= num_vertices) throw std::invalid_argument("capped_pair_distances: vertex out of range");
+    keys[i] = {pairs[i][0], pairs[i][1]};
+  }
+  std::vector<std::size_t> key_index;
+  const std::vector<std::pair<int, int>> distinct = distinct_keys(keys, key_index);
+  // distance_to_nearest takes a target list: one single-vertex list per distinct target.
+  std::vector<std::vector<int>> single(num_vertices);
+  for (const auto& key : distinct)
+    if (key.second >= 0 && single[key.second].empty()) single[key.second].push_back(key.second);
+  long run = 0;
+  const std::vector<double> key_distance = nearest_distances(
+      mesh, distinct, [&](int v) -> const std::vector<int>& { return single[v]; }, max_distance, run);
+  if (solves) *solves = run;
+  std::vector<double> distance(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) distance[i] = key_distance[key_index[i]];
+  return distance;
+}
+
+PredictionEvaluationResult evaluate_predictions(const HalfedgeMesh& mesh,
+                                                const std::vector<std::array<int, 2>>& truth_pairs,
+                                                const std::vector<int>& prediction,
+                                                const SymmetryEvaluationOptions& options) {
+  const int num_vertices = mesh.num_vertices();
+  if (prediction.size() != truth_pairs.size())
+    throw std::invalid_argument("evaluate_predictions: truth_pairs and prediction differ in size");
+  std::vector<std::array<int, 2>> keys(truth_pairs.size());
+  for (std::size_t i = 0; i < truth_pairs.size(); ++i) {
+    const std::array<int, 2>& pair = truth_pairs[i];
+    if (pair[0] < 0 || pair[0] >= num_vertices || pair[1] < 0 || pair[1] >= num_vertices)
+      throw std::invalid_argument("evaluate_predictions: truth pair vertex out of range");
+    if (prediction[i] < -1 || prediction[i] >= num_vertices)
+      throw std::invalid_argument("evaluate_predictions: prediction vertex out of range");
+    keys[i] = {pair[1], prediction[i]};  // solved from T(x), as evaluate_symmetry
+  }
+  PredictionEvaluationResult result;
+  result.sqrt_area = std::sqrt(mesh.total_area());
+  result.max_error = max_error_of(options);
+  result.error = capped_pair_distances(mesh, keys, result.max_error * result.sqrt_area, &result.geodesic_solves);
+  for (double& e : result.error) e /= result.sqrt_area;
+  result.recall = summarize_recall(result.error, std::vector<std::uint8_t>(result.error.size(), kNoSlippability), options);
   return result;
 }
 

@@ -7,7 +7,9 @@
 // (nearest_sample.h), and the predictions for x are the image samples reported for s (the
 // (epsilon, r)-symmetric sample pairs of /discrete/pairs). A pair's error is the smallest
 // error over those predictions ("T(x) is among x's reported images within the threshold"),
-// +inf when s has none.
+// +inf when s has none ("best of K", K the number of images of s). evaluate_predictions
+// scores a single prediction per pair instead (a dense map's image of x), with the same
+// geodesic solve.
 #pragma once
 
 #include <array>
@@ -83,6 +85,36 @@ SymmetryEvaluationResult evaluate_symmetry(const HalfedgeMesh& mesh,
                                            const std::vector<std::uint8_t>& slippability,
                                            const std::vector<std::vector<int>>& sample_images,
                                            const SymmetryEvaluationOptions& options = {});
+
+// One prediction per ground-truth pair (a dense map's image of x): its error and recall.
+struct PredictionEvaluationResult {
+  double sqrt_area = 0;
+  double max_error = 0;       // as SymmetryEvaluationResult::max_error
+  std::vector<double> error;  // per pair: geodesic distance / sqrt(area), +inf (no prediction, out of reach)
+  SymmetryRecall recall;      // overall only (the by_slippability groups hold no pairs)
+  long geodesic_solves = 0;
+};
+
+// Evaluates one prediction vertex per ground-truth pair.
+//   mesh:        the processed mesh (its total area gives sqrt(area)).
+//   truth_pairs: P pairs (x, T(x)) of processed vertex indices.
+//   prediction:  P processed vertices, the prediction for each pair; -1 = none (error +inf).
+// The error is the geodesic distance from T(x) to the prediction / sqrt(area), measured up
+// to max_error as in evaluate_symmetry (same two-step solve); identical (T(x), prediction)
+// keys are solved once, in parallel, so the result is identical for any thread count.
+// Throws std::invalid_argument on sizes or indices out of range.
+PredictionEvaluationResult evaluate_predictions(const HalfedgeMesh& mesh,
+                                                const std::vector<std::array<int, 2>>& truth_pairs,
+                                                const std::vector<int>& prediction,
+                                                const SymmetryEvaluationOptions& options = {});
+
+// Geodesic distance (mesh units) between the two vertices of each pair, solved from the
+// first, +inf when it exceeds max_distance or either vertex is -1. Identical pairs are solved
+// once, in parallel; the result does not depend on the thread count. `solves`, if given,
+// receives the number of single-source solves run.
+// Throws std::invalid_argument on vertices out of range [-1, V).
+std::vector<double> capped_pair_distances(const HalfedgeMesh& mesh, const std::vector<std::array<int, 2>>& pairs,
+                                          double max_distance, long* solves = nullptr);
 
 // The recall figures of any collection of pairs (one shape, or a whole set pooled):
 // error[i] and slippability[i] per pair, as in SymmetryEvaluationResult.

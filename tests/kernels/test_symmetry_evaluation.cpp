@@ -237,3 +237,101 @@ TEST_CASE("summarize_recall pools pairs by class", "[symmetry_evaluation]") {
   CHECK(std::isnan(recall.by_slippability[3].fraction[2]));
   CHECK_THROWS_AS(summarize_recall({0.1}, {}), std::invalid_argument);
 }
+
+TEST_CASE("one prediction per pair: known distances, -1 is +inf, keys deduplicated, any thread count",
+          "[symmetry_evaluation]") {
+  MirroredPlane plane;
+  // Prediction i: T(x) moved along -x by 0.025, 0.075 or 0.15 sqrt(area) (i mod 4 < 3), or
+  // none (i mod 4 == 3). On the flat patch the geodesic is the straight segment.
+  const double shifts[3] = {0.025, 0.075, 0.15};
+  std::vector<int> prediction(plane.truth.size(), -1);
+  std::vector<double> expected(plane.truth.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < plane.truth.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const Eigen::Vector3d target = position(plane.mesh, plane.truth[i][1]);
+    prediction[i] = nearest_vertex(plane.mesh, target - Eigen::Vector3d(shifts[i % 4] * plane.sqrt_area(), 0, 0));
+    expected[i] = (position(plane.mesh, prediction[i]) - target).norm() / plane.sqrt_area();
+  }
+  const PredictionEvaluationResult result = evaluate_predictions(plane.halfedge, plane.truth, prediction);
+  REQUIRE(result.error.size() == plane.truth.size());
+  CHECK(result.sqrt_area == Approx(plane.sqrt_area()).epsilon(1e-12));
+  long none = 0;
+  for (std::size_t i = 0; i < plane.truth.size(); ++i) {
+    INFO("pair " << i);
+    if (i % 4 == 3) {
+      CHECK(std::isinf(result.error[i]));
+      ++none;
+    } else {
+      CHECK(result.error[i] == Approx(expected[i]).epsilon(1e-6).margin(1e-9));
+    }
+  }
+  // Recall at 0.2 counts every pair with a prediction (all are within 0.164), none without.
+  const double n = static_cast<double>(plane.truth.size());
+  CHECK(result.recall.overall.pairs == static_cast<long>(plane.truth.size()));
+  CHECK(result.recall.overall.fraction[2] == Approx((n - none) / n));
+  CHECK(result.recall.overall.fraction[0] < result.recall.overall.fraction[1]);
+
+  // Every pair twice: the same errors and the same number of solves (keys are deduplicated).
+  std::vector<std::array<int, 2>> doubled = plane.truth;
+  doubled.insert(doubled.end(), plane.truth.begin(), plane.truth.end());
+  std::vector<int> doubled_prediction = prediction;
+  doubled_prediction.insert(doubled_prediction.end(), prediction.begin(), prediction.end());
+  const PredictionEvaluationResult twice = evaluate_predictions(plane.halfedge, doubled, doubled_prediction);
+  CHECK(std::vector<double>(twice.error.begin(), twice.error.begin() + plane.truth.size()) == result.error);
+  CHECK(std::vector<double>(twice.error.begin() + plane.truth.size(), twice.error.end()) == result.error);
+  CHECK(twice.geodesic_solves == result.geodesic_solves);
+  CHECK(result.geodesic_solves > 0);
+
+  PredictionEvaluationResult serial;
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    serial = evaluate_predictions(plane.halfedge, plane.truth, prediction);
+  }
+  CHECK(serial.error == result.error);
+  CHECK(serial.geodesic_solves == result.geodesic_solves);
+
+  // The single prediction is the best-of-K error with K = 1.
+  std::vector<std::vector<int>> images(plane.samples.size());
+  std::vector<std::array<int, 2>> predicted;
+  std::vector<int> predicted_vertex;
+  for (std::size_t i = 0; i < plane.truth.size(); ++i)
+    if (prediction[i] >= 0 && images[plane.truth[i][0]].empty()) {
+      images[plane.truth[i][0]].push_back(prediction[i]);
+      predicted.push_back(plane.truth[i]);
+      predicted_vertex.push_back(prediction[i]);
+    }
+  CHECK(evaluate_symmetry(plane.halfedge, predicted, plane.samples, plane.slippability, images).error ==
+        evaluate_predictions(plane.halfedge, predicted, predicted_vertex).error);
+
+  CHECK_THROWS_AS(evaluate_predictions(plane.halfedge, plane.truth, {}), std::invalid_argument);
+  std::vector<int> bad = prediction;
+  bad[0] = plane.mesh.num_vertices();
+  CHECK_THROWS_AS(evaluate_predictions(plane.halfedge, plane.truth, bad), std::invalid_argument);
+}
+
+TEST_CASE("capped pair distances: exact on the plane, +inf beyond the cap or without a vertex",
+          "[symmetry_evaluation]") {
+  MirroredPlane plane;
+  const double cap = 0.5;
+  std::vector<std::array<int, 2>> pairs = plane.truth;
+  pairs.push_back({0, -1});
+  const std::vector<double> distance = capped_pair_distances(plane.halfedge, pairs, cap);
+  REQUIRE(distance.size() == pairs.size());
+  long within = 0, beyond = 0;
+  for (std::size_t i = 0; i < plane.truth.size(); ++i) {
+    INFO("pair " << i);
+    const auto [x, tx] = plane.truth[i];
+    const double d = (position(plane.mesh, x) - position(plane.mesh, tx)).norm();
+    if (d <= cap - 1e-9) {
+      CHECK(distance[i] == Approx(d).epsilon(1e-6));
+      ++within;
+    } else if (d > cap + 1e-9) {
+      CHECK(std::isinf(distance[i]));
+      ++beyond;
+    }
+  }
+  CHECK(within > 10);  // the truth pairs near the mirror line x = 1
+  CHECK(beyond > 10);
+  CHECK(std::isinf(distance.back()));
+  CHECK_THROWS_AS(capped_pair_distances(plane.halfedge, {{0, -2}}, cap), std::invalid_argument);
+}
