@@ -34,8 +34,12 @@ struct LoadedResults {
   std::vector<int> sample_vertex;
   std::vector<std::uint8_t> slippability;
   std::vector<std::vector<int>> sample_images;  // from the discrete pairs
+  std::vector<int> image_count;  // S: distinct image samples of each sample
   bool has_discrete = false;
   long discrete_pairs = 0;
+  long symmetry_maps = 0;
+  std::vector<int> dense_image;  // V_input: image input vertex under symmetry map 0, -1; empty without maps
+  double radius = 0;             // r (mesh units)
   std::vector<std::optional<double>> stage_seconds;
 };
 
@@ -56,7 +60,12 @@ LoadedResults load_results(const std::string& path) {
     loaded.discrete_pairs = static_cast<long>(pairs.rows());
     for (Eigen::Index r = 0; r < pairs.rows(); ++r)
       loaded.sample_images[static_cast<std::size_t>(pairs(r, 0))].push_back(static_cast<int>(pairs(r, 1)));
+    const ResultDiscrete& discrete = file.discrete();
+    loaded.symmetry_maps = static_cast<long>(discrete.symmetry_maps.size());
+    if (!discrete.symmetry_maps.empty()) loaded.dense_image = discrete.symmetry_maps.front().image;
   }
+  loaded.image_count = sample_image_counts(file, static_cast<int>(num_samples));
+  loaded.radius = file.header().radius;
   loaded.stage_seconds = file.stage_seconds(timing_stage_names());
   return loaded;
 }
@@ -71,7 +80,7 @@ std::map<std::string, std::string> batch_statuses(const std::string& results_dir
 }
 
 ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& results_path, const std::string& data_root,
-                               long max_pairs, const SymmetryEvaluationOptions& options) {
+                               const EvalCommand& eval, const SymmetryEvaluationOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   ShapeEvaluation shape;
   shape.set = entry.set;
@@ -81,30 +90,62 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   for (const std::string& file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, file));
   const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, truth_files,
                                                   static_cast<long>(loaded.nearest_processed_vertex.size()));
-  // Pair k of the evaluated ones is truth pair floor(k n / max_pairs): deterministic, spread
+  // Pair k of the sampled ones is truth pair floor(k n / max_pairs): deterministic, spread
   // over the whole file.
   const std::size_t n = truth.pairs.size();
-  const std::size_t evaluated = max_pairs > 0 ? std::min<std::size_t>(n, static_cast<std::size_t>(max_pairs)) : n;
-  std::vector<std::array<int, 2>> pairs;
-  pairs.reserve(evaluated);
-  for (std::size_t k = 0; k < evaluated; ++k) {
-    const std::array<int, 2>& pair = truth.pairs[evaluated == n ? k : k * n / evaluated];
+  const long max_pairs = eval.max_pairs;
+  const std::size_t sampled = max_pairs > 0 ? std::min<std::size_t>(n, static_cast<std::size_t>(max_pairs)) : n;
+  std::vector<std::array<int, 2>> input_pairs, pairs;
+  input_pairs.reserve(sampled);
+  for (std::size_t k = 0; k < sampled; ++k) input_pairs.push_back(truth.pairs[sampled == n ? k : k * n / sampled]);
+  for (const std::array<int, 2>& pair : input_pairs)
     pairs.push_back({loaded.nearest_processed_vertex[pair[0]], loaded.nearest_processed_vertex[pair[1]]});
-  }
 
   const HalfedgeMesh mesh(loaded.mesh);
+  // Pairs within factor * r of each other on the processed mesh are left out (EvalCommand).
+  if (eval.min_pair_distance_factor > 0) {
+    const double near = eval.min_pair_distance_factor * loaded.radius;
+    const std::vector<double> distance = capped_pair_distances(mesh, pairs, near);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (distance[i] <= near) continue;
+      input_pairs[kept] = input_pairs[i];
+      pairs[kept++] = pairs[i];
+    }
+    shape.near_pairs = static_cast<long>(pairs.size() - kept);
+    input_pairs.resize(kept);
+    pairs.resize(kept);
+  }
+
   const SymmetryEvaluationResult result =
       evaluate_symmetry(mesh, pairs, loaded.sample_vertex, loaded.slippability, loaded.sample_images, options);
+  // The dense map's prediction for x: its image under symmetry map 0, on the processed mesh.
+  std::vector<int> prediction(pairs.size(), -1);
+  shape.has_dense_image.assign(pairs.size(), 0);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const int image = loaded.dense_image.empty() ? -1 : loaded.dense_image[input_pairs[i][0]];
+    if (image < 0) continue;
+    prediction[i] = loaded.nearest_processed_vertex[image];
+    shape.has_dense_image[i] = 1;
+  }
+  const PredictionEvaluationResult dense = evaluate_predictions(mesh, pairs, prediction, options);
+  shape.image_count.resize(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    shape.image_count[i] = result.source_sample[i] < 0 ? 0 : loaded.image_count[result.source_sample[i]];
+
   shape.status = loaded.has_discrete ? "ok" : "no discrete output";
   shape.vertices = loaded.mesh.num_vertices();
   shape.samples = static_cast<long>(loaded.sample_vertex.size());
   shape.discrete_pairs = loaded.discrete_pairs;
+  shape.symmetry_maps = loaded.symmetry_maps;
   shape.fixed_points = truth.fixed_points;
   shape.truth_pairs_total = static_cast<long>(n);
   for (std::uint8_t t : loaded.slippability) ++shape.sample_classes[t];
   shape.error = result.error;
   shape.slippability = result.slippability;
   shape.recall = result.recall;
+  shape.dense_error = dense.error;
+  shape.dense_recall = dense.recall;
   shape.stage_seconds = loaded.stage_seconds;
   shape.eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return shape;
@@ -126,6 +167,11 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
                            "evaluate at most N ground-truth pairs per shape, evenly spread (0 = all)")
       ->check(CLI::Range(0L, 1000000000L))
       ->capture_default_str();
+  eval.command->add_option("--min-pair-distance-factor", eval.min_pair_distance_factor,
+                           "leave out truth pairs (x, T(x)) at most F r apart on the processed mesh (r: the file's "
+                           "radius; 0 keeps all)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   eval.command->add_option("--threads", eval.threads, "worker threads (0 = all cores); the report does not depend on it")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
@@ -145,7 +191,7 @@ int run_eval_command(const EvalCommand& eval) {
     install_exit_on_interrupt(report_dir);
     const std::map<std::string, std::string> statuses = batch_statuses(eval.results_dir);
     EvalReportContext context{eval.results_dir, eval.manifest_path, data_root, eval.max_pairs,
-                              SymmetryEvaluationOptions{}};
+                              eval.min_pair_distance_factor, SymmetryEvaluationOptions{}};
 
     const std::vector<const ManifestEntry*> selected = select_manifest_entries(manifest, eval.only);
     for (const ManifestEntry* entry_pointer : selected) {
@@ -175,16 +221,13 @@ int run_eval_command(const EvalCommand& eval) {
         shape.note = it == statuses.end() ? "no results file, no batch record"
                                           : "no results file, batch status " + it->second;
       } else {
-        shape = evaluate_shape(entry, results_path, data_root, eval.max_pairs, context.options);
+        shape = evaluate_shape(entry, results_path, data_root, eval, context.options);
       }
       shape.set = entry.set;
       shape.shape = entry.shape;
       if (!eval.quiet) {
         if (shape.evaluated())
-          std::printf("%s: %ld pairs, recall@0.2 %.3f, non-slippable %ld pairs, recall@0.2 %.3f%s (%.2f s)\n",
-                      entry.key().c_str(), shape.recall.overall.pairs, shape.recall.overall.fraction.back(),
-                      shape.recall.by_slippability[0].pairs, shape.recall.by_slippability[0].fraction.back(),
-                      shape.status == "ok" ? "" : " [no discrete output]", shape.eval_seconds);
+          std::printf("%s: %s\n", entry.key().c_str(), shape_console_summary(shape).c_str());
         else
           std::printf("%s: %s\n", entry.key().c_str(), shape.status.c_str());
         std::fflush(stdout);

@@ -1,8 +1,11 @@
 // `rsym eval RESULTS/ datasets.txt`: ground-truth evaluation of a batch run with the protocol
 // of Kim et al. (kernels/symmetry_evaluation.h): per shape and per set, the fraction of
-// ground-truth symmetric pairs whose true image is among the reported images within 0.05,
-// 0.1 and 0.2 sqrt(area), split by the slippability of the source sample; slippability
-// histograms; time per stage. Report files, columns and exit codes: docs/EVAL.md.
+// ground-truth symmetric pairs (x, T(x)) farther apart than --min-pair-distance-factor r whose
+// true image is recovered within 0.05, 0.1 and 0.2 sqrt(area), (a) by the dense map (the single
+// image of x under symmetry map 0, /discrete/symmetry_maps) and (b) among all K images reported
+// for x's sample ("best of K", split by the slippability of the source sample); coverage, the
+// dense map's precision, slippability histograms, time per stage. Report files, columns and
+// exit codes: docs/EVAL.md.
 #pragma once
 
 #include <string>
@@ -23,6 +26,10 @@ struct EvalCommand {
   // (0 = all). KIDS has 59,262 pairs on a 60k-vertex mesh, several minutes of geodesics;
   // 10,000 pairs estimate its recall within about 0.5 %.
   long max_pairs = 10000;
+  // Truth pairs whose geodesic distance d(x, T(x)) on the processed mesh is at most this many
+  // times the file's radius r are left out (counted as near pairs): within the r-disk the
+  // pair is barely a symmetry. 0 keeps every pair.
+  double min_pair_distance_factor = 2;
   int threads = 0;            // worker threads for the geodesics (0 = all cores)
   bool quiet = false;         // no per-shape lines (errors still printed)
   CLI::App* command = nullptr;

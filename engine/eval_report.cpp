@@ -1,5 +1,6 @@
 #include "engine/eval_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,8 +23,12 @@ struct SetSummary {
   std::string name;
   std::vector<const ShapeEvaluation*> shapes;
   long evaluated = 0, missing = 0, without_discrete = 0, without_truth = 0;
+  long near_pairs = 0;
   std::array<long, 4> sample_classes{};
-  SymmetryRecall recall;
+  SymmetryRecall recall;        // best of K, pooled
+  SymmetryRecall dense_recall;  // dense map, pooled
+  CoverageFigures coverage;
+  double median_symmetry_maps = std::numeric_limits<double>::quiet_NaN();  // per evaluated shape
   std::vector<double> mean_stage_seconds;  // NaN when no shape has the stage
   double mean_total_seconds = std::numeric_limits<double>::quiet_NaN();
 };
@@ -39,6 +44,16 @@ std::string threshold_name(double t) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", t);
   return text;
+}
+
+// The median of `values` (the mean of the middle two for an even count), NaN when empty.
+double median(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t half = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + half, values.end());
+  const double upper = values[half];
+  if (values.size() % 2) return upper;
+  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + half));
 }
 
 // Markdown cell: a dash for an undefined figure.
@@ -75,8 +90,10 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
   }
   const std::size_t num_stages = timing_stage_names().size();
   for (SetSummary& set : sets) {
-    std::vector<double> error;
+    std::vector<double> error, dense_error, maps;
     std::vector<std::uint8_t> slippability;
+    std::vector<char> has_dense_image;
+    std::vector<int> image_count;
     std::vector<double> stage_sum(num_stages, 0.0);
     std::vector<long> stage_count(num_stages, 0);
     double total_sum = 0;
@@ -89,6 +106,11 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       if (shape->status == "no discrete output") ++set.without_discrete;
       error.insert(error.end(), shape->error.begin(), shape->error.end());
       slippability.insert(slippability.end(), shape->slippability.begin(), shape->slippability.end());
+      dense_error.insert(dense_error.end(), shape->dense_error.begin(), shape->dense_error.end());
+      has_dense_image.insert(has_dense_image.end(), shape->has_dense_image.begin(), shape->has_dense_image.end());
+      image_count.insert(image_count.end(), shape->image_count.begin(), shape->image_count.end());
+      maps.push_back(static_cast<double>(shape->symmetry_maps));
+      set.near_pairs += shape->near_pairs;
       for (int t = 0; t < 4; ++t) set.sample_classes[t] += shape->sample_classes[t];
       for (std::size_t s = 0; s < num_stages && s < shape->stage_seconds.size(); ++s)
         if (shape->stage_seconds[s]) stage_sum[s] += *shape->stage_seconds[s], ++stage_count[s];
@@ -96,12 +118,26 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       if (!std::isnan(total)) total_sum += total, ++total_count;
     }
     set.recall = summarize_recall(error, slippability, options);
+    set.dense_recall = summarize_recall(dense_error, std::vector<std::uint8_t>(dense_error.size(), kNoSlippability), options);
+    set.coverage = coverage_figures(dense_error, has_dense_image, image_count, options.thresholds);
+    set.median_symmetry_maps = median(maps);
     for (std::size_t s = 0; s < num_stages; ++s)
       set.mean_stage_seconds.push_back(stage_count[s] ? stage_sum[s] / stage_count[s]
                                                       : std::numeric_limits<double>::quiet_NaN());
     if (total_count) set.mean_total_seconds = total_sum / total_count;
   }
   return sets;
+}
+
+// The cells shared by the per-set and per-shape tables, from "pairs" to "symmetry maps".
+std::string comparison_cells(long pairs, long near_pairs, const SymmetryRecall& dense, const CoverageFigures& coverage,
+                             const SymmetryRecall& best, double symmetry_maps) {
+  std::ostringstream row;
+  row << ' ' << pairs << " | " << near_pairs << " | " << fractions_cell(dense.overall) << " | "
+      << cell(coverage.dense_coverage) << " | " << cell(coverage.dense_precision.back()) << " | "
+      << fractions_cell(best.overall) << " | " << cell(coverage.median_k, 1) << " | " << cell(coverage.pair_coverage)
+      << " | " << cell(symmetry_maps, std::floor(symmetry_maps) == symmetry_maps ? 0 : 1) << " |";
+  return row.str();
 }
 
 std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const std::vector<SetSummary>& sets,
@@ -120,22 +156,33 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
      << shapes.size() << " shapes selected: " << evaluated << " evaluated (" << without_discrete
      << " of them without discrete output, counted as nothing recovered), " << missing << " missing, "
      << without_truth << " without ground truth.\n\n"
-     << "Error of a ground-truth pair (x, T(x)): geodesic distance from T(x) to the nearest image reported for x's "
-        "sample, divided by sqrt(area) (Kim et al. 2011; docs/EVAL.md). Recall at t: the fraction of pairs with error "
-        "<= t, for t = " << th << ". Set figures pool the pairs of the set's shapes. \"Non-slippable\": the source "
-        "sample is 0-slippable.\n\n";
+     << "Error of a prediction y for a ground-truth pair (x, T(x)): the geodesic distance from T(x) to y on the "
+        "processed mesh, divided by sqrt(area) (Kim et al. 2011; docs/EVAL.md). Recall at t: the fraction of pairs with "
+        "error <= t, for t = " << th << ". **Dense**: y is the single image of x under symmetry map 0 (the largest "
+        "domain, `/discrete/symmetry_maps`); no image counts as not recovered. **Best of K**: the nearest of the K "
+        "images reported for x's sample in `/discrete/pairs` (median K in its column). Dense coverage: pairs whose x has "
+        "a dense image; dense precision: among those, the fraction within " << threshold_name(thresholds.back())
+     << "; pair coverage: pairs whose sample has any image. Set figures pool the pairs of the set's shapes.\n\n";
+  if (context.min_pair_distance_factor > 0)
+    md << "Pairs with geodesic distance d(x, T(x)) <= " << threshold_name(context.min_pair_distance_factor)
+       << " r on the processed mesh are left out (`--min-pair-distance-factor`; column \"near pairs\").\n\n";
   if (context.max_pairs > 0)
     md << "Shapes with more than " << context.max_pairs << " ground-truth pairs are evaluated on " << context.max_pairs
        << " of them, evenly spread over the truth file (`--max-pairs`; CSV column `truth_pairs_total`).\n\n";
 
-  md << "## Recall per set\n\n| set | shapes | pairs | recall " << th << " | non-slippable pairs | non-slippable recall "
-     << th << " |\n|---|---:|---:|---|---:|---|\n";
+  const std::string last = threshold_name(thresholds.back());
+  const std::string comparison_header = " pairs | near pairs left out | dense recall " + th + " | dense coverage | dense precision@" +
+                                        last + " | best-of-K recall " + th + " | median K | pair coverage | symmetry maps |";
+  const std::string comparison_rule = "---:|---:|---|---:|---:|---|---:|---:|---:|";
+  md << "## Recall per set\n\n| set | shapes |" << comparison_header << "\n|---|---:|" << comparison_rule << "\n";
   for (const SetSummary& set : sets)
-    md << "| " << set.name << " | " << set.evaluated << " | " << set.recall.overall.pairs << " | "
-       << fractions_cell(set.recall.overall) << " | " << set.recall.by_slippability[0].pairs << " | "
-       << fractions_cell(set.recall.by_slippability[0]) << " |\n";
+    md << "| " << set.name << " | " << set.evaluated << " |"
+       << comparison_cells(set.recall.overall.pairs, set.near_pairs, set.dense_recall, set.coverage, set.recall,
+                           set.median_symmetry_maps)
+       << "\n";
+  md << "\nSymmetry maps: the median number per shape.\n";
 
-  md << "\n## Recall by slippability of the source sample (" << th << ", pairs in parentheses)\n\n"
+  md << "\n## Best-of-K recall by slippability of the source sample (" << th << ", pairs in parentheses)\n\n"
      << "| set | 0-slippable | 1-slippable | 2-slippable | 3-slippable |\n|---|---|---|---|---|\n";
   for (const SetSummary& set : sets) {
     md << "| " << set.name;
@@ -165,16 +212,19 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
   }
 
   for (const SetSummary& set : sets) {
-    md << "\n## Shapes of " << set.name << "\n\n| shape | status | pairs | recall " << th
-       << " | non-slippable pairs | non-slippable recall " << th << " | samples 0 / 1 / 2 / 3 | time (s) |\n"
-       << "|---|---|---:|---|---:|---|---|---:|\n";
+    md << "\n## Shapes of " << set.name << "\n\n| shape | status |" << comparison_header
+       << " non-slippable pairs | non-slippable best-of-K recall " << th << " | samples 0 / 1 / 2 / 3 | time (s) |\n"
+       << "|---|---|" << comparison_rule << "---:|---|---|---:|\n";
     for (const ShapeEvaluation* shape : set.shapes) {
       if (!shape->evaluated()) continue;
-      md << "| " << shape->shape << " | " << shape->status << " | " << shape->recall.overall.pairs << " | "
-         << fractions_cell(shape->recall.overall) << " | " << shape->recall.by_slippability[0].pairs << " | "
-         << fractions_cell(shape->recall.by_slippability[0]) << " | " << shape->sample_classes[0] << " / "
-         << shape->sample_classes[1] << " / " << shape->sample_classes[2] << " / " << shape->sample_classes[3]
-         << " | " << cell(shape_total_seconds(*shape), 2) << " |\n";
+      const CoverageFigures coverage =
+          coverage_figures(shape->dense_error, shape->has_dense_image, shape->image_count, thresholds);
+      md << "| " << shape->shape << " | " << shape->status << " |"
+         << comparison_cells(shape->recall.overall.pairs, shape->near_pairs, shape->dense_recall, coverage,
+                             shape->recall, static_cast<double>(shape->symmetry_maps))
+         << " " << shape->recall.by_slippability[0].pairs << " | " << fractions_cell(shape->recall.by_slippability[0])
+         << " | " << shape->sample_classes[0] << " / " << shape->sample_classes[1] << " / " << shape->sample_classes[2]
+         << " / " << shape->sample_classes[3] << " | " << cell(shape_total_seconds(*shape), 2) << " |\n";
     }
   }
 
@@ -198,8 +248,13 @@ std::string csv_field(const std::string& text) {
 
 std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const SymmetryEvaluationOptions& options) {
   std::ostringstream csv;
-  csv << "set,shape,status,vertices,samples,discrete_pairs,truth_pairs,truth_pairs_total,fixed_points";
+  csv << "set,shape,status,vertices,samples,discrete_pairs,symmetry_maps,truth_pairs,truth_pairs_total,fixed_points,"
+         "near_pairs";
+  for (double t : options.thresholds) csv << ",dense_recall_" << threshold_name(t);
+  for (double t : options.thresholds) csv << ",dense_precision_" << threshold_name(t);
+  csv << ",dense_coverage";
   for (double t : options.thresholds) csv << ",recall_" << threshold_name(t);
+  csv << ",median_k,pair_coverage";
   for (int c = 0; c < 4; ++c)
     for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
   for (int c = 0; c < 4; ++c) csv << ",pairs_slip" << c;
@@ -214,11 +269,20 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
     count(s.vertices);
     count(s.samples);
     count(s.discrete_pairs);
+    count(s.symmetry_maps);
     count(s.recall.overall.pairs);
     count(s.truth_pairs_total);
     count(s.fixed_points);
+    count(s.near_pairs);
+    const CoverageFigures coverage =
+        ok ? coverage_figures(s.dense_error, s.has_dense_image, s.image_count, options.thresholds) : CoverageFigures{};
+    for (std::size_t k = 0; k < options.thresholds.size(); ++k) number(ok ? s.dense_recall.overall.fraction[k] : NAN, 6);
+    for (std::size_t k = 0; k < options.thresholds.size(); ++k) number(ok ? coverage.dense_precision[k] : NAN, 6);
+    number(coverage.dense_coverage, 6);
     for (std::size_t k = 0; k < options.thresholds.size(); ++k)
       number(ok ? s.recall.overall.fraction[k] : NAN, 6);
+    number(coverage.median_k, 1);
+    number(coverage.pair_coverage, 6);
     for (int c = 0; c < 4; ++c)
       for (std::size_t k = 0; k < options.thresholds.size(); ++k)
         number(ok ? s.recall.by_slippability[c].fraction[k] : NAN, 6);
@@ -240,7 +304,9 @@ void write_charts(const std::string& report_dir, const std::vector<SetSummary>& 
   for (const SetSummary& set : sets) {
     if (set.evaluated == 0) continue;
     x = set.recall.curve_thresholds;
-    all.push_back({set.name + " (" + std::to_string(set.recall.overall.pairs) + ")", set.recall.overall.curve_fraction});
+    const std::string pairs = " (" + std::to_string(set.recall.overall.pairs) + ")";
+    all.push_back({set.name + " dense" + pairs, set.dense_recall.overall.curve_fraction});
+    all.push_back({set.name + " best of K" + pairs, set.recall.overall.curve_fraction});
     nonslippable.push_back({set.name + " (" + std::to_string(set.recall.by_slippability[0].pairs) + ")",
                             set.recall.by_slippability[0].curve_fraction});
     const long n = set.sample_classes[0] + set.sample_classes[1] + set.sample_classes[2] + set.sample_classes[3];
@@ -253,9 +319,9 @@ void write_charts(const std::string& report_dir, const std::vector<SetSummary>& 
   chart.x_label = "error threshold (geodesic distance / sqrt(area))";
   chart.y_label = "fraction of ground-truth pairs recovered";
   chart.x_tick_step = 0.05;
-  chart.title = "Recall of ground-truth symmetric pairs, all sources";
+  chart.title = "Recall of ground-truth symmetric pairs: dense map and best of K, all sources";
   write_png((fs::path(report_dir) / "curves.png").string(), line_chart(x, all, chart));
-  chart.title = "Recall of ground-truth symmetric pairs, 0-slippable sources";
+  chart.title = "Best-of-K recall of ground-truth symmetric pairs, 0-slippable sources";
   write_png((fs::path(report_dir) / "curves_nonslippable.png").string(), line_chart(x, nonslippable, chart));
   ChartOptions bars;
   bars.title = "Slippability of the samples";
@@ -266,6 +332,44 @@ void write_charts(const std::string& report_dir, const std::vector<SetSummary>& 
 }
 
 }  // namespace
+
+CoverageFigures coverage_figures(const std::vector<double>& dense_error, const std::vector<char>& has_dense_image,
+                                 const std::vector<int>& image_count, const std::vector<double>& thresholds) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = dense_error.size();
+  long dense = 0, with_images = 0;
+  std::vector<long> within(thresholds.size(), 0);
+  std::vector<double> k;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (image_count[i] > 0) ++with_images, k.push_back(image_count[i]);
+    if (!has_dense_image[i]) continue;
+    ++dense;
+    for (std::size_t t = 0; t < thresholds.size(); ++t)
+      if (dense_error[i] <= thresholds[t]) ++within[t];
+  }
+  CoverageFigures figures;
+  figures.dense_coverage = n ? double(dense) / n : nan;
+  figures.pair_coverage = n ? double(with_images) / n : nan;
+  for (long w : within) figures.dense_precision.push_back(dense ? double(w) / dense : nan);
+  figures.median_k = median(std::move(k));
+  return figures;
+}
+
+std::string shape_console_summary(const ShapeEvaluation& shape) {
+  const CoverageFigures coverage =
+      coverage_figures(shape.dense_error, shape.has_dense_image, shape.image_count, shape.recall.thresholds);
+  const std::string t = threshold_name(shape.recall.thresholds.back());
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%ld pairs (%ld near left out), dense recall@%s %s (coverage %s, %ld maps), best-of-K recall@%s %s "
+                "(K %s), non-slippable %ld pairs, best-of-K recall@%s %s%s (%.2f s)",
+                shape.recall.overall.pairs, shape.near_pairs, t.c_str(), cell(shape.dense_recall.overall.fraction.back()).c_str(),
+                cell(coverage.dense_coverage).c_str(), shape.symmetry_maps, t.c_str(),
+                cell(shape.recall.overall.fraction.back()).c_str(), cell(coverage.median_k, 1).c_str(),
+                shape.recall.by_slippability[0].pairs, t.c_str(), cell(shape.recall.by_slippability[0].fraction.back()).c_str(),
+                shape.status == "ok" ? "" : " [no discrete output]", shape.eval_seconds);
+  return line;
+}
 
 const std::vector<std::string>& timing_stage_names() {
   static const std::vector<std::string> names = [] {

@@ -26,12 +26,19 @@ struct ShapeEvaluation {
   long vertices = 0;        // processed mesh
   long samples = 0;
   long discrete_pairs = 0;  // rows of /discrete/pairs
+  long symmetry_maps = 0;   // rows of /discrete/symmetry_maps (0 in files without them)
   long fixed_points = 0;    // truth entries with T(x) = x, left out
   long truth_pairs_total = 0;  // pairs in the truth files; recall.overall.pairs of them evaluated
+  long near_pairs = 0;      // sampled pairs left out: d(x, T(x)) <= min_pair_distance_factor r
   std::array<long, 4> sample_classes{};  // samples per slippability class
-  std::vector<double> error;             // per truth pair (SymmetryEvaluationResult::error)
-  std::vector<std::uint8_t> slippability;  // per truth pair, of its source sample
-  SymmetryRecall recall;
+  // Per evaluated truth pair:
+  std::vector<double> error;               // best of K (SymmetryEvaluationResult::error)
+  std::vector<std::uint8_t> slippability;  // of its source sample
+  std::vector<int> image_count;            // K: distinct image samples of its source sample
+  std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
+  std::vector<char> has_dense_image;       // x has an image under symmetry map 0
+  SymmetryRecall recall;                   // best of K
+  SymmetryRecall dense_recall;             // dense map (overall only)
   // One per timing_stage_names() entry; empty when the file has no such attribute.
   std::vector<std::optional<double>> stage_seconds;
   double eval_seconds = 0;  // wall time of this evaluation (reading, truth, kernel)
@@ -42,8 +49,25 @@ struct ShapeEvaluation {
 struct EvalReportContext {
   std::string results_dir, manifest_path, data_root;
   long max_pairs = 0;  // --max-pairs (0: every pair)
+  double min_pair_distance_factor = 0;  // --min-pair-distance-factor (0: every pair)
   SymmetryEvaluationOptions options;
 };
+
+// Coverage figures of a group of evaluated pairs (one shape, or a set pooled); NaN when
+// undefined (no pairs, or no pair with a dense image for the precision).
+struct CoverageFigures {
+  double dense_coverage = 0;            // fraction of pairs whose x has a dense-map image
+  std::vector<double> dense_precision;  // per threshold: among those, the fraction within it
+  double pair_coverage = 0;             // fraction of pairs whose source sample has an image
+  double median_k = 0;                  // median K over the pairs with K >= 1
+};
+// Per pair: dense_error, has_dense_image, image_count (equal sizes) as in ShapeEvaluation.
+CoverageFigures coverage_figures(const std::vector<double>& dense_error, const std::vector<char>& has_dense_image,
+                                 const std::vector<int>& image_count, const std::vector<double>& thresholds);
+
+// The per-shape console line of `rsym eval` (pairs, near pairs, dense and best-of-K recall at
+// the last threshold with coverage and median K, the non-slippable figure, time).
+std::string shape_console_summary(const ShapeEvaluation& shape);
 
 // Writes report.md, report.csv, curves.png, curves_nonslippable.png and slippability.png
 // into report_dir (created if needed), each atomically (tmp + rename). Sets appear in order

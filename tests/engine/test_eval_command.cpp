@@ -1,8 +1,9 @@
 // `rsym eval` end to end: a mirror-symmetric ellipsoid run through `rsym detect`, its ground
 // truth written in two formats (involution, tosca-sym), a manifest, then the report. Checks
-// that report.csv agrees with the kernel run on the same file, that a missing shape and a file
-// without /discrete are reported (not fatal), and that a bad truth file stops with a one-line
-// error naming the file and line, exit code 3 and no report.
+// that report.csv agrees with the kernel run on the same file (best of K, and the dense map's
+// single image), that pairs within 2 r are left out and counted, that a missing shape and a
+// file without /discrete are reported (not fatal), and that a bad truth file stops with a
+// one-line error naming the file and line, exit code 3 and no report.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,7 +14,9 @@
 
 #include "engine/dataset_manifest.h"
 #include "engine/exit_codes.h"
+#include "io/hdf5_file.h"
 #include "io/raster_image.h"
+#include "io/result_schema.h"
 #include "io/result_file.h"
 #include "io/result_reader.h"
 #include "io/symmetry_truth.h"
@@ -83,6 +86,58 @@ SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vecto
   std::vector<std::array<int, 2>> pairs;
   for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
   return evaluate_symmetry(HalfedgeMesh(mesh), pairs, samples, slippability, images);
+}
+
+// The input pairs rsym eval keeps at --min-pair-distance-factor `factor`: those farther apart
+// than factor * r on the processed mesh.
+std::vector<std::array<int, 2>> far_pairs(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs,
+                                          double factor) {
+  const ResultFileReader file(results.string());
+  const std::vector<int>& to_processed = file.mesh().nearest_processed_vertex;
+  std::vector<std::array<int, 2>> pairs;
+  for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
+  const double near = factor * file.header().radius;
+  const std::vector<double> distance = capped_pair_distances(HalfedgeMesh(file.mesh().mesh), pairs, near);
+  std::vector<std::array<int, 2>> kept;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (!(distance[i] <= near)) kept.push_back(input_pairs[i]);
+  return kept;
+}
+
+// The dense map's evaluation of input pairs, recomputed with the kernel: the prediction for x
+// is its image under symmetry map 0, taken to the processed mesh.
+PredictionEvaluationResult dense_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
+  const ResultFileReader file(results.string());
+  const std::vector<int>& to_processed = file.mesh().nearest_processed_vertex;
+  const std::vector<int>& image = file.discrete().symmetry_maps.at(0).image;
+  std::vector<std::array<int, 2>> pairs;
+  std::vector<int> prediction;
+  for (const auto& [x, tx] : input_pairs) {
+    pairs.push_back({to_processed[x], to_processed[tx]});
+    prediction.push_back(image[x] < 0 ? -1 : to_processed[image[x]]);
+  }
+  return evaluate_predictions(HalfedgeMesh(file.mesh().mesh), pairs, prediction);
+}
+
+// Writes /discrete/symmetry_maps into a results file whose input mesh is `input`: map 0 the
+// mirror x -> -x on the input vertices with y > 0 (-1 elsewhere: a partial domain), map 1 the
+// same on y > 0.5.
+void add_mirror_maps(const fs::path& results, const TriangleMesh& input) {
+  const int n = input.num_vertices();
+  std::vector<std::int32_t> images(2 * static_cast<std::size_t>(n), -1);
+  std::vector<std::int32_t> info = {-1, 0, 0, 0, -1, 0, 0, 0};
+  for (int u = 0; u < n; ++u) {
+    Eigen::RowVector3d mirror = input.vertices.row(u);
+    mirror.x() = -mirror.x();
+    const int image = nearest_vertex(input.vertices, mirror);
+    for (int g = 0; g < 2; ++g)
+      if (input.vertices(u, 1) > 0.5 * g) images[static_cast<std::size_t>(g) * n + u] = image, ++info[4 * g + 3];
+  }
+  Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
+  edit.write_dataset(result_schema::discrete::kSymmetryMaps, images, static_cast<std::size_t>(n));
+  edit.write_dataset(result_schema::discrete::kSymmetryMapInfo, info, 4);
+  edit.write_dataset(result_schema::discrete::kSymmetryMapMembers, std::vector<std::int32_t>{}, 3);
+  edit.close();
 }
 
 // Adds /discrete/pairs to a results file: each sample paired with the sample nearest its
@@ -177,8 +232,10 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
   fs::remove_all(results);
   fs::remove_all(dir / "report");
   fs::copy(f.pristine, results, fs::copy_options::recursive);
-  const std::string eval = rsym_binary() + " eval " + results.string() + " " + (dir / "datasets.txt").string() +
-                           " --data-root " + data.string();
+  // Every pair, as the kernel comparisons take them; the near-pair section sets the factor.
+  const std::string eval_defaults = rsym_binary() + " eval " + results.string() + " " +
+                                    (dir / "datasets.txt").string() + " --data-root " + data.string();
+  const std::string eval = eval_defaults + " --min-pair-distance-factor 0";
 
   SECTION("without /discrete every pair counts as not recovered") {
     ResultFileUpdater edit((results / "mirror" / "egg.h5").string());
@@ -193,6 +250,76 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(row.at("status") == "no discrete output");
     CHECK(std::stol(row.at("truth_pairs")) == static_cast<long>(involution_pairs.size()));
     CHECK(std::stod(row.at("recall_0.2")) == 0.0);
+    // No maps: nothing is covered, the dense recall is 0 and its precision undefined.
+    CHECK(std::stol(row.at("symmetry_maps")) == 0);
+    CHECK(std::stod(row.at("dense_recall_0.2")) == 0.0);
+    CHECK(std::stod(row.at("dense_coverage")) == 0.0);
+    CHECK(row.at("dense_precision_0.2").empty());
+    CHECK(std::stod(row.at("pair_coverage")) == 0.0);
+    CHECK(row.at("median_k").empty());
+    CHECK(std::stol(row.at("near_pairs")) == 0);
+  }
+
+  SECTION("dense map, best of K and coverage; pairs within 2 r are left out and counted") {
+    const fs::path file = results / "mirror" / "egg.h5";
+    add_mirror_pairs(file);
+    add_mirror_maps(file, f.mesh);
+    const CommandResult r = run_command(eval_defaults + " --only 'mirror/*'", dir / "run");
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    const auto row = read_csv(results / "eval" / "report.csv").at(0);
+    const std::vector<std::array<int, 2>> kept = far_pairs(file, involution_pairs, 2.0);
+    const long near = static_cast<long>(involution_pairs.size() - kept.size());
+    // The pairs next to the mirror plane x = 0 are within 2 r; most are not.
+    CHECK(near > 0);
+    CHECK(near < static_cast<long>(involution_pairs.size()) / 2);
+    CHECK(std::stol(row.at("near_pairs")) == near);
+    CHECK(std::stol(row.at("truth_pairs")) == static_cast<long>(kept.size()));
+    CHECK(std::stol(row.at("symmetry_maps")) == 2);
+
+    const PredictionEvaluationResult dense = dense_result(file, kept);
+    const SymmetryEvaluationResult best = kernel_result(file, kept);
+    const double coverage = std::stod(row.at("dense_coverage"));
+    const char* thresholds[] = {"0.05", "0.1", "0.2"};
+    for (int k = 0; k < 3; ++k) {
+      INFO("threshold " << thresholds[k]);
+      const double dense_recall = std::stod(row.at(std::string("dense_recall_") + thresholds[k]));
+      CHECK(dense_recall == Approx(dense.recall.overall.fraction[k]).margin(1e-6));
+      CHECK(std::stod(row.at(std::string("recall_") + thresholds[k])) ==
+            Approx(best.recall.overall.fraction[k]).margin(1e-6));
+      // Recall = coverage x precision; neither exceeds the coverage.
+      CHECK(dense_recall <= coverage + 1e-9);
+      CHECK(dense_recall == Approx(coverage * std::stod(row.at(std::string("dense_precision_") + thresholds[k])))
+                                .margin(1e-5));
+      CHECK(std::stod(row.at(std::string("recall_") + thresholds[k])) >= 0.0);
+    }
+    // Map 0 covers the sources with y > 0; its mirror images are exact up to the vertex snap.
+    long covered = 0;
+    for (const auto& pair : kept) covered += f.mesh.vertices(pair[0], 1) > 0;
+    CHECK(coverage == Approx(double(covered) / kept.size()).margin(1e-6));
+    CHECK(coverage > 0.3);
+    CHECK(coverage < 0.7);
+    CHECK(std::stod(row.at("dense_precision_0.05")) > 0.95);
+    // Best of K is at least the single nearest mirror sample: every sample has its pair.
+    CHECK(std::stod(row.at("pair_coverage")) > 0.9);
+    CHECK(std::stod(row.at("median_k")) >= 1.0);
+    CHECK(r.out.find("near left out") != std::string::npos);
+    CHECK(r.out.find("dense recall@0.2") != std::string::npos);
+    CHECK(r.out.find("best-of-K recall@0.2") != std::string::npos);
+    const std::string md = read_text(results / "eval" / "report.md");
+    CHECK(md.find("| near pairs left out | dense recall 0.05 / 0.1 / 0.2 | dense coverage | dense precision@0.2 | "
+                  "best-of-K recall 0.05 / 0.1 / 0.2 | median K | pair coverage | symmetry maps |") != std::string::npos);
+
+    // A larger factor leaves out more pairs; 0 keeps them all.
+    const CommandResult wide = run_command(eval_defaults + " --only 'mirror/*' --min-pair-distance-factor 4", dir / "run");
+    REQUIRE(wide.exit_code == kExitSuccess);
+    const auto wide_row = read_csv(results / "eval" / "report.csv").at(0);
+    const long wide_near = static_cast<long>(involution_pairs.size() - far_pairs(file, involution_pairs, 4.0).size());
+    CHECK(wide_near > near);
+    CHECK(std::stol(wide_row.at("near_pairs")) == wide_near);
+    const CommandResult all = run_command(eval + " --only 'mirror/*'", dir / "run");
+    REQUIRE(all.exit_code == kExitSuccess);
+    CHECK(std::stol(read_csv(results / "eval" / "report.csv").at(0).at("near_pairs")) == 0);
   }
 
   SECTION("with mirror pairs the report matches the kernel") {
