@@ -88,7 +88,32 @@ int export_ply(const ResultFileReader& file, const ExportCommand& command) {
   return static_cast<int>(kExitSuccess);
 }
 
+// --field map: symmetry map `command.map` on the input's vertex ids, one line per vertex.
+int export_map(const ResultFileReader& file, const ExportCommand& command) {
+  const std::vector<SymmetryMapRecord> none;
+  const std::vector<SymmetryMapRecord>& maps = file.has_discrete() ? file.discrete().symmetry_maps : none;
+  if (maps.empty())
+    throw InvalidInputException(file.path() + ": no symmetry maps (/discrete/symmetry_maps is absent or empty)");
+  if (command.map < 0 || command.map >= static_cast<int>(maps.size()))
+    throw InvalidInputException(file.path() + ": no symmetry map " + std::to_string(command.map) + " (the file has " +
+                                std::to_string(maps.size()) + ", numbered from 0)");
+  const SymmetryMapRecord& map = maps[command.map];
+  write_text_file_atomic(command.output_path, map_text(map.image));
+  std::printf("wrote %s: symmetry map %d of %zu (%s), %zu input vertices, %d with an image\n",
+              command.output_path.c_str(), command.map, maps.size(),
+              map.orientation > 0 ? "orientation preserving" : "orientation reversing", map.image.size(),
+              map.domain_vertices);
+  return static_cast<int>(kExitSuccess);
+}
+
 }  // namespace
+
+std::string map_text(const std::vector<int>& image) {
+  std::string text;
+  text.reserve(image.size() * 6);
+  for (int v : image) text += std::to_string(v) + "\n";
+  return text;
+}
 
 std::string pairs_csv(const std::vector<std::array<int, 3>>& rows) {
   std::string text = std::string(kPairColumns[0]) + "," + kPairColumns[1] + "," + kPairColumns[2] + "\n";
@@ -111,19 +136,29 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
   CLI::App* command = app.add_subcommand(
       "export", "Write the results on the input mesh: a PLY with colours and per-vertex fields, or the pairs as CSV/JSON");
   command->add_option("results", export_command.results_path, "rsym results file (.h5)")->required();
-  command->add_option("--format", export_command.format,
+  CLI::Option* format = command->add_option("--format", export_command.format,
                       "ply: the mesh with vertex fields; csv or json: the distinct pairs on input vertex ids")
       ->check(CLI::IsMember({"ply", "csv", "json"}))
       ->capture_default_str();
-  command->add_option("--field", export_command.field, "ply colours: slippability, or sfe (needs --from)")
-      ->check(CLI::IsMember({"slippability", "sfe"}))
+  command->add_option("--field", export_command.field,
+                      "ply colours: slippability, or sfe (needs --from); map: a text file of symmetry map --map, "
+                      "one line per input vertex (its image's input vertex id, -1 where undefined)")
+      ->check(CLI::IsMember({"slippability", "sfe", "map"}))
+      ->capture_default_str();
+  command->add_option("--map", export_command.map,
+                      "--field map: which symmetry map (row of /discrete/symmetry_maps, 0 = the largest domain)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   add_from_vertex_options(*command, export_command.from,
                           "the processed-mesh vertex (row of /mesh/vertices) SFE distances are measured from "
                           "(the ply's sfe_distance and --field sfe)");
   command->add_option("-o,--output", export_command.output_path, "output file (written to OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
-  command->callback([&export_command] {
+  command->callback([&export_command, format] {
+    if (export_command.field == "map" && format->count() > 0)
+      throw CLI::ValidationError("--format", "--field map writes a map file; --format does not apply");
+    if (export_command.field != "map" && export_command.map != 0)
+      throw CLI::ValidationError("--map", "--map needs --field map");
     if (export_command.format == "ply" && export_command.field == "sfe" && !export_command.from.given())
       throw CLI::ValidationError("--from", "--field sfe needs --from VERTEX or --from-input VERTEX");
   });
@@ -136,9 +171,10 @@ int run_export_command(const ExportCommand& export_command) {
   return run_reporting_errors([&] {
     check_output_is_not_input(export_command.output_path, {results_path});
     const ResultFileReader file(results_path);
+    if (export_command.field == "map") return export_map(file, export_command);
     if (export_command.field != "slippability" && export_command.field != "sfe")
       throw InvalidInputException(results_path + ": unknown field '" + export_command.field +
-                                  "' (available: slippability, sfe)");
+                                  "' (available: slippability, sfe, map)");
     if (export_command.format == "ply") return export_ply(file, export_command);
     if (export_command.format != "csv" && export_command.format != "json")
       throw InvalidInputException(results_path + ": unknown format '" + export_command.format +

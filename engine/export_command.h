@@ -1,5 +1,5 @@
-// `rsym export OUT.h5 -o FILE [--format ply|csv|json] [--field slippability|sfe]
-// [--from VERTEX | --from-input VERTEX]`: the results on the user's own mesh.
+// `rsym export OUT.h5 -o FILE [--format ply|csv|json] [--field slippability|sfe|map]
+// [--map K] [--from VERTEX | --from-input VERTEX]`: the results on the user's own mesh.
 //
 //   ply   the mesh in the INPUT file's units; on the input's vertex ids when the processed
 //         mesh is the input's vertices (otherwise the processed mesh, with an input_vertex
@@ -15,6 +15,9 @@
 //   csv   the distinct detected pairs on input-file vertex ids, sorted: a header line
 //         `input_vertex,image_input_vertex,map`, then one row per pair.
 //   json  the same rows: {"columns": [...], "rows": [[input_vertex, image_input_vertex, map], ...]}.
+// --field map writes a text file instead (no --format): one line per input vertex u, the 0-based
+// input vertex id of u's image under symmetry map K (--map, default 0: the largest domain;
+// /discrete/symmetry_maps), -1 where the map is undefined.
 #pragma once
 
 #include <string>
@@ -30,7 +33,8 @@ namespace rsym {
 struct ExportCommand {
   std::string results_path;             // rsym results file (.h5)
   std::string format = "ply";           // ply | csv | json
-  std::string field = "slippability";   // ply colours: slippability | sfe
+  std::string field = "slippability";   // ply colours: slippability | sfe; map: the map file
+  int map = 0;                          // --field map: row of /discrete/symmetry_maps
   FromVertexOption from;                // sfe: the point distances are measured from
   std::string output_path;              // output file
   CLI::App* command = nullptr;
@@ -46,5 +50,7 @@ int run_export_command(const ExportCommand& export_command);
 // The csv and json texts of input_vertex_pairs (engine/vertex_fields.h), as written.
 std::string pairs_csv(const std::vector<std::array<int, 3>>& rows);
 std::string pairs_json(const std::vector<std::array<int, 3>>& rows);
+// The map file's text: image[u] (an input vertex id or -1) on line u.
+std::string map_text(const std::vector<int>& image);
 
 }  // namespace rsym

@@ -3,9 +3,10 @@
 // permutation here), and the processed mesh with an input_vertex property otherwise; its scalar
 // properties (slippability, mu1..mu3, sfe_distance, image_count) are the nearest sample's; the
 // csv and json pair lists are the distinct pairs on input ids, sorted; --from-input names the
-// same point as --from.
+// same point as --from; --field map writes a symmetry map on input ids, one line per vertex.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -45,7 +46,13 @@ struct Synthetic {
   }
 };
 
-void write_synthetic(const std::string& path, const Synthetic& d) {
+// Two symmetry maps on the 4 input vertices: map 0 swaps 0 and 1 and leaves 3 undefined.
+const std::vector<SymmetryMapRecord> kSyntheticMaps = {
+    {-1, 3, 3, {1, 0, 2, -1}, {{0, 1}}},
+    {1, 2, 2, {-1, -1, 3, 2}, {{1, -1}}},
+};
+
+void write_synthetic(const std::string& path, const Synthetic& d, bool with_maps = true) {
   ResultHeader header;
   header.rsym_version = "9.9.9";
   header.created_utc = "2026-12-13T10:00:00Z";
@@ -72,6 +79,7 @@ void write_synthetic(const std::string& path, const Synthetic& d) {
   writer.append_grown_map({0, 1, 0.5, 1, 0.1}, 3, 0.01, {{0, 1, 0.01f}, {1, 0, 0.01f}, {0, 1, 0.02f}});
   writer.append_grown_map({2, 3, 0.5, 1, 0.1}, 3, 0.01, {{2, 3, 0.0f}, {0, 1, 0.0f}, {2, 1, 0.0f}});
   writer.end_discrete();
+  if (with_maps) writer.write_symmetry_maps(kSyntheticMaps, d.nearest_processed_vertex.size());
   writer.write_embedding(d.embedding, Eigen::VectorXd::Ones(2), 0.03);
   writer.commit();
 }
@@ -138,7 +146,7 @@ TEST_CASE("export ply: a processed mesh that is not the input's vertices keeps i
   d.input_vertex = {4, 0, 3, 1};  // input vertex 2 was dropped (isolated)
   d.nearest_processed_vertex = {1, 3, 2, 2, 0};
   const fs::path results = dir / "dropped.h5";
-  write_synthetic(results.string(), d);
+  write_synthetic(results.string(), d, false);  // the maps are for 4 input vertices
   const fs::path ply_path = dir / "dropped.ply";
   const CommandResult r = run_export(results, "", ply_path);
   INFO(r.err);
@@ -181,4 +189,38 @@ TEST_CASE("export csv and json: distinct pairs on input ids, sorted", "[export]"
         "  [1, 2, 0],\n  [1, 2, 1],\n  [2, 1, 0]\n ]}\n");
   CHECK(pairs_json({}) == "{\"columns\": [\"input_vertex\", \"image_input_vertex\", \"map\"],\n \"rows\": []}\n");
   CHECK(run_export(results, "--format xml", dir / "pairs.xml").exit_code == kExitUsage);
+}
+
+TEST_CASE("export map: one line per input vertex, the image under symmetry map K, -1 outside", "[export]") {
+  const fs::path dir = fresh_directory("export-map");
+  const Synthetic d;
+  const fs::path results = dir / "tetra.h5";
+  write_synthetic(results.string(), d);
+  const CommandResult r = run_export(results, "--field map", dir / "tetra.map");
+  INFO(r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  CHECK(read_text(dir / "tetra.map") == "1\n0\n2\n-1\n");
+  CHECK(r.out.find("symmetry map 0 of 2") != std::string::npos);
+  REQUIRE(run_export(results, "--field map --map 1", dir / "second.map").exit_code == kExitSuccess);
+  CHECK(read_text(dir / "second.map") == "-1\n-1\n3\n2\n");
+  CHECK(map_text({}) == "");
+
+  // K out of range: exit 3, one line naming the file, nothing written.
+  const CommandResult far = run_export(results, "--field map --map 2", dir / "far.map");
+  CHECK(far.exit_code == kExitInvalidInput);
+  CHECK(far.err.find("tetra.h5: no symmetry map 2") != std::string::npos);
+  CHECK(std::count(far.err.begin(), far.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(dir / "far.map"));
+  // --format does not apply to the map; --map needs --field map.
+  CHECK(run_export(results, "--field map --format csv", dir / "csv.map").exit_code == kExitUsage);
+  CHECK(run_export(results, "--map 1", dir / "map.ply").exit_code == kExitUsage);
+
+  // A file without symmetry maps (an older writer).
+  const fs::path old = dir / "old.h5";
+  write_synthetic(old.string(), d, false);
+  const CommandResult none = run_export(old, "--field map", dir / "old.map");
+  CHECK(none.exit_code == kExitInvalidInput);
+  CHECK(none.err.find("old.h5: no symmetry maps") != std::string::npos);
+  CHECK(std::count(none.err.begin(), none.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(dir / "old.map"));
 }
