@@ -132,6 +132,15 @@ class Results:
         out["target_input_vertex"] = self.samples_input_vertex[out["target_sample"]]
         return out
 
+    def symmetry_maps(self):
+        """The global symmetry maps (/discrete/symmetry_maps) on input vertex ids: an int32 array
+        G x V_input, row g the image input vertex of each input vertex under map g (-1 outside
+        its domain), largest domain first (row 0 is ``rsym export --field map``). G = 0 when the
+        file has no maps (no /discrete, or written before the maps existed)."""
+        if "discrete/symmetry_maps" not in self.file:
+            return np.zeros((0, len(self.file["mesh/nearest_processed_vertex"])), dtype=np.int32)
+        return self.file["discrete/symmetry_maps"][:]
+
     def has_sfe(self):
         """True when the file has the symmetry-factored embedding (/sfe, only when pairs were found)."""
         return "sfe/embedding" in self.file
