@@ -450,10 +450,11 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 }
 
 // The discrete stage on real data, at the defaults (skipped without the benchmark data): two
-// TOSCA shapes through `rsym batch` and `rsym eval`. At the defaults the recall at 0.2 is 0.712
-// (david0) and 0.534 (michael0); the floor of 0.4 per shape leaves room for small changes and
-// fails on a large loss of recall.
-TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 40 % of the mirror pairs recalled",
+// TOSCA shapes through `rsym batch` and `rsym eval`. At the defaults, pairs within 2 r left out,
+// the dense map's recall at 0.2 is 0.942 (david0) and 0.935 (michael0), best of K 0.859 and
+// 0.840; the floors of 0.8 (dense) and 0.4 (best of K) per shape leave room for small changes
+// and fail on a large loss of recall.
+TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % best-of-K recall",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
   if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
@@ -481,5 +482,6 @@ TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 40 % of the mirro
   for (const char* shape : {"david0", "michael0"}) {
     INFO(shape);
     CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.4);
+    CHECK(std::stod(row_of(rows, shape).at("dense_recall_0.2")) >= 0.8);
   }
 }
