@@ -46,9 +46,10 @@ struct DetectParameters {
                                    // profiles over R_t, in this many rings, before WKS (0: by WKS
                                    // alone; kernels/geodesic_ring_profile.h)
   int alignments_per_pair = 2;     // seeds per (pair, orientation): the best distinct alignments
-  double growth_radius_factor = 0;  // 0: a region grows to its full extent (Section 4.1: "the
-                                   // largest possible size"); > 0 cuts it this many r from its seed
-  int max_region = 0;              // 0: no cap on a region's samples (a cost bound when > 0)
+  double growth_radius_factor = 5.0;  // a region grows at most 5 r from its seed: a cost bound;
+                                   // pairs need their whole r-disk inside, so >= 2 r, and mirror
+                                   // maps reach farther than that (docs/DISCRETE.md)
+  int max_region = 4000;           // a grown region stops at this many samples (cost bound)
   int seeds_per_wave = 16;         // seeds grown in parallel before coverage is updated (results
                                    // depend on it, never on the thread count)
   double coverage_spacings = 2.0;  // a kept map explains seeds whose target is within this many
@@ -60,6 +61,8 @@ struct DetectParameters {
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
                                    // work, not on the seeds; it binds on every benchmark set (README).
+  int symmetry_map_extensions = 48;  // the largest kept maps regrown to their full extent for
+                                   // the symmetry maps (engine/detect_stages.cpp)
   double symmetry_map_min_domain = 0.5;  // a merged map is a symmetry map when it covers this
                                    // fraction of the samples (kernels/symmetry_maps.h)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)

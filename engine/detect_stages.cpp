@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -157,12 +160,10 @@ std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
     shape.samples_grown += size;
     if (slot.pairs.empty()) {
       shape.samples_grown_failed += size;
-      shape.progress.samples_grown_failed += size;
       continue;
     }
     if (shape.coverage->covers(slot.grown.seed)) {
       shape.samples_grown_failed += size;
-      shape.progress.samples_grown_failed += size;
       ++shape.maps_redundant;
       continue;
     }
@@ -203,14 +204,46 @@ void choose_next_wave(ShapeState& shape) {
 // The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
 // input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
 // edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
+// The symmetry_map_extensions largest kept maps (ties: lower map id) are first regrown from
+// their seeds to their full extent (Section 4.1: V "is grown to the largest possible size"),
+// without the search's cost bounds (growth_radius_factor, max_region), and enter the assembly
+// first, under the id of the map they extend. They only shape the symmetry maps: the pairs of
+// /discrete/pairs stay those of the search. One full-extent map from a good seed carries a
+// global symmetry over the whole shape, where the search's maps stop at its bounds.
 void assemble_symmetry_maps_stage(ShapeState& shape) {
-  std::vector<PartialMapView> views;
+  const DetectParameters& p = shape.job.parameters;
+  std::vector<const GrownMap*> kept;
   for (const auto& wave : shape.kept_maps)
-    for (const GrownMap& map : *wave) views.push_back({map.seed.orientation, &map.region, &map.image});
+    for (const GrownMap& map : *wave) kept.push_back(&map);
   shape.symmetry_maps.clear();
-  if (views.empty()) return;
-  const std::vector<SymmetryMap> maps =
-      assemble_symmetry_maps(shape.table, views, symmetry_map_options(shape.job.parameters));
+  if (kept.empty()) return;
+
+  std::vector<int> by_size(kept.size());
+  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = static_cast<int>(i);
+  std::stable_sort(by_size.begin(), by_size.end(),
+                   [&](int a, int b) { return kept[static_cast<std::size_t>(a)]->region_size > kept[static_cast<std::size_t>(b)]->region_size; });
+  by_size.resize(std::min<std::size_t>(by_size.size(), static_cast<std::size_t>(std::max(0, p.symmetry_map_extensions))));
+  RegionGrowingOptions full_extent = region_growing_options(p, shape.sample_spacing, shape.epsilon);
+  full_extent.max_region = 0;
+  full_extent.max_growth_distance = 0;
+  std::vector<GrownRegion> extended(by_size.size());
+  const GeodesicTable* table = &shape.table;
+  tbb::enumerable_thread_specific<RegionGrowingSolver> solvers([table, full_extent] { return RegionGrowingSolver(*table, full_extent); });
+  tbb::parallel_for(std::size_t(0), extended.size(), [&](std::size_t k) {
+    extended[k] = solvers.local().grow(kept[static_cast<std::size_t>(by_size[k])]->seed);
+  });
+
+  std::vector<PartialMapView> views;
+  std::vector<int> view_map;  // the map id (row of /discrete/maps) of each view
+  for (std::size_t k = 0; k < extended.size(); ++k) {
+    views.push_back({extended[k].seed.orientation, &extended[k].region, &extended[k].image});
+    view_map.push_back(by_size[k]);
+  }
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    views.push_back({kept[i]->seed.orientation, &kept[i]->region, &kept[i]->image});
+    view_map.push_back(static_cast<int>(i));
+  }
+  const std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, symmetry_map_options(p));
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;
@@ -228,7 +261,8 @@ void assemble_symmetry_maps_stage(ShapeState& shape) {
       record.image[u] = input_of_processed[static_cast<std::size_t>(shape.samples.sample_vertex[static_cast<std::size_t>(image)])];
       ++record.domain_vertices;
     }
-    for (const SymmetryMapMember& member : map.members) record.members.push_back({member.map, member.direction});
+    for (const SymmetryMapMember& member : map.members)
+      record.members.push_back({view_map[static_cast<std::size_t>(member.map)], member.direction});
     shape.symmetry_maps.push_back(std::move(record));
   }
 }

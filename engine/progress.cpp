@@ -23,7 +23,6 @@ ShapeProgress shape_progress(const ShapeState& shape) {
   p.seeds_grown = c.seeds_grown;
   p.seeds_explained = c.seeds_explained;
   p.samples_grown = c.samples_grown;
-  p.samples_grown_failed = c.samples_grown_failed;
   p.max_grown_samples = shape.job.parameters.max_grown_samples;
   p.maps_kept = c.maps_kept;
   p.pairs = c.pairs;
@@ -42,12 +41,11 @@ std::string stage_progress_text(const ShapeProgress& p) {
     case kStageRegionGrowing: {
       std::string text = "region_growing " + n(p.samples_grown);
       if (p.max_grown_samples > 0) text += "/" + n(p.max_grown_samples);
-      text += " samples grown (" + n(p.samples_grown_failed) + " by seeds that failed), " + n(p.seeds_grown) + "/" +
-              n(p.seeds) + " seeds";
+      text += " samples grown, " + n(p.seeds_grown) + "/" + n(p.seeds) + " seeds";
       if (p.seeds_explained > 0) text += " (" + n(p.seeds_explained) + " explained)";
       return text + ", " + n(p.maps_kept) + " maps kept";
     }
-    case kStageSymmetryMaps: return "symmetry maps from " + n(p.maps_kept) + " partial maps";
+    case kStageSymmetryMaps: return "symmetry_maps from " + n(p.maps_kept) + " partial maps";
     case kStageEmbedding: return "embedding " + n(p.pairs) + " pairs over " + n(p.samples) + " samples";
     case kStageWrite: return "writing";
     default: return "waiting";

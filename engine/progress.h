@@ -32,7 +32,6 @@ struct ShapeProgressCounters {
   std::atomic<long long> seeds_grown{0};      // seeds whose growth has finished
   std::atomic<long long> seeds_explained{0};  // seeds skipped: a kept map explains them
   std::atomic<long long> samples_grown{0};    // the grown regions' sizes so far (the budget's unit)
-  std::atomic<long long> samples_grown_failed{0};  // of seeds whose map was not kept
   std::atomic<long long> maps_kept{0};        // maps kept so far
   std::atomic<long long> pairs{0};            // the pairs the embedding factors
 };
@@ -41,16 +40,14 @@ struct ShapeProgressCounters {
 struct ShapeProgress {
   int stage = -1;  // Stage (engine/shape_state.h) last entered; -1: not started
   long long samples = 0, rows_done = 0, disks_done = 0, non_slippable = 0, seeds = 0, seeds_grown = 0,
-            seeds_explained = 0, samples_grown = 0, samples_grown_failed = 0, max_grown_samples = 0, maps_kept = 0,
-            pairs = 0;
+            seeds_explained = 0, samples_grown = 0, max_grown_samples = 0, maps_kept = 0, pairs = 0;
 };
 
 // The snapshot of `shape` (safe while the graph runs: reads only atomics and the job).
 ShapeProgress shape_progress(const ShapeState& shape);
 
 // What the current stage has done, in its own unit, e.g. "geodesics 1200/5048 rows",
-// "region_growing 12000/250000 samples grown (3000 by seeds that failed), 40/864 seeds (10
-// explained), 30 maps kept".
+// "region_growing 12000/250000 samples grown, 40/864 seeds (10 explained), 30 maps kept".
 std::string stage_progress_text(const ShapeProgress& progress);
 
 // "45s", "3m05s", "2h07m".

@@ -35,8 +35,8 @@ struct RegionGrowingOptions {
   int max_checks = 32;           // mapped samples each new point is checked against, spread
                                  // evenly over their distances (near and far)
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
-  int max_region = 0;            // stop after this many mapped samples (0: unlimited, the full
-                                 // extent); a cost bound, rsym detect's --max-region
+  int max_region = 4000;         // stop after this many mapped samples (0: unlimited); a cost
+                                 // bound, rsym detect's --max-region
   bool verify_disks = true;      // report a disk only if every pair of samples in it keeps
                                  // Eq. 2; false reports every disk inside V (growth checked
                                  // each sample against max_checks mapped samples only)

@@ -81,7 +81,9 @@ TEST_CASE("every overridable parameter is named as in to_json() and changes its 
     CHECK(defaults.find("\"" + name + "\": ") != std::string::npos);
     DetectParameters p;
     try {
-      apply_parameter_override(p, name, "0.5");  // real parameters
+      // Real parameters: 0.5, or 0.25 where 0.5 is the default.
+      apply_parameter_override(p, name, "0.5");
+      if (p.to_json() == defaults) apply_parameter_override(p, name, "0.25");
     } catch (const std::invalid_argument&) {
       apply_parameter_override(p, name, "500");  // integer parameters
     }
