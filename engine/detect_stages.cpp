@@ -169,8 +169,8 @@ std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape) {
     }
     shape.coverage->add(slot.grown);
     for (const SymmetricSamplePair& pair : slot.pairs) shape.symmetric_pairs.push_back({pair.sample, pair.image});
-    kept->push_back({slot.grown.seed, static_cast<int>(slot.grown.region.size()), slot.grown.max_stretch,
-                     std::move(slot.pairs), std::move(slot.grown.region), std::move(slot.grown.image)});
+    kept->push_back({slot.grown.seed, slot.grown.max_stretch, std::move(slot.pairs), std::move(slot.grown.region),
+                     std::move(slot.grown.image)});
   }
   shape.wave.clear();
   shape.kept_maps.push_back(kept);
@@ -220,8 +220,9 @@ void assemble_symmetry_maps_stage(ShapeState& shape) {
 
   std::vector<int> by_size(kept.size());
   for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = static_cast<int>(i);
-  std::stable_sort(by_size.begin(), by_size.end(),
-                   [&](int a, int b) { return kept[static_cast<std::size_t>(a)]->region_size > kept[static_cast<std::size_t>(b)]->region_size; });
+  std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) {
+    return kept[static_cast<std::size_t>(a)]->region.size() > kept[static_cast<std::size_t>(b)]->region.size();
+  });
   by_size.resize(std::min<std::size_t>(by_size.size(), static_cast<std::size_t>(std::max(0, p.symmetry_map_extensions))));
   RegionGrowingOptions full_extent = region_growing_options(p, shape.sample_spacing, shape.epsilon);
   full_extent.max_region = 0;

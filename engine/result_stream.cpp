@@ -69,7 +69,7 @@ void write_candidates(ResultFileWriter& file, const ShapeState& shape) {
 }
 
 void write_grown_maps(ResultFileWriter& file, ShapeState& shape, const std::vector<GrownMap>& maps) {
-  for (const GrownMap& map : maps) file.append_grown_map(map.seed, map.region_size, map.max_stretch, map.pairs);
+  for (const GrownMap& map : maps) file.append_grown_map(map.seed, static_cast<int>(map.region.size()), map.max_stretch, map.pairs);
   shape.maps_found = file.maps_written();
   shape.pairs_found = file.pairs_written();
 }

@@ -52,7 +52,6 @@ inline const char* stage_name(int stage) {
 // A grown map that found (epsilon, r)-symmetric pairs (a row of /discrete/maps).
 struct GrownMap {
   RegionGrowingSeed seed;
-  int region_size = 0;
   double max_stretch = 0;
   std::vector<SymmetricSamplePair> pairs;
   std::vector<int> region, image;  // V and f on it (GrownRegion), for the symmetry maps
