@@ -149,6 +149,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         });
         std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block, nullptr});
         if (--shape.blocks_remaining == 0) {  // the shape's last block: tables complete
+          run_job(shape, kStageGeodesics, interrupted, [&] { shape.table.link_reverse_directions(); });
           shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
           shape.solvers.reset();
           std::get<1>(out).try_put(job.shape);

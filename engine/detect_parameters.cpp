@@ -138,6 +138,10 @@ std::vector<Field> make_table() {
       real("symmetry_map_min_domain", "--symmetry-map-min-domain", kGrowing,
            "partial maps that agree merge; a merged map covering this fraction of the samples is a symmetry map",
            0.0, 1.0, &P::symmetry_map_min_domain),
+      real("symmetry_map_max_distortion", "--symmetry-map-max-distortion", kGrowing,
+           "a symmetry map is kept when the median of |d(l, y) - d(f(l), f(y))| over far pairs is at most this "
+           "many r (0 = keep all)",
+           0.0, 100.0, &P::symmetry_map_max_distortion),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "sigma of C~ = exp(-(S / (sigma diam))^2) (Section 4.2)", 1e-6,
            100.0, &P::sfe_sigma),
       integer("sfe_dimensions", "--sfe-dimensions", kEmbedding, "eigenpairs of the symmetry-factored embedding", 1,

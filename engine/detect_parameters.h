@@ -65,6 +65,8 @@ struct DetectParameters {
                                    // the symmetry maps (engine/detect_stages.cpp)
   double symmetry_map_min_domain = 0.5;  // a merged map is a symmetry map when it covers this
                                    // fraction of the samples (kernels/symmetry_maps.h)
+  double symmetry_map_max_distortion = 0.5;  // and is kept when its median whole-surface distortion
+                                   // is at most this many r (0: every map; kernels/symmetry_maps.h)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

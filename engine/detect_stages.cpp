@@ -244,7 +244,9 @@ void assemble_symmetry_maps_stage(ShapeState& shape) {
     views.push_back({kept[i]->seed.orientation, &kept[i]->region, &kept[i]->image});
     view_map.push_back(static_cast<int>(i));
   }
-  const std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, symmetry_map_options(p));
+  const SymmetryMapOptions map_options = symmetry_map_options(p);
+  std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, map_options);
+  measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, map_options);
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;
@@ -253,6 +255,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape) {
     SymmetryMapRecord record;
     record.orientation = map.orientation;
     record.domain_samples = map.domain_size;
+    record.distortion = map.distortion;
     record.image.assign(processed_of_input.size(), -1);
     for (std::size_t u = 0; u < processed_of_input.size(); ++u) {
       const int processed = processed_of_input[u];

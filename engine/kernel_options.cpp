@@ -68,6 +68,7 @@ SymmetryMapOptions symmetry_map_options(const DetectParameters& p) {
   SymmetryMapOptions options;
   options.agreement_distance = p.radius();
   options.min_domain_fraction = p.symmetry_map_min_domain;
+  options.max_distortion = p.symmetry_map_max_distortion * p.radius();
   return options;
 }
 

@@ -175,6 +175,7 @@ void ResultFileWriter::end_discrete() {
 void ResultFileWriter::write_symmetry_maps(const std::vector<SymmetryMapRecord>& maps,
                                            std::size_t input_vertices) {
   std::vector<std::int32_t> images, info, members;
+  std::vector<double> distortion;
   images.reserve(maps.size() * input_vertices);
   for (std::size_t g = 0; g < maps.size(); ++g) {
     const SymmetryMapRecord& map = maps[g];
@@ -186,10 +187,12 @@ void ResultFileWriter::write_symmetry_maps(const std::vector<SymmetryMapRecord>&
                              map.domain_vertices});
     for (const SymmetryMapRecord::Member& member : map.members)
       members.insert(members.end(), {static_cast<std::int32_t>(g), member.map, member.direction});
+    distortion.push_back(map.distortion);
   }
   file_->write_dataset(schema::discrete::kSymmetryMaps, images, input_vertices);
   file_->write_dataset(schema::discrete::kSymmetryMapInfo, info, 4);
   file_->write_dataset(schema::discrete::kSymmetryMapMembers, members, 3);
+  file_->write_dataset(schema::discrete::kSymmetryMapDistortion, distortion, 1);
 }
 
 void ResultFileWriter::write_counts(const std::string& group,

@@ -310,12 +310,20 @@ void ResultFileReader::read_symmetry_maps(ResultDiscrete& out) const {
   const std::vector<std::int32_t> members = read_if_present<std::int32_t>(f, d::kSymmetryMapMembers);
   if (info.size() != 4 * num_maps) fail(d::kSymmetryMapInfo, "does not have 4 columns for each of the " + std::to_string(num_maps) + " maps");
   if (members.size() % 3 != 0) fail(d::kSymmetryMapMembers, "does not have 3 columns");
+  // Files written before the distortion existed lack it: -1 (unknown) for every map.
+  const std::vector<double> distortion = read_if_present<double>(f, d::kSymmetryMapDistortion);
+  if (f.has(d::kSymmetryMapDistortion) && distortion.size() != num_maps)
+    fail(d::kSymmetryMapDistortion, "does not have one value for each of the " + std::to_string(num_maps) + " maps");
   out.symmetry_maps.resize(num_maps);
   for (std::size_t g = 0; g < num_maps; ++g) {
     SymmetryMapRecord& map = out.symmetry_maps[g];
     map.orientation = info[4 * g];
     map.domain_samples = info[4 * g + 2];
     map.domain_vertices = info[4 * g + 3];
+    if (!distortion.empty()) {
+      map.distortion = distortion[g];
+      if (!(map.distortion >= 0)) fail(d::kSymmetryMapDistortion, "row " + std::to_string(g) + " is negative or NaN");
+    }
     if (map.orientation != 1 && map.orientation != -1) fail(d::kSymmetryMapInfo, "row " + std::to_string(g) + " has an orientation other than +1 or -1");
     map.image.assign(images.begin() + static_cast<std::ptrdiff_t>(g * input_vertices),
                      images.begin() + static_cast<std::ptrdiff_t>((g + 1) * input_vertices));

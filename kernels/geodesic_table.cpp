@@ -38,6 +38,7 @@ GeodesicTable GeodesicTable::from_rows(std::vector<GeodesicRow> rows, double max
   const int n = static_cast<int>(rows.size());
   GeodesicTable table(n, std::max(1, n), max_distance);
   if (n > 0) table.set_block(0, rows);
+  table.link_reverse_directions();
   return table;
 }
 
@@ -90,15 +91,47 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
   }
 }
 
+void GeodesicTable::link_reverse_directions() {
+  tbb::parallel_for(tbb::blocked_range<int>(0, num_blocks(), 1), [&](const tbb::blocked_range<int>& range) {
+    for (int block = range.begin(); block < range.end(); ++block) {
+      Block& b = blocks_[block];
+      b.reverse_direction.assign(2 * b.neighbor.size(), 0.0f);
+      std::size_t start = 0;
+      for (int i = block_begin(block); i < block_end(block); ++i) {
+        Row& view = rows_[i];
+        for (std::size_t j = 0; j < view.size(); ++j) {
+          const int k = view.neighbor[j];
+          if (k < 0 || k >= num_rows()) continue;  // a row built by hand may list foreign ids
+          const Row& back_row = rows_[k];
+          const int back = back_row.find(i);
+          if (back < 0) continue;
+          b.reverse_direction[2 * (start + j)] = back_row.direction[2 * back];
+          b.reverse_direction[2 * (start + j) + 1] = back_row.direction[2 * back + 1];
+        }
+        start += view.size();
+      }
+    }
+  });
+  for (int block = 0; block < num_blocks(); ++block) {
+    std::size_t start = 0;
+    for (int i = block_begin(block); i < block_end(block); ++i) {
+      rows_[i].reverse_direction = blocks_[block].reverse_direction.data() + 2 * start;
+      start += rows_[i].size();
+    }
+  }
+}
+
 void GeodesicTable::keep_only_distances() {
   for (Block& b : blocks_) {
     b.angle = std::vector<float>();
     b.direction = std::vector<float>();
+    b.reverse_direction = std::vector<float>();
     b.by_distance = std::vector<std::int32_t>();
   }
   for (Row& row : rows_) {
     row.angle = ArrayView<float>();
     row.direction = nullptr;
+    row.reverse_direction = nullptr;
     row.by_distance = nullptr;
   }
 }
@@ -129,7 +162,8 @@ std::size_t GeodesicTable::entry_bytes() const {
   std::size_t bytes = 0;
   for (const Block& b : blocks_)
     bytes += sizeof(std::int32_t) * (b.neighbor.capacity() + b.by_distance.capacity()) +
-             sizeof(float) * (b.distance.capacity() + b.angle.capacity() + b.direction.capacity());
+             sizeof(float) * (b.distance.capacity() + b.angle.capacity() + b.direction.capacity() +
+                              b.reverse_direction.capacity());
   return bytes;
 }
 
@@ -181,6 +215,7 @@ GeodesicTable compute_geodesic_table(const HalfedgeMesh& mesh, const std::vector
     LocalGeodesicSolver& solver = solvers.local();
     for (int b = range.begin(); b < range.end(); ++b) compute_geodesic_block(solver, sample_vertex, sample_of, b, table);
   });
+  table.link_reverse_directions();
   return table;
 }
 

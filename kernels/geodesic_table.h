@@ -8,7 +8,10 @@
 // parallel and streams to the file); a block holds its rows' entries back to back. Per entry
 // it keeps the neighbour (int32), the distance (float), the angle (float, radians in i's
 // tangent frame), the unit direction (cos, sin) as two floats, and the entry's rank in the
-// row's (distance, neighbour) order (int32): 24 bytes per entry. The direction is computed
+// row's (distance, neighbour) order (int32): 24 bytes per entry; once every block is set,
+// link_reverse_directions adds each entry's reverse direction (the direction at k toward i, two
+// floats), which region growing reads beside the forward one instead of searching k's row: 32
+// bytes per entry. The direction is computed
 // once, here, in float from the float angle, and is what growth, the file and the image
 // distances read; the slippage Hessian alone reads the angle, because it is assembled in
 // double and its normalization relies on exactly unit directions.
@@ -61,6 +64,9 @@ class GeodesicTable {
     ArrayView<float> angle;            // direction at i toward k, radians in i's frame
     const float* direction = nullptr;  // 2 per entry: (cos, sin) of angle, float
     const std::int32_t* by_distance = nullptr;  // entry indices in (distance, neighbour) order
+    // 2 per entry: (cos, sin) at k of the geodesic from k back to i, as stored in k's row, or
+    // (0, 0) where k's row does not list i; null until link_reverse_directions.
+    const float* reverse_direction = nullptr;
     float boundary_distance = std::numeric_limits<float>::infinity();
 
     std::size_t size() const { return neighbor.size(); }
@@ -93,7 +99,11 @@ class GeodesicTable {
   const Row& operator[](int i) const { return rows_[i]; }
   // Entry index of k in row i, or -1.
   int find(int i, int k) const { return rows_[i].find(k); }
-  // Frees the angles, directions and distance orders of every row, keeping neighbours,
+  // Copies into every entry (i, k) the direction of k's entry of i (see Row::reverse_direction),
+  // in parallel over blocks. Call once every block is set; region growing requires it.
+  void link_reverse_directions();
+  bool has_reverse_directions() const { return rows_.empty() || rows_.front().reverse_direction != nullptr; }
+  // Frees the angles, directions, reverse directions and distance orders of every row, keeping neighbours,
   // distances and boundary distances (all the embedding needs): the rows' angle views become
   // empty and their direction and by_distance pointers null. For the last stage of a shape,
   // once every reader of the rest (slippage, growth, the writer) is done.
@@ -110,8 +120,8 @@ class GeodesicTable {
   BlockEntries block_entries(int block) const;
 
   long long num_entries() const;
-  // Bytes held by the entries (not counting the per-row views): kBytesPerEntry per entry,
-  // 8 after keep_only_distances.
+  // Bytes held by the entries (not counting the per-row views): kBytesPerEntry per entry, 8
+  // more once the reverse directions are linked, 8 after keep_only_distances.
   std::size_t entry_bytes() const;
   static constexpr std::size_t kBytesPerEntry =
       sizeof(std::int32_t) + 2 * sizeof(float) + 2 * sizeof(float) + sizeof(std::int32_t);
@@ -119,7 +129,7 @@ class GeodesicTable {
  private:
   struct Block {
     std::vector<std::int32_t> neighbor;
-    std::vector<float> distance, angle, direction;
+    std::vector<float> distance, angle, direction, reverse_direction;
     std::vector<std::int32_t> by_distance;
   };
   int rows_per_block_ = 1;

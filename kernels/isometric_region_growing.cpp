@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
+#include <stdexcept>
 
 #include "kernels/angles.h"
 
@@ -31,9 +32,8 @@ bool image_point_distance(const GeodesicTable& table, const GrownRegion& grown, 
   if (ab < 0) return false;
   // d(exp_ya(a), exp_yb(b)) ~ d(ya, yb) - u_{ya->yb} . a - u_{yb->ya} . b, as in the growth's fit.
   distance = row_a.distance[ab] - row_a.direction[2 * ab] * ax - row_a.direction[2 * ab + 1] * ay;
-  const GeodesicTable::Row& row_b = table.row(yb);
-  const int ba = row_b.find(ya);
-  if (ba >= 0) distance -= row_b.direction[2 * ba] * bx + row_b.direction[2 * ba + 1] * by;
+  // u_{yb->ya} is (0, 0) where yb's row lacks ya: the term drops out.
+  distance -= row_a.reverse_direction[2 * ab] * bx + row_a.reverse_direction[2 * ab + 1] * by;
   return true;
 }
 
@@ -46,6 +46,8 @@ RegionGrowingSolver::RegionGrowingSolver(const GeodesicTable& table, const Regio
       tried_(table.num_rows(), 0),
       retry_queued_(table.num_rows(), 0) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
+  if (!table.has_reverse_directions())
+    throw std::invalid_argument("RegionGrowingSolver: the table's reverse directions are not linked");
 }
 
 void RegionGrowingSolver::reset() {
@@ -232,12 +234,11 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
           if (table_radius - check.distance > epsilon) missing_violation = true;
           continue;
         }
-        const int back = table_.find(yb, y);
-        double c_b = check.distance - row_y.distance[entry];
-        if (back >= 0) {
-          const float* u_back = table_.row(yb).direction + 2 * back;
-          c_b += u_back[0] * image_offset_[2 * check.mapped] + u_back[1] * image_offset_[2 * check.mapped + 1];
-        }
+        // u_{y_b->y} from y's own row (no access to y_b's); (0, 0) drops the term where
+        // y_b's row lacks y.
+        const float* u_back = row_y.reverse_direction + 2 * entry;
+        const double c_b = check.distance - row_y.distance[entry] + (u_back[0] * image_offset_[2 * check.mapped] +
+                                                                     u_back[1] * image_offset_[2 * check.mapped + 1]);
         const float* u = row_y.direction + 2 * entry;
         fit_.push_back({u[0], u[1], c_b});
       }

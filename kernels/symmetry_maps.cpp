@@ -3,7 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <limits>
 #include <string>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "kernels/local_geodesics.h"
 
 namespace rsym {
 namespace {
@@ -128,6 +134,77 @@ std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, cons
   std::stable_sort(reported.begin(), reported.end(),
                    [](const SymmetryMap& a, const SymmetryMap& b) { return a.domain_size > b.domain_size; });
   return reported;
+}
+
+void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
+                                     std::vector<SymmetryMap>& maps, const SymmetryMapOptions& options) {
+  if (options.distortion_landmarks < 1)
+    throw std::invalid_argument("measure_symmetry_map_distortion: distortion_landmarks must be >= 1");
+  if (!(options.max_distortion >= 0) || !std::isfinite(options.max_distortion))
+    throw std::invalid_argument("measure_symmetry_map_distortion: max_distortion must be finite and >= 0");
+  if (maps.empty() || sample_vertex.empty()) return;
+  const int num_samples = static_cast<int>(sample_vertex.size());
+  const double unlimited = std::numeric_limits<double>::infinity();
+  for (const SymmetryMap& map : maps)
+    if (static_cast<int>(map.image.size()) != num_samples)
+      throw std::invalid_argument("measure_symmetry_map_distortion: a map's image is not one entry per sample");
+
+  // A farthest-point order over the samples, from sample 0, long enough that every map with a
+  // domain of more than half the surface holds several of its first entries.
+  LocalGeodesicSolver solver(mesh);
+  const int num_order = std::min(num_samples, 4 * options.distortion_landmarks + 4);
+  std::vector<int> order{0};
+  std::vector<std::vector<double>> from_order;  // S distances from each order sample
+  std::vector<double> nearest(static_cast<std::size_t>(num_samples), unlimited);
+  while (true) {
+    solver.solve(sample_vertex[static_cast<std::size_t>(order.back())], unlimited);
+    std::vector<double> d(static_cast<std::size_t>(num_samples));
+    for (int y = 0; y < num_samples; ++y) d[static_cast<std::size_t>(y)] = solver.distance(sample_vertex[static_cast<std::size_t>(y)]);
+    for (int y = 0; y < num_samples; ++y) nearest[static_cast<std::size_t>(y)] = std::min(nearest[static_cast<std::size_t>(y)], d[static_cast<std::size_t>(y)]);
+    from_order.push_back(std::move(d));
+    if (static_cast<int>(order.size()) == num_order) break;
+    int farthest = -1;  // unreached samples (other components) last, so they cannot be chosen
+    for (int y = 0; y < num_samples; ++y)
+      if (std::isfinite(nearest[static_cast<std::size_t>(y)]) &&
+          (farthest < 0 || nearest[static_cast<std::size_t>(y)] > nearest[static_cast<std::size_t>(farthest)]))
+        farthest = y;
+    if (farthest < 0 || nearest[static_cast<std::size_t>(farthest)] <= 0) break;
+    order.push_back(farthest);
+  }
+
+  tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&mesh] { return LocalGeodesicSolver(mesh); });
+  tbb::parallel_for(std::size_t(0), maps.size(), [&](std::size_t m) {
+    SymmetryMap& map = maps[m];
+    LocalGeodesicSolver& local = solvers.local();
+    std::vector<double> stretch;
+    int landmarks = 0;
+    for (std::size_t k = 0; k < order.size() && landmarks < options.distortion_landmarks; ++k) {
+      const int l = order[k];
+      const int fl = map.image[static_cast<std::size_t>(l)];
+      if (fl < 0) continue;
+      ++landmarks;
+      local.solve(sample_vertex[static_cast<std::size_t>(fl)], unlimited);
+      for (int y = 0; y < num_samples; ++y) {
+        const int fy = map.image[static_cast<std::size_t>(y)];
+        if (fy < 0) continue;
+        const double d_source = from_order[k][static_cast<std::size_t>(y)];
+        const double d_image = local.distance(sample_vertex[static_cast<std::size_t>(fy)]);
+        stretch.push_back(std::isfinite(d_source) && std::isfinite(d_image) ? std::abs(d_source - d_image) : unlimited);
+      }
+    }
+    if (stretch.empty()) {
+      map.distortion = unlimited;
+      return;
+    }
+    std::nth_element(stretch.begin(), stretch.begin() + stretch.size() / 2, stretch.end());
+    map.distortion = stretch[stretch.size() / 2];
+  });
+  if (options.max_distortion > 0)
+    maps.erase(std::remove_if(maps.begin(), maps.end(),
+                              [&](const SymmetryMap& map) { return !(map.distortion <= options.max_distortion); }),
+               maps.end());
+  std::stable_sort(maps.begin(), maps.end(),
+                   [](const SymmetryMap& a, const SymmetryMap& b) { return a.distortion < b.distortion; });
 }
 
 }  // namespace rsym

@@ -20,11 +20,19 @@
 //
 // Work: O(maps x max_checks x assembled maps sharing a checked sample) table lookups, plus
 // one pass over each domain.
+//
+// Growth checks only pairs within R_t, so a chain of partial maps across a smooth part can
+// drift while every local pair keeps Eq. 2 and still cover most of the surface. A symmetry of
+// the whole surface preserves every geodesic distance, so measure_symmetry_map_distortion
+// compares far pairs too: for landmark samples l of the domain and every domain sample y,
+// |d(l, y) - d(f(l), f(y))| with whole-surface geodesics, and keeps the maps whose median
+// stays within `max_distortion`.
 #pragma once
 
 #include <vector>
 
 #include "kernels/geodesic_table.h"
+#include "kernels/halfedge_mesh.h"
 
 namespace rsym {
 
@@ -43,6 +51,11 @@ struct SymmetryMapOptions {
   int max_checks = 256;              // domain samples (evenly spread) the agreement is measured on
   int min_overlap = 8;               // of those, shared samples needed to join
   double min_domain_fraction = 0.5;  // of all samples: the domain a reported map covers
+  // measure_symmetry_map_distortion: the landmarks per map (the first of a farthest-point
+  // order over all samples that lie in the map's domain) and the median distortion a kept map
+  // may have (mesh units; 0 keeps every map).
+  int distortion_landmarks = 3;
+  double max_distortion = 0;
 };
 
 // One member of an assembled map: partial map `map` (index into the input), forward (+1) or
@@ -57,6 +70,9 @@ struct SymmetryMap {
   std::vector<int> image;  // S: the image sample of each sample, -1 outside the domain
   int domain_size = 0;     // samples with an image
   std::vector<SymmetryMapMember> members;  // in the order they joined
+  // Median over (landmark l, domain sample y) of |d(l, y) - d(f(l), f(y))| (mesh units), set by
+  // measure_symmetry_map_distortion; -1 before.
+  double distortion = -1;
 };
 
 // The symmetry maps of `maps` (see the file comment), largest domain first (ties: first
@@ -64,5 +80,16 @@ struct SymmetryMap {
 // map whose region and image differ in size, or a sample index out of range.
 std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, const std::vector<PartialMapView>& maps,
                                                 const SymmetryMapOptions& options);
+
+// Sets every map's distortion (see the file comment) with whole-surface geodesics on `mesh`
+// (sample_vertex: the S sample vertices the maps' sample indices refer to), removes the maps
+// whose distortion exceeds options.max_distortion (when > 0) and orders the rest least
+// distorted first (ties keep their order): the first is the map nearest an isometry of the
+// whole surface, whatever its domain. Landmarks are
+// samples, so a map's landmark images f(l) are samples too; pairs whose d(f(l), f(y)) is not
+// reached (another component) count as distorted by +inf. Runs the maps in parallel; the result
+// does not depend on the thread count. Throws std::invalid_argument on a bad option.
+void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
+                                     std::vector<SymmetryMap>& maps, const SymmetryMapOptions& options);
 
 }  // namespace rsym

@@ -95,6 +95,9 @@ TEST_CASE("GeodesicTable stores each row's entries, directions and distance orde
   CHECK(table.num_entries() == entries);
   CHECK(table.entry_bytes() >= static_cast<std::size_t>(entries) * GeodesicTable::kBytesPerEntry);
   CHECK(GeodesicTable::kBytesPerEntry == 24);
+  // from_rows links the reverse directions: 8 bytes more per entry.
+  CHECK(table.has_reverse_directions());
+  CHECK(table.entry_bytes() >= static_cast<std::size_t>(entries) * (GeodesicTable::kBytesPerEntry + 8));
 }
 
 TEST_CASE("GeodesicTable blocks filled in any order give the table of one block", "[geodesic-table]") {
@@ -110,14 +113,31 @@ TEST_CASE("GeodesicTable blocks filled in any order give the table of one block"
   for (int b = blocks.num_blocks() - 1; b >= 0; --b) compute_geodesic_block(solver, samples, sample_of, b, blocks);
   REQUIRE(blocks.num_entries() == whole.num_entries());
   REQUIRE(whole.num_entries() > 1000);
+  CHECK(whole.has_reverse_directions());
+  CHECK_FALSE(blocks.has_reverse_directions());
+  blocks.link_reverse_directions();
+  REQUIRE(blocks.has_reverse_directions());
+  long long one_sided = 0;
   for (int i = 0; i < whole.num_rows(); ++i) {
     const GeodesicTable::Row &a = whole.row(i), &b = blocks.row(i);
     REQUIRE(a.size() == b.size());
     CHECK(std::equal(a.neighbor.begin(), a.neighbor.end(), b.neighbor.begin()));
     CHECK(std::memcmp(a.distance.data(), b.distance.data(), 4 * a.size()) == 0);
     CHECK(std::memcmp(a.direction, b.direction, 8 * a.size()) == 0);
+    CHECK(std::memcmp(a.reverse_direction, b.reverse_direction, 8 * a.size()) == 0);
     CHECK(std::equal(a.by_distance, a.by_distance + a.size(), b.by_distance));
+    // The reverse direction of (i, k) is k's direction toward i, or (0, 0) without that entry.
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const GeodesicTable::Row& back_row = blocks.row(b.neighbor[j]);
+      const int back = back_row.find(i);
+      const float ux = back >= 0 ? back_row.direction[2 * back] : 0.0f;
+      const float uy = back >= 0 ? back_row.direction[2 * back + 1] : 0.0f;
+      one_sided += back < 0;
+      CHECK(b.reverse_direction[2 * j] == ux);
+      CHECK(b.reverse_direction[2 * j + 1] == uy);
+    }
   }
+  CHECK(one_sided < whole.num_entries() / 10);
   // A block's entries are its rows' entries back to back.
   long long total = 0;
   for (int b = 0; b < blocks.num_blocks(); ++b) {
@@ -158,7 +178,7 @@ TEST_CASE("GeodesicTable::keep_only_distances keeps what the embedding reads", "
   const std::size_t before = slim.entry_bytes();
   slim.keep_only_distances();
   REQUIRE(slim.num_entries() == whole.num_entries());
-  CHECK(slim.entry_bytes() <= before / 3 + 64);  // 8 of the 24 bytes per entry remain
+  CHECK(slim.entry_bytes() <= before / 3 + 64);  // 8 of the 32 bytes per entry remain
   for (int i = 0; i < slim.num_rows(); ++i) {
     const GeodesicTable::Row &a = whole.row(i), &b = slim.row(i);
     REQUIRE(a.size() == b.size());

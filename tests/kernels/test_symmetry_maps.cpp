@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kernels/halfedge_mesh.h"
+#include "kernels/primitive_shapes.h"
 #include "kernels/symmetry_maps.h"
 
 namespace {
@@ -161,4 +163,71 @@ TEST_CASE("assemble_symmetry_maps rejects bad input", "[symmetry_maps]") {
   bad = options();
   bad.min_agreement = 1.5;
   CHECK_THROWS_AS(rsym::assemble_symmetry_maps(table, {{1, &a.region, &a.image}}, bad), std::invalid_argument);
+}
+
+// Whole-surface distortion on an ellipsoid with axes a > b > c: the mirrors in its coordinate
+// planes are isometries, a quarter turn about z (x -> y, which maps the a axis onto b) is not.
+namespace {
+
+// The image of every vertex under `transform`: the vertex nearest the transformed position.
+std::vector<int> vertex_map(const rsym::TriangleMesh& mesh, Eigen::Vector3d (*transform)(const Eigen::Vector3d&)) {
+  std::vector<int> image(static_cast<std::size_t>(mesh.num_vertices()));
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const Eigen::Vector3d p = transform(mesh.vertices.row(v).transpose());
+    double best = 1e300;
+    for (int u = 0; u < mesh.num_vertices(); ++u) {
+      const double d = (mesh.vertices.row(u).transpose() - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        image[static_cast<std::size_t>(v)] = u;
+      }
+    }
+  }
+  return image;
+}
+
+Eigen::Vector3d mirror_x(const Eigen::Vector3d& p) { return {-p.x(), p.y(), p.z()}; }
+Eigen::Vector3d quarter_turn(const Eigen::Vector3d& p) { return {-p.y(), p.x(), p.z()}; }
+
+}  // namespace
+
+TEST_CASE("measure_symmetry_map_distortion keeps the isometries of an ellipsoid", "[symmetry_maps]") {
+  const rsym::TriangleMesh triangles = rsym::ellipsoid(1.2, 0.9, 0.6, 1200);
+  const rsym::HalfedgeMesh mesh(triangles);
+  std::vector<int> sample_vertex(static_cast<std::size_t>(triangles.num_vertices()));
+  for (std::size_t v = 0; v < sample_vertex.size(); ++v) sample_vertex[v] = static_cast<int>(v);
+  rsym::SymmetryMap mirror, turn, half;
+  mirror.orientation = -1;
+  mirror.image = vertex_map(triangles, mirror_x);
+  turn.image = vertex_map(triangles, quarter_turn);
+  half = mirror;  // the mirror on the half x > 0 only: still an isometry where it is defined
+  for (int v = 0; v < triangles.num_vertices(); ++v)
+    if (triangles.vertices(v, 0) < 0) half.image[static_cast<std::size_t>(v)] = -1;
+  std::vector<rsym::SymmetryMap> maps{turn, half, mirror};
+  rsym::SymmetryMapOptions options;
+  options.agreement_distance = 0.1;
+  rsym::measure_symmetry_map_distortion(mesh, sample_vertex, maps, options);
+  REQUIRE(maps.size() == 3);
+  // Least distorted first; the quarter turn moves far pairs by a sizeable part of the axes.
+  CHECK(maps[0].distortion < 0.03);
+  CHECK(maps[1].distortion < 0.03);
+  CHECK(maps[2].orientation == 1);
+  CHECK(maps[2].distortion > 0.06);
+  CHECK(maps[2].distortion > 3 * maps[1].distortion);
+  options.max_distortion = 0.05;
+  std::vector<rsym::SymmetryMap> kept{turn, half, mirror};
+  rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options);
+  REQUIRE(kept.size() == 2);
+  CHECK(kept[0].orientation == -1);
+  CHECK(kept[1].orientation == -1);
+  CHECK(kept[0].distortion <= kept[1].distortion);
+  // Bad options and a map that is not one image per sample.
+  options.max_distortion = -1;
+  CHECK_THROWS_AS(rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options), std::invalid_argument);
+  options.max_distortion = 0;
+  options.distortion_landmarks = 0;
+  CHECK_THROWS_AS(rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options), std::invalid_argument);
+  options.distortion_landmarks = 3;
+  kept[0].image.pop_back();
+  CHECK_THROWS_AS(rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options), std::invalid_argument);
 }
