@@ -215,6 +215,11 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
 
   // Selection: --only first, then every N-th of what is left, so shards split the filtered list.
   std::vector<const ManifestEntry*> selected = select_manifest_entries(manifest, batch.only);
+  if (selected.empty() && !batch.only.empty()) {
+    std::fprintf(stderr, "rsym: error: %s: --only '%s' selects none of its %zu shapes\n", batch.manifest_path.c_str(),
+                 batch.only.c_str(), manifest.entries.size());
+    return kExitUsage;
+  }
   if (num_shards > 0) {
     std::vector<const ManifestEntry*> mine;
     for (std::size_t i = 0; i < selected.size(); ++i)

@@ -247,7 +247,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
 
   // The global symmetry maps: the kept partial maps merged, one map per symmetry.
   ShapeStage assemble_symmetry_maps(graph, flow::unlimited, [&](ShapePtr shape) {
-    run_stage(*shape, kStageSymmetryMaps, interrupted, [&] { assemble_symmetry_maps_stage(*shape); });
+    run_stage(*shape, kStageSymmetryMaps, interrupted, [&] { assemble_symmetry_maps_stage(*shape, interrupted); });
     return shape;
   });
 

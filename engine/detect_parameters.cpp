@@ -133,7 +133,7 @@ std::vector<Field> make_table() {
               "no new wave of seeds once the grown regions hold this many samples in all (0 = no cap)", 0,
               2000000000, &P::max_grown_samples),
       integer("symmetry_map_extensions", "--symmetry-map-extensions", kGrowing,
-              "the largest kept maps regrown to their full extent (no growth bounds) for the symmetry maps", 0,
+              "kept maps regrown to their full extent (no growth bounds) for the symmetry maps, best supported first", 0,
               100000, &P::symmetry_map_extensions),
       real("symmetry_map_min_domain", "--symmetry-map-min-domain", kGrowing,
            "partial maps that agree merge; a merged map covering this fraction of the samples is a symmetry map",

@@ -61,8 +61,8 @@ struct DetectParameters {
   int max_grown_samples = 250000;  // cost bound per shape: no wave starts once the grown regions
                                    // hold this many samples in all (0: no bound). A bound on the
                                    // work, not on the seeds; it binds on every benchmark set (README).
-  int symmetry_map_extensions = 48;  // the largest kept maps regrown to their full extent for
-                                   // the symmetry maps (engine/detect_stages.cpp)
+  int symmetry_map_extensions = 16;  // kept maps regrown to their full extent for the symmetry
+                                   // maps, best supported first (engine/detect_stages.cpp)
   double symmetry_map_min_domain = 0.5;  // a merged map is a symmetry map when it covers this
                                    // fraction of the samples (kernels/symmetry_maps.h)
   double symmetry_map_max_distortion = 0.5;  // and is kept when its median whole-surface distortion

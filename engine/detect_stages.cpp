@@ -204,47 +204,90 @@ void choose_next_wave(ShapeState& shape) {
 // The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
 // input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
 // edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
-// The symmetry_map_extensions largest kept maps (ties: lower map id) are first regrown from
-// their seeds to their full extent (Section 4.1: V "is grown to the largest possible size"),
-// without the search's cost bounds (growth_radius_factor, max_region), and enter the assembly
-// first, under the id of the map they extend. They only shape the symmetry maps: the pairs of
-// /discrete/pairs stay those of the search. One full-extent map from a good seed carries a
-// global symmetry over the whole shape, where the search's maps stop at its bounds.
-void assemble_symmetry_maps_stage(ShapeState& shape) {
+// Up to symmetry_map_extensions kept maps are first regrown from their seeds to their full
+// extent (Section 4.1: V "is grown to the largest possible size"), without the search's cost
+// bounds (growth_radius_factor, max_region), and enter the assembly first, under the id of the
+// map they extend. Which ones: the kept maps are first merged among themselves, and the
+// members of the merged maps that most kept maps support come first (a true symmetry is found
+// from many seeds, a drift on a smooth part from one), largest member first; a candidate that
+// agrees with a map regrown before (the join test of assembly, partial_map_agrees) is skipped,
+// since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the choice does
+// not depend on the thread count. The regrown maps only shape the symmetry maps: the pairs of
+// /discrete/pairs stay those of the search.
+void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
   std::vector<const GrownMap*> kept;
   for (const auto& wave : shape.kept_maps)
     for (const GrownMap& map : *wave) kept.push_back(&map);
   shape.symmetry_maps.clear();
   if (kept.empty()) return;
+  const SymmetryMapOptions map_options = symmetry_map_options(p);
 
-  std::vector<int> by_size(kept.size());
-  for (std::size_t i = 0; i < by_size.size(); ++i) by_size[i] = static_cast<int>(i);
-  std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) {
-    return kept[static_cast<std::size_t>(a)]->region.size() > kept[static_cast<std::size_t>(b)]->region.size();
-  });
-  by_size.resize(std::min<std::size_t>(by_size.size(), static_cast<std::size_t>(std::max(0, p.symmetry_map_extensions))));
+  std::vector<PartialMapView> kept_views;
+  for (const GrownMap* map : kept) kept_views.push_back({map->seed.orientation, &map->region, &map->image});
+  SymmetryMapOptions every_merge = map_options;
+  every_merge.min_domain_fraction = 0;
+  std::vector<SymmetryMap> merged = assemble_symmetry_maps(shape.table, kept_views, every_merge);
+  std::stable_sort(merged.begin(), merged.end(),
+                   [](const SymmetryMap& a, const SymmetryMap& b) { return a.members.size() > b.members.size(); });
+  std::vector<int> candidates;  // kept map indices, in regrowth order
+  std::vector<char> listed(kept.size(), 0);
+  for (const SymmetryMap& group : merged)
+    for (const SymmetryMapMember& member : group.members)
+      if (!listed[static_cast<std::size_t>(member.map)]) {
+        listed[static_cast<std::size_t>(member.map)] = 1;
+        candidates.push_back(member.map);
+      }
+
   RegionGrowingOptions full_extent = region_growing_options(p, shape.sample_spacing, shape.epsilon);
   full_extent.max_region = 0;
   full_extent.max_growth_distance = 0;
-  std::vector<GrownRegion> extended(by_size.size());
   const GeodesicTable* table = &shape.table;
   tbb::enumerable_thread_specific<RegionGrowingSolver> solvers([table, full_extent] { return RegionGrowingSolver(*table, full_extent); });
-  tbb::parallel_for(std::size_t(0), extended.size(), [&](std::size_t k) {
-    extended[k] = solvers.local().grow(kept[static_cast<std::size_t>(by_size[k])]->seed);
-  });
+  std::vector<std::pair<int, std::vector<int>>> regrown_images;  // orientation, S images
+  const auto explained = [&](const GrownMap& map) {
+    const PartialMapView view{map.seed.orientation, &map.region, &map.image};
+    for (const auto& [orientation, image] : regrown_images)
+      if (orientation == (map.seed.orientation >= 0 ? 1 : -1) && partial_map_agrees(shape.table, view, image, map_options)) return true;
+    return false;
+  };
+  constexpr std::size_t kRegrowthWave = 4;
+  const std::size_t max_extensions = static_cast<std::size_t>(std::max(0, p.symmetry_map_extensions));
+  std::vector<GrownRegion> extended;
+  std::vector<int> extended_map;  // the kept map each regrowth extends
+  std::size_t next = 0;
+  while (extended.size() < max_extensions && next < candidates.size()) {
+    if (interrupted && interrupted->load()) return;
+    std::vector<int> wave;
+    while (wave.size() < kRegrowthWave && extended.size() + wave.size() < max_extensions && next < candidates.size()) {
+      const int m = candidates[next++];
+      if (!explained(*kept[static_cast<std::size_t>(m)])) wave.push_back(m);
+    }
+    std::vector<GrownRegion> grown(wave.size());
+    tbb::parallel_for(std::size_t(0), wave.size(), [&](std::size_t k) {
+      grown[k] = solvers.local().grow(kept[static_cast<std::size_t>(wave[k])]->seed);
+    });
+    for (std::size_t k = 0; k < wave.size(); ++k) {
+      std::vector<int> image(static_cast<std::size_t>(shape.table.num_rows()), -1);
+      for (std::size_t i = 0; i < grown[k].region.size(); ++i)
+        image[static_cast<std::size_t>(grown[k].region[i])] = grown[k].image[i];
+      regrown_images.emplace_back(grown[k].seed.orientation >= 0 ? 1 : -1, std::move(image));
+      extended.push_back(std::move(grown[k]));
+      extended_map.push_back(wave[k]);
+    }
+  }
+  shape.symmetry_maps_regrown = static_cast<long long>(extended.size());
 
   std::vector<PartialMapView> views;
   std::vector<int> view_map;  // the map id (row of /discrete/maps) of each view
   for (std::size_t k = 0; k < extended.size(); ++k) {
     views.push_back({extended[k].seed.orientation, &extended[k].region, &extended[k].image});
-    view_map.push_back(by_size[k]);
+    view_map.push_back(extended_map[k]);
   }
   for (std::size_t i = 0; i < kept.size(); ++i) {
     views.push_back({kept[i]->seed.orientation, &kept[i]->region, &kept[i]->image});
     view_map.push_back(static_cast<int>(i));
   }
-  const SymmetryMapOptions map_options = symmetry_map_options(p);
   std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, map_options);
   measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, map_options);
   if (maps.empty()) return;

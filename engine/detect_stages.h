@@ -74,8 +74,9 @@ std::shared_ptr<const std::vector<GrownMap>> keep_new_maps(ShapeState& shape);
 // The next wave: up to seeds_per_wave seeds, in seed order, that no kept map explains.
 void choose_next_wave(ShapeState& shape);
 // assemble_symmetry_maps: the global symmetry maps of the kept partial maps, on the input
-// mesh's vertex ids (kernels/symmetry_maps.h).
-void assemble_symmetry_maps_stage(ShapeState& shape);
+// mesh's vertex ids (kernels/symmetry_maps.h). Stops between regrowth waves once *interrupted
+// (when given) is set; the shape is then dropped at the next stage.
+void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted = nullptr);
 // embed_symmetries (Section 4.2): the symmetry-factored embedding of every kept pair.
 void embed_symmetries_stage(ShapeState& shape);
 

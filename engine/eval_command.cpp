@@ -194,6 +194,11 @@ int run_eval_command(const EvalCommand& eval) {
                               eval.min_pair_distance_factor, SymmetryEvaluationOptions{}};
 
     const std::vector<const ManifestEntry*> selected = select_manifest_entries(manifest, eval.only);
+    if (selected.empty()) {
+      std::fprintf(stderr, "rsym: error: %s: %s selects none of its %zu shapes\n", eval.manifest_path.c_str(),
+                   eval.only.empty() ? "the manifest" : ("--only '" + eval.only + "'").c_str(), manifest.entries.size());
+      return static_cast<int>(kExitUsage);
+    }
     for (const ManifestEntry* entry_pointer : selected) {
       const ManifestEntry& entry = *entry_pointer;
       // Checked up front, so a typo in the manifest fails before any work.

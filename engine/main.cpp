@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/batch_command.h"
+#include "engine/cli_errors.h"
 #include "engine/detect_command.h"
 #include "engine/eval_command.h"
 #include "engine/exit_codes.h"
@@ -66,8 +67,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitSuccess : kExitUsage;
+    return report_parse_error(app, e, argc, argv);
   }
 
   for (const Subcommand& subcommand : subcommands)

@@ -109,6 +109,7 @@ struct ShapeState {
   long long seeds_grown = 0, seeds_explained = 0, seeds_over_cap = 0, maps_redundant = 0;
   long long samples_grown = 0;  // sum of the grown regions' sizes (the growth budget)
   long long samples_grown_failed = 0;  // of seeds whose map was not kept
+  long long symmetry_maps_regrown = 0;  // kept maps regrown to their full extent
   std::vector<SymmetricPair> symmetric_pairs;  // of every kept map, for the embedding
   std::vector<std::shared_ptr<const std::vector<GrownMap>>> kept_maps;  // per wave, in map-id order
   std::chrono::steady_clock::time_point growing_started;
@@ -200,6 +201,7 @@ inline std::vector<std::pair<std::string, long long>> discrete_counts(const Shap
           {"maps_redundant", shape.maps_redundant},
           {"maps", shape.maps_found},
           {"pairs", shape.pairs_found},
+          {"symmetry_maps_regrown", shape.symmetry_maps_regrown},
           {"symmetry_maps", static_cast<long long>(shape.symmetry_maps.size())}};
 }
 

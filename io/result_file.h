@@ -59,13 +59,13 @@ struct SymmetryMapRecord {
   int orientation = 1;      // +1 orientation preserving, -1 reversing
   int domain_samples = 0;   // samples with an image
   int domain_vertices = 0;  // input vertices with an image
-  double distortion = -1;   // median whole-surface distortion (mesh units); -1 unknown (older files)
   std::vector<int> image;   // V_input: the image input vertex of each input vertex, -1 outside
   struct Member {
     int map = 0;        // row of /discrete/maps
     int direction = 1;  // +1 the map, -1 its inverse
   };
   std::vector<Member> members;
+  double distortion = -1;  // median whole-surface distortion (mesh units); -1 unknown (older files)
 };
 
 class ResultFileWriter {

@@ -136,6 +136,33 @@ std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, cons
   return reported;
 }
 
+bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, const std::vector<int>& image,
+                        const SymmetryMapOptions& options) {
+  if (!map.region || !map.image || map.region->size() != map.image->size())
+    throw std::invalid_argument("partial_map_agrees: region and image differ in size");
+  const std::size_t n = map.region->size();
+  const std::size_t checks = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, options.max_checks)));
+  int shared_forward = 0, agree_forward = 0, shared_inverse = 0, agree_inverse = 0;
+  for (std::size_t k = 0; k < checks; ++k) {
+    const std::size_t i = k * n / checks;
+    const int x = (*map.region)[i], y = (*map.image)[i];
+    if (x < 0 || y < 0 || x >= static_cast<int>(image.size()) || y >= static_cast<int>(image.size()))
+      throw std::invalid_argument("partial_map_agrees: sample out of range");
+    if (image[static_cast<std::size_t>(x)] >= 0) {
+      ++shared_forward;
+      agree_forward += images_agree(table, image[static_cast<std::size_t>(x)], y, options.agreement_distance);
+    }
+    if (image[static_cast<std::size_t>(y)] >= 0) {
+      ++shared_inverse;
+      agree_inverse += images_agree(table, image[static_cast<std::size_t>(y)], x, options.agreement_distance);
+    }
+  }
+  const auto agrees = [&](int shared, int agreeing) {
+    return shared >= options.min_overlap && agreeing >= options.min_agreement * shared;
+  };
+  return agrees(shared_forward, agree_forward) || agrees(shared_inverse, agree_inverse);
+}
+
 void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                      std::vector<SymmetryMap>& maps, const SymmetryMapOptions& options) {
   if (options.distortion_landmarks < 1)

@@ -81,6 +81,14 @@ struct SymmetryMap {
 std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, const std::vector<PartialMapView>& maps,
                                                 const SymmetryMapOptions& options);
 
+// True when `map` agrees with the dense map `image` (S entries, -1 outside its domain) of the
+// same orientation, forward or inverted: of up to options.max_checks samples x of map's region
+// (spread evenly), at least options.min_overlap are in image's domain (forward: image[x] is
+// near map's f(x); inverted: image[f(x)] is near x) and at least options.min_agreement of those
+// agree within options.agreement_distance. The join test of assembly, against one map.
+bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, const std::vector<int>& image,
+                        const SymmetryMapOptions& options);
+
 // Sets every map's distortion (see the file comment) with whole-surface geodesics on `mesh`
 // (sample_vertex: the S sample vertices the maps' sample indices refer to), removes the maps
 // whose distortion exceeds options.max_distortion (when > 0) and orders the rest least

@@ -135,11 +135,20 @@ class Results:
     def symmetry_maps(self):
         """The global symmetry maps (/discrete/symmetry_maps) on input vertex ids: an int32 array
         G x V_input, row g the image input vertex of each input vertex under map g (-1 outside
-        its domain), largest domain first (row 0 is ``rsym export --field map``). G = 0 when the
-        file has no maps (no /discrete, or written before the maps existed)."""
+        its domain), least distorted first (row 0, the dense map, is ``rsym export --field map``).
+        G = 0 when the file has no maps (no /discrete, or written before the maps existed)."""
         if "discrete/symmetry_maps" not in self.file:
             return np.zeros((0, len(self.file["mesh/nearest_processed_vertex"])), dtype=np.int32)
         return self.file["discrete/symmetry_maps"][:]
+
+    def symmetry_map_distortion(self):
+        """Per symmetry map, the median whole-surface distortion |d(l, y) - d(f(l), f(y))| in the
+        file's mesh units (/discrete/symmetry_map_distortion; compare it with the root attribute
+        ``r``). NaN for files written before it existed."""
+        g = self.symmetry_maps().shape[0]
+        if "discrete/symmetry_map_distortion" not in self.file:
+            return np.full(g, np.nan)
+        return self.file["discrete/symmetry_map_distortion"][:].reshape(-1)
 
     def has_sfe(self):
         """True when the file has the symmetry-factored embedding (/sfe, only when pairs were found)."""

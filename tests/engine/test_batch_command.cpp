@@ -4,6 +4,7 @@
 // set; --only filters; a bad manifest is one line naming the file and line, exit 3.
 // summary.ndjson is checked with Python's json module (independent of rsym's writer), results
 // files and the index's external links with the HDF5 library.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -341,6 +342,12 @@ TEST_CASE("batch --only runs the shapes whose set/shape matches the glob", "[eng
   CHECK(keys_of(records) == std::set<std::string>{"tori/s1"});
   check_results_directory(results, records);
   CHECK_FALSE(fs::exists(results / "spheres"));
+  // A glob that selects nothing is a usage error naming the manifest, not a silent success.
+  const CommandResult none = run_rsym(batch_arguments(data, data.dir / "none", "--only 'nomatch/*'"), data.dir / "run");
+  CHECK(none.exit_code == kExitUsage);
+  CHECK(none.err.find("selects none") != std::string::npos);
+  CHECK(none.err.find("datasets.txt") != std::string::npos);
+  CHECK(std::count(none.err.begin(), none.err.end(), '\n') == 1);
 }
 
 TEST_CASE("batch rejects a bad manifest with one line naming the file and line, exit 3", "[engine][batch]") {

@@ -209,6 +209,23 @@ TEST_CASE("bad input: one-line error naming the file, exit code, no output", "[e
   SECTION("bad option") {
     const CommandResult r = run_command(rsym_binary() + " detect builtin:sphere -o x.h5 --radius-fraction 7", dir / "run");
     CHECK(r.exit_code == kExitUsage);
+    CHECK(single_line(r.err).rfind("rsym: error: ", 0) == 0);
+  }
+  SECTION("a mistyped option or command gets one line with the nearest name") {
+    const CommandResult option = run_command(rsym_binary() + " detect builtin:sphere -o x.h5 --radius-fractio 0.1", dir / "run");
+    CHECK(option.exit_code == kExitUsage);
+    const std::string line = single_line(option.err);
+    CHECK(line.find('\n') == std::string::npos);
+    CHECK(line.rfind("rsym: error: unknown option --radius-fractio", 0) == 0);
+    CHECK(line.find("did you mean --radius-fraction?") != std::string::npos);
+    CHECK(line.find("rsym detect --help") != std::string::npos);
+    const CommandResult command = run_command(rsym_binary() + " detct builtin:sphere -o x.h5", dir / "run");
+    CHECK(command.exit_code == kExitUsage);
+    CHECK(single_line(command.err).find("unknown command 'detct' (did you mean detect?)") != std::string::npos);
+    const CommandResult far = run_command(rsym_binary() + " detect builtin:sphere -o x.h5 --zzzzzz 1", dir / "run");
+    CHECK(far.exit_code == kExitUsage);
+    CHECK(single_line(far.err).find("did you mean") == std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "run" / "x.h5"));
   }
 }
 

@@ -237,6 +237,12 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
                                     (dir / "datasets.txt").string() + " --data-root " + data.string();
   const std::string eval = eval_defaults + " --min-pair-distance-factor 0";
 
+  SECTION("a selection of no shape is a usage error") {
+    const CommandResult r = run_command(eval + " --only 'nomatch/*'", dir / "run");
+    CHECK(r.exit_code == kExitUsage);
+    CHECK(r.err.rfind("rsym: error: ", 0) == 0);
+    CHECK(r.err.find("selects none") != std::string::npos);
+  }
   SECTION("without /discrete every pair counts as not recovered") {
     ResultFileUpdater edit((results / "mirror" / "egg.h5").string());
     edit.remove_discrete();
