@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <map>
 
@@ -39,6 +40,7 @@ struct LoadedResults {
   long discrete_pairs = 0;
   long symmetry_maps = 0;
   std::vector<int> dense_image;  // V_input: image input vertex under symmetry map 0, -1; empty without maps
+  std::vector<std::vector<int>> map_images;  // G x V_input: the same under every symmetry map
   double radius = 0;             // r (mesh units)
   std::vector<std::optional<double>> stage_seconds;
 };
@@ -63,6 +65,7 @@ LoadedResults load_results(const std::string& path) {
     const ResultDiscrete& discrete = file.discrete();
     loaded.symmetry_maps = static_cast<long>(discrete.symmetry_maps.size());
     if (!discrete.symmetry_maps.empty()) loaded.dense_image = discrete.symmetry_maps.front().image;
+    for (const SymmetryMapRecord& map : discrete.symmetry_maps) loaded.map_images.push_back(map.image);
   }
   loaded.image_count = sample_image_counts(file, static_cast<int>(num_samples));
   loaded.radius = file.header().radius;
@@ -129,6 +132,20 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
     shape.has_dense_image[i] = 1;
   }
   const PredictionEvaluationResult dense = evaluate_predictions(mesh, pairs, prediction, options);
+  // Best of the G symmetry maps: the nearest of x's images under all of them (for shapes whose
+  // truth holds several symmetries, such as the rotations of the octopus, one map holds one).
+  shape.maps_error.assign(pairs.size(), std::numeric_limits<double>::infinity());
+  for (const std::vector<int>& images : loaded.map_images) {
+    std::vector<int> map_prediction(pairs.size(), -1);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const int image = images[input_pairs[i][0]];
+      if (image >= 0) map_prediction[i] = loaded.nearest_processed_vertex[image];
+    }
+    const PredictionEvaluationResult by_map = evaluate_predictions(mesh, pairs, map_prediction, options);
+    for (std::size_t i = 0; i < pairs.size(); ++i) shape.maps_error[i] = std::min(shape.maps_error[i], by_map.error[i]);
+  }
+  shape.maps_recall =
+      summarize_recall(shape.maps_error, std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.image_count.resize(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i)
     shape.image_count[i] = result.source_sample[i] < 0 ? 0 : loaded.image_count[result.source_sample[i]];

@@ -27,6 +27,7 @@ struct SetSummary {
   std::array<long, 4> sample_classes{};
   SymmetryRecall recall;        // best of K, pooled
   SymmetryRecall dense_recall;  // dense map, pooled
+  SymmetryRecall maps_recall;   // best of the symmetry maps, pooled
   CoverageFigures coverage;
   double median_symmetry_maps = std::numeric_limits<double>::quiet_NaN();  // per evaluated shape
   std::vector<double> mean_stage_seconds;  // NaN when no shape has the stage
@@ -90,7 +91,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
   }
   const std::size_t num_stages = timing_stage_names().size();
   for (SetSummary& set : sets) {
-    std::vector<double> error, dense_error, maps;
+    std::vector<double> error, dense_error, maps_error, maps;
     std::vector<std::uint8_t> slippability;
     std::vector<char> has_dense_image;
     std::vector<int> image_count;
@@ -107,6 +108,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       error.insert(error.end(), shape->error.begin(), shape->error.end());
       slippability.insert(slippability.end(), shape->slippability.begin(), shape->slippability.end());
       dense_error.insert(dense_error.end(), shape->dense_error.begin(), shape->dense_error.end());
+      maps_error.insert(maps_error.end(), shape->maps_error.begin(), shape->maps_error.end());
       has_dense_image.insert(has_dense_image.end(), shape->has_dense_image.begin(), shape->has_dense_image.end());
       image_count.insert(image_count.end(), shape->image_count.begin(), shape->image_count.end());
       maps.push_back(static_cast<double>(shape->symmetry_maps));
@@ -119,6 +121,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
     }
     set.recall = summarize_recall(error, slippability, options);
     set.dense_recall = summarize_recall(dense_error, std::vector<std::uint8_t>(dense_error.size(), kNoSlippability), options);
+    set.maps_recall = summarize_recall(maps_error, std::vector<std::uint8_t>(maps_error.size(), kNoSlippability), options);
     set.coverage = coverage_figures(dense_error, has_dense_image, image_count, options.thresholds);
     set.median_symmetry_maps = median(maps);
     for (std::size_t s = 0; s < num_stages; ++s)
@@ -131,12 +134,13 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
 
 // The cells shared by the per-set and per-shape tables, from "pairs" to "symmetry maps".
 std::string comparison_cells(long pairs, long near_pairs, const SymmetryRecall& dense, const CoverageFigures& coverage,
-                             const SymmetryRecall& best, double symmetry_maps) {
+                             const SymmetryRecall& best, double symmetry_maps, const SymmetryRecall& maps) {
   std::ostringstream row;
   row << ' ' << pairs << " | " << near_pairs << " | " << fractions_cell(dense.overall) << " | "
       << cell(coverage.dense_coverage) << " | " << cell(coverage.dense_precision.back()) << " | "
       << fractions_cell(best.overall) << " | " << cell(coverage.median_k, 1) << " | " << cell(coverage.pair_coverage)
-      << " | " << cell(symmetry_maps, std::floor(symmetry_maps) == symmetry_maps ? 0 : 1) << " |";
+      << " | " << cell(symmetry_maps, std::floor(symmetry_maps) == symmetry_maps ? 0 : 1) << " | "
+      << fractions_cell(maps.overall) << " |";
   return row.str();
 }
 
@@ -158,11 +162,13 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
      << without_truth << " without ground truth.\n\n"
      << "Error of a prediction y for a ground-truth pair (x, T(x)): the geodesic distance from T(x) to y on the "
         "processed mesh, divided by sqrt(area) (Kim et al. 2011; docs/EVAL.md). Recall at t: the fraction of pairs with "
-        "error <= t, for t = " << th << ". **Dense**: y is the single image of x under symmetry map 0 (the largest "
-        "domain, `/discrete/symmetry_maps`); no image counts as not recovered. **Best of K**: the nearest of the K "
+        "error <= t, for t = " << th << ". **Dense**: y is the single image of x under symmetry map 0 (the least "
+        "distorted, `/discrete/symmetry_maps`); no image counts as not recovered. **Best of K**: the nearest of the K "
         "images reported for x's sample in `/discrete/pairs` (median K in its column). Dense coverage: pairs whose x has "
         "a dense image; dense precision: among those, the fraction within " << threshold_name(thresholds.back())
-     << "; pair coverage: pairs whose sample has any image. Set figures pool the pairs of the set's shapes.\n\n";
+     << "; pair coverage: pairs whose sample has any image. **Best of maps**: the nearest of x's images under all the "
+        "shape's symmetry maps (their number in the column before it; for truth that holds several symmetries, such as "
+        "the rotations of the octopus, one map holds one). Set figures pool the pairs of the set's shapes.\n\n";
   if (context.min_pair_distance_factor > 0)
     md << "Pairs with geodesic distance d(x, T(x)) <= " << threshold_name(context.min_pair_distance_factor)
        << " r on the processed mesh are left out (`--min-pair-distance-factor`; column \"near pairs\").\n\n";
@@ -172,13 +178,13 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
 
   const std::string last = threshold_name(thresholds.back());
   const std::string comparison_header = " pairs | near pairs left out | dense recall " + th + " | dense coverage | dense precision@" +
-                                        last + " | best-of-K recall " + th + " | median K | pair coverage | symmetry maps |";
-  const std::string comparison_rule = "---:|---:|---|---:|---:|---|---:|---:|---:|";
+                                        last + " | best-of-K recall " + th + " | median K | pair coverage | symmetry maps | best-of-maps recall " + th + " |";
+  const std::string comparison_rule = "---:|---:|---|---:|---:|---|---:|---:|---:|---|";
   md << "## Recall per set\n\n| set | shapes |" << comparison_header << "\n|---|---:|" << comparison_rule << "\n";
   for (const SetSummary& set : sets)
     md << "| " << set.name << " | " << set.evaluated << " |"
        << comparison_cells(set.recall.overall.pairs, set.near_pairs, set.dense_recall, set.coverage, set.recall,
-                           set.median_symmetry_maps)
+                           set.median_symmetry_maps, set.maps_recall)
        << "\n";
   md << "\nSymmetry maps: the median number per shape.\n";
 
@@ -221,7 +227,7 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
           coverage_figures(shape->dense_error, shape->has_dense_image, shape->image_count, thresholds);
       md << "| " << shape->shape << " | " << shape->status << " |"
          << comparison_cells(shape->recall.overall.pairs, shape->near_pairs, shape->dense_recall, coverage,
-                             shape->recall, static_cast<double>(shape->symmetry_maps))
+                             shape->recall, static_cast<double>(shape->symmetry_maps), shape->maps_recall)
          << " " << shape->recall.by_slippability[0].pairs << " | " << fractions_cell(shape->recall.by_slippability[0])
          << " | " << shape->sample_classes[0] << " / " << shape->sample_classes[1] << " / " << shape->sample_classes[2]
          << " / " << shape->sample_classes[3] << " | " << cell(shape_total_seconds(*shape), 2) << " |\n";
@@ -255,6 +261,7 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
   csv << ",dense_coverage";
   for (double t : options.thresholds) csv << ",recall_" << threshold_name(t);
   csv << ",median_k,pair_coverage";
+  for (double t : options.thresholds) csv << ",maps_recall_" << threshold_name(t);
   for (int c = 0; c < 4; ++c)
     for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
   for (int c = 0; c < 4; ++c) csv << ",pairs_slip" << c;
@@ -283,6 +290,7 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
       number(ok ? s.recall.overall.fraction[k] : NAN, 6);
     number(coverage.median_k, 1);
     number(coverage.pair_coverage, 6);
+    for (std::size_t k = 0; k < options.thresholds.size(); ++k) number(ok ? s.maps_recall.overall.fraction[k] : NAN, 6);
     for (int c = 0; c < 4; ++c)
       for (std::size_t k = 0; k < options.thresholds.size(); ++k)
         number(ok ? s.recall.by_slippability[c].fraction[k] : NAN, 6);

@@ -37,8 +37,10 @@ struct ShapeEvaluation {
   std::vector<int> image_count;            // K: distinct image samples of its source sample
   std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
+  std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
+  SymmetryRecall maps_recall;              // best of the symmetry maps (overall only)
   // One per timing_stage_names() entry; empty when the file has no such attribute.
   std::vector<std::optional<double>> stage_seconds;
   double eval_seconds = 0;  // wall time of this evaluation (reading, truth, kernel)

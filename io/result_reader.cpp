@@ -322,7 +322,8 @@ void ResultFileReader::read_symmetry_maps(ResultDiscrete& out) const {
     map.domain_vertices = info[4 * g + 3];
     if (!distortion.empty()) {
       map.distortion = distortion[g];
-      if (!(map.distortion >= 0)) fail(d::kSymmetryMapDistortion, "row " + std::to_string(g) + " is negative or NaN");
+      if (!(map.distortion >= 0) && map.distortion != -1)
+        fail(d::kSymmetryMapDistortion, "row " + std::to_string(g) + " is NaN or negative (only -1, not measured, is)");
     }
     if (map.orientation != 1 && map.orientation != -1) fail(d::kSymmetryMapInfo, "row " + std::to_string(g) + " has an orientation other than +1 or -1");
     map.image.assign(images.begin() + static_cast<std::ptrdiff_t>(g * input_vertices),

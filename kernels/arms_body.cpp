@@ -128,7 +128,12 @@ struct ArmsField : ImplicitSurface {
     double s, y, z;
     to_straight(i, q, s, y, z);
     const ArmShape& shape = arms[i];
-    const double ry = shape.half_width, rz = shape.half_height, rt = shape.cap;
+    const double bead = shape.bead_amplitude == 0.0
+                            ? 1.0
+                            : 1.0 + shape.bead_amplitude *
+                                        std::sin(2.0 * kPi * std::clamp(s - body_r, 0.0, std::max(shape.length - body_r, 0.0)) /
+                                                 shape.bead_wavelength);
+    const double ry = shape.half_width * bead, rz = shape.half_height * bead, rt = shape.cap;
     const double w = std::max(1.0 + egg * z / rz, 0.3);
     const double cap = std::max(s - shape.length, 0.0) / rt;
     const double back = std::max(-s, 0.0) / rt;
@@ -211,6 +216,8 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
     if (std::abs(a.elevation) > 0.25 * kPi) throw std::invalid_argument("arms_body: |elevation| must be <= pi/4");
     if (!(a.half_width > 0 && a.half_height > 0 && a.cap > 0 && a.length > 0))
       throw std::invalid_argument("arms_body: arm sizes must be positive");
+    if (!(std::abs(a.bead_amplitude) < 0.5) || !(a.bead_wavelength > 0))
+      throw std::invalid_argument("arms_body: |bead_amplitude| must be < 0.5 and bead_wavelength > 0");
     if (a.bend != 0 && !(a.length > field.s_mid + 0.5 * field.rho * std::abs(a.bend)))
       throw std::invalid_argument("arms_body: a bent arm must reach beyond its bend");
   }
@@ -235,7 +242,9 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
   std::mt19937_64 rng(seed);
   // Marching grid: 0.06, or finer where an arm is thin (3 cells across its narrowest part).
   double thinnest = INFINITY;
-  for (const ArmShape& a : arms) thinnest = std::min({thinnest, 0.65 * a.half_width, a.half_height});
+  for (const ArmShape& a : arms)
+    thinnest = std::min({thinnest, 0.65 * a.half_width * (1 - std::abs(a.bead_amplitude)),
+                         a.half_height * (1 - std::abs(a.bead_amplitude))});
   const double h = std::min(0.06, thinnest / 3.0);
   Vec3 jitter;
   for (int k = 0; k < 3; ++k) jitter[k] = (uniform01(rng) - 0.5) * h;
@@ -278,7 +287,8 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
     rigid = std::min(rigid, field.axis_length(i) - start);
   }
   for (const ArmShape& a : arms)
-    if (a.half_width != arms[0].half_width || a.half_height != arms[0].half_height || a.cap != arms[0].cap)
+    if (a.half_width != arms[0].half_width || a.half_height != arms[0].half_height || a.cap != arms[0].cap ||
+        a.bead_amplitude != arms[0].bead_amplitude || a.bead_wavelength != arms[0].bead_wavelength)
       rigid = 0;  // the arms differ: no part of them is a copy of another
   out.arm_tip_rigid_length = std::max(rigid, 0.0);
   return out;
@@ -287,6 +297,7 @@ ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_
 ArmsBody arms_body_dihedral(std::uint64_t seed, int target_vertices) {
   ArmsBodyDesign design;
   design.arms = identical_arms(5, {});
+  for (ArmShape& arm : design.arms) arm.bead_amplitude = 0.3;
   design.body_ripple = 0.15;
   design.body_lobes = 5;
   return arms_body(design, seed, target_vertices);

@@ -45,6 +45,12 @@ struct ArmShape {
   double length = 3.2;        // axis length from the body centre to the start of the tip cap
   double cap = 0.3;           // length of the ellipsoidal tip cap
   double bend = 0.0;          // bend about the sideways axis (radians, |bend| <= pi/2, as above)
+  // Beads: from the body's equatorial radius to the tip cap the cross-section is scaled by
+  // 1 + bead_amplitude sin(2 pi (s - body radius) / bead_wavelength) (|amplitude| < 0.5). With
+  // 0 the arm is a generalized cylinder, intrinsically flat, so its disks slide along it; beads
+  // give it Gaussian curvature, and its disks map only onto the same place of another arm.
+  double bead_amplitude = 0.0;
+  double bead_wavelength = 0.55;
 };
 
 // The same construction with every arm its own shape, on a body of any size whose lower
@@ -63,8 +69,10 @@ struct ArmsBodyDesign {
 };
 
 // The 5-arm body (arms_body(5)) on a body rippled with 5 lobes of amplitude 0.15 between the
-// arms: its isometry group is the dihedral group D5 (rotations by 2 pi k / 5 about z, and the
-// 5 mirrors through the vertical planes at azimuths pi k / 5), with no continuous part.
+// arms, each arm beaded (amplitude 0.3, wavelength 0.55: four beads between the body and the
+// tip cap): its isometry group is the dihedral group D5 (rotations by 2 pi k / 5 about z, and
+// the 5 mirrors through the vertical planes at azimuths pi k / 5), with no continuous part and
+// no intrinsically flat part for a disk to slide on.
 ArmsBody arms_body_dihedral(std::uint64_t seed = 1, int target_vertices = 6000);
 ArmsBody arms_body(const ArmsBodyDesign& design, std::uint64_t seed, int target_vertices);
 

@@ -66,7 +66,8 @@ TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine]
       "slippage_slide_length", "seed_threshold_factor", "slippage_eigenvalues", "epsilon_factor", "candidate_spacing_fraction", "max_candidates",
       "target_spacing_fraction", "wks_tolerance", "best_matches", "context_rings", "wks_max_energy_factor",
       "alignments_per_pair", "growth_radius_factor", "max_region", "seeds_per_wave", "coverage_spacings",
-      "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "symmetry_map_extensions", "symmetry_map_min_domain", "sfe_sigma",
+      "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "symmetry_map_extensions", "symmetry_map_min_domain",
+      "symmetry_map_max_distortion", "sfe_sigma",
       "sfe_dimensions"};
   std::vector<std::string> keys;
   std::set<const void*> seen;

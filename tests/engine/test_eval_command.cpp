@@ -130,13 +130,15 @@ void add_mirror_maps(const fs::path& results, const TriangleMesh& input) {
     Eigen::RowVector3d mirror = input.vertices.row(u);
     mirror.x() = -mirror.x();
     const int image = nearest_vertex(input.vertices, mirror);
+    // Map 0 on the half y > 0, map 1 on the other half: only together do they cover the mesh.
     for (int g = 0; g < 2; ++g)
-      if (input.vertices(u, 1) > 0.5 * g) images[static_cast<std::size_t>(g) * n + u] = image, ++info[4 * g + 3];
+      if ((input.vertices(u, 1) > 0) == (g == 0)) images[static_cast<std::size_t>(g) * n + u] = image, ++info[4 * g + 3];
   }
   Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
   edit.write_dataset(result_schema::discrete::kSymmetryMaps, images, static_cast<std::size_t>(n));
   edit.write_dataset(result_schema::discrete::kSymmetryMapInfo, info, 4);
   edit.write_dataset(result_schema::discrete::kSymmetryMapMembers, std::vector<std::int32_t>{}, 3);
+  edit.write_dataset(result_schema::discrete::kSymmetryMapDistortion, std::vector<double>{0.0, 0.0}, 1);
   edit.close();
 }
 
@@ -306,6 +308,12 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(coverage > 0.3);
     CHECK(coverage < 0.7);
     CHECK(std::stod(row.at("dense_precision_0.05")) > 0.95);
+    // Best of maps: map 1 holds the other half, so the two together recover almost every pair.
+    for (int k = 0; k < 3; ++k) {
+      const double maps_recall = std::stod(row.at(std::string("maps_recall_") + thresholds[k]));
+      CHECK(maps_recall >= std::stod(row.at(std::string("dense_recall_") + thresholds[k])));
+      CHECK(maps_recall > 0.9);
+    }
     // Best of K is at least the single nearest mirror sample: every sample has its pair.
     CHECK(std::stod(row.at("pair_coverage")) > 0.9);
     CHECK(std::stod(row.at("median_k")) >= 1.0);

@@ -134,7 +134,7 @@ inline std::map<std::string, Expect> builtin_expectations() {
       {"bumpy-sphere", {true, 2, -1, 12000}},
       {"arms", {true, 2, -1, 6000}},
       {"arms-bent", {true, 2, -1, 6000}},
-      {"arms-dihedral", {true, 2, -1, 6000}},
+      {"arms-dihedral", {true, 2, -1, 12000}},
       {"tripod", {true, 2, -1, 6000}},
       {"tripod-distinct", {true, 2, -1, 6000}},
   };
