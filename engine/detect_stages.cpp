@@ -211,8 +211,8 @@ void choose_next_wave(ShapeState& shape) {
 // members of the merged maps that most kept maps support come first (a true symmetry is found
 // from many seeds, a drift on a smooth part from one), largest member first; a candidate that
 // agrees with a map regrown before (the join test of assembly, partial_map_agrees) is skipped,
-// since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the choice does
-// not depend on the thread count. The regrown maps only shape the symmetry maps: the pairs of
+// since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the
+// choice does not depend on the thread count. The regrown maps only shape the symmetry maps: the pairs of
 // /discrete/pairs stay those of the search.
 void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
@@ -278,16 +278,12 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   }
   shape.symmetry_maps_regrown = static_cast<long long>(extended.size());
 
+  // The regrown maps first, then every kept map; view_map: the map id (row of /discrete/maps).
   std::vector<PartialMapView> views;
-  std::vector<int> view_map;  // the map id (row of /discrete/maps) of each view
-  for (std::size_t k = 0; k < extended.size(); ++k) {
-    views.push_back({extended[k].seed.orientation, &extended[k].region, &extended[k].image});
-    view_map.push_back(extended_map[k]);
-  }
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    views.push_back({kept[i]->seed.orientation, &kept[i]->region, &kept[i]->image});
-    view_map.push_back(static_cast<int>(i));
-  }
+  std::vector<int> view_map = extended_map;
+  for (const GrownRegion& grown : extended) views.push_back({grown.seed.orientation, &grown.region, &grown.image});
+  views.insert(views.end(), kept_views.begin(), kept_views.end());
+  for (std::size_t i = 0; i < kept.size(); ++i) view_map.push_back(static_cast<int>(i));
   std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, map_options);
   measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, map_options);
   if (maps.empty()) return;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <map>
 
@@ -38,9 +37,9 @@ struct LoadedResults {
   std::vector<int> image_count;  // S: distinct image samples of each sample
   bool has_discrete = false;
   long discrete_pairs = 0;
-  long symmetry_maps = 0;
-  std::vector<int> dense_image;  // V_input: image input vertex under symmetry map 0, -1; empty without maps
-  std::vector<std::vector<int>> map_images;  // G x V_input: the same under every symmetry map
+  // G x V_input: the image input vertex of each input vertex under symmetry map g, -1 outside
+  // its domain; row 0 is the dense map. Empty without maps.
+  std::vector<std::vector<int>> map_images;
   double radius = 0;             // r (mesh units)
   std::vector<std::optional<double>> stage_seconds;
 };
@@ -63,8 +62,6 @@ LoadedResults load_results(const std::string& path) {
     for (Eigen::Index r = 0; r < pairs.rows(); ++r)
       loaded.sample_images[static_cast<std::size_t>(pairs(r, 0))].push_back(static_cast<int>(pairs(r, 1)));
     const ResultDiscrete& discrete = file.discrete();
-    loaded.symmetry_maps = static_cast<long>(discrete.symmetry_maps.size());
-    if (!discrete.symmetry_maps.empty()) loaded.dense_image = discrete.symmetry_maps.front().image;
     for (const SymmetryMapRecord& map : discrete.symmetry_maps) loaded.map_images.push_back(map.image);
   }
   loaded.image_count = sample_image_counts(file, static_cast<int>(num_samples));
@@ -126,7 +123,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   std::vector<int> prediction(pairs.size(), -1);
   shape.has_dense_image.assign(pairs.size(), 0);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const int image = loaded.dense_image.empty() ? -1 : loaded.dense_image[input_pairs[i][0]];
+    const int image = loaded.map_images.empty() ? -1 : loaded.map_images.front()[input_pairs[i][0]];
     if (image < 0) continue;
     prediction[i] = loaded.nearest_processed_vertex[image];
     shape.has_dense_image[i] = 1;
@@ -134,8 +131,10 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   const PredictionEvaluationResult dense = evaluate_predictions(mesh, pairs, prediction, options);
   // Best of the G symmetry maps: the nearest of x's images under all of them (for shapes whose
   // truth holds several symmetries, such as the rotations of the octopus, one map holds one).
-  shape.maps_error.assign(pairs.size(), std::numeric_limits<double>::infinity());
-  for (const std::vector<int>& images : loaded.map_images) {
+  // Map 0's errors are the dense ones.
+  shape.maps_error = dense.error;
+  for (std::size_t g = 1; g < loaded.map_images.size(); ++g) {
+    const std::vector<int>& images = loaded.map_images[g];
     std::vector<int> map_prediction(pairs.size(), -1);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const int image = images[input_pairs[i][0]];
@@ -154,7 +153,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.vertices = loaded.mesh.num_vertices();
   shape.samples = static_cast<long>(loaded.sample_vertex.size());
   shape.discrete_pairs = loaded.discrete_pairs;
-  shape.symmetry_maps = loaded.symmetry_maps;
+  shape.symmetry_maps = static_cast<long>(loaded.map_images.size());
   shape.fixed_points = truth.fixed_points;
   shape.truth_pairs_total = static_cast<long>(n);
   for (std::uint8_t t : loaded.slippability) ++shape.sample_classes[t];

@@ -83,7 +83,7 @@ constexpr const char* kPairs = "/discrete/pairs";
 constexpr const char* kSymmetryMaps = "/discrete/symmetry_maps";              // G x V_input int32
 constexpr const char* kSymmetryMapInfo = "/discrete/symmetry_map_info";       // G x 4 int32
 constexpr const char* kSymmetryMapMembers = "/discrete/symmetry_map_members"; // K x 3 int32
-constexpr const char* kSymmetryMapDistortion = "/discrete/symmetry_map_distortion"; // G float64
+constexpr const char* kSymmetryMapDistortion = "/discrete/symmetry_map_distortion"; // G x 1 float64
 constexpr const char* kEpsilon = "epsilon";  // attribute; the int64 counts are attributes too
 // Attribute: the slippage tolerance the discrete stage's seeds are non-slippable at (written
 // by detect, kept by `rsym reclassify`).

@@ -93,9 +93,9 @@ bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, c
 // (sample_vertex: the S sample vertices the maps' sample indices refer to), removes the maps
 // whose distortion exceeds options.max_distortion (when > 0) and orders the rest least
 // distorted first (ties keep their order): the first is the map nearest an isometry of the
-// whole surface, whatever its domain. Landmarks are
-// samples, so a map's landmark images f(l) are samples too; pairs whose d(f(l), f(y)) is not
-// reached (another component) count as distorted by +inf. Runs the maps in parallel; the result
+// whole surface, whatever its domain. Landmarks are samples, so a map's landmark images f(l)
+// are samples too; pairs whose d(f(l), f(y)) is not reached (another component) count as
+// distorted by +inf. Runs the maps in parallel; the result
 // does not depend on the thread count. Throws std::invalid_argument on a bad option.
 void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                      std::vector<SymmetryMap>& maps, const SymmetryMapOptions& options);
