@@ -142,6 +142,10 @@ std::vector<Field> make_table() {
            "a symmetry map is kept when the median of |d(l, y) - d(f(l), f(y))| over far pairs is at most this "
            "many r (0 = keep all)",
            0.0, 100.0, &P::symmetry_map_max_distortion),
+      integer("symmetry_map_landmarks", "--symmetry-map-landmarks", kGrowing,
+              "one more symmetry map from the partial maps' mutually consistent correspondences and this many "
+              "geodesic-distance landmarks (0 = none)",
+              0, 1000, &P::symmetry_map_landmarks),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "sigma of C~ = exp(-(S / (sigma diam))^2) (Section 4.2)", 1e-6,
            100.0, &P::sfe_sigma),
       integer("sfe_dimensions", "--sfe-dimensions", kEmbedding, "eigenpairs of the symmetry-factored embedding", 1,

@@ -67,6 +67,8 @@ struct DetectParameters {
                                    // fraction of the samples (kernels/symmetry_maps.h)
   double symmetry_map_max_distortion = 0.5;  // and is kept when its median whole-surface distortion
                                    // is at most this many r (0: every map; kernels/symmetry_maps.h)
+  int symmetry_map_landmarks = 24;  // landmarks of the consensus map (kernels/landmark_symmetry_map.h);
+                                    // 0: no consensus map
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

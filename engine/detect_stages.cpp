@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <numeric>
+#include <optional>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +16,7 @@
 #include "io/mesh_reader.h"
 #include "io/sha256.h"
 #include "kernels/candidate_selection.h"
+#include "kernels/landmark_symmetry_map.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/seed_order.h"
@@ -201,6 +204,53 @@ void choose_next_wave(ShapeState& shape) {
   }
 }
 
+namespace {
+
+// The consensus map of the kept maps' correspondences (kernels/landmark_symmetry_map.h), as a
+// symmetry map whose members are the kept maps that proposed its consensus landmarks (view
+// ids: the kept maps follow the `first_kept_view` regrown ones). Two sets of correspondences:
+// the kept maps' seeds, largest region first, and entries (x, f(x)) spread evenly over every
+// kept map of each orientation. Nothing when the map's domain is below symmetry_map_min_domain.
+std::optional<SymmetryMap> consensus_symmetry_map(const ShapeState& shape, const std::vector<const GrownMap*>& kept,
+                                                  int first_kept_view) {
+  const DetectParameters& p = shape.job.parameters;
+  if (p.symmetry_map_landmarks <= 0 || kept.empty()) return std::nullopt;
+  const LandmarkSymmetryMapOptions options = landmark_symmetry_map_options(p);
+  std::vector<int> by_size(kept.size());
+  std::iota(by_size.begin(), by_size.end(), 0);
+  std::stable_sort(by_size.begin(), by_size.end(),
+                   [&](int a, int b) { return kept[static_cast<std::size_t>(a)]->region.size() > kept[static_cast<std::size_t>(b)]->region.size(); });
+  std::vector<SampleCorrespondence> seeds, entries;
+  for (const int m : by_size) {
+    const RegionGrowingSeed& seed = kept[static_cast<std::size_t>(m)]->seed;
+    seeds.push_back({seed.source, seed.target, seed.orientation, m});
+  }
+  for (const int orientation : {-1, 1}) {
+    std::size_t total = 0;
+    for (const GrownMap* map : kept)
+      if ((map->seed.orientation >= 0 ? 1 : -1) == orientation) total += map->region.size();
+    const std::size_t stride = std::max<std::size_t>(1, total / static_cast<std::size_t>(options.max_candidates));
+    std::size_t index = 0;
+    for (std::size_t m = 0; m < kept.size(); ++m) {
+      if ((kept[m]->seed.orientation >= 0 ? 1 : -1) != orientation) continue;
+      for (std::size_t i = 0; i < kept[m]->region.size(); ++i, ++index)
+        if (index % stride == 0) entries.push_back({kept[m]->region[i], kept[m]->image[i], orientation, static_cast<int>(m)});
+    }
+  }
+  const std::optional<LandmarkSymmetryMap> consensus =
+      landmark_symmetry_map(*shape.halfedge, shape.samples.sample_vertex, {seeds, entries}, options);
+  if (!consensus || consensus->domain_size < p.symmetry_map_min_domain * static_cast<double>(consensus->image.size()))
+    return std::nullopt;
+  SymmetryMap map;
+  map.orientation = consensus->orientation;
+  map.image = consensus->image;
+  map.domain_size = consensus->domain_size;
+  for (const int m : consensus->members) map.members.push_back({first_kept_view + m, 1});
+  return map;
+}
+
+}  // namespace
+
 // The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
 // input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
 // edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
@@ -212,8 +262,10 @@ void choose_next_wave(ShapeState& shape) {
 // from many seeds, a drift on a smooth part from one), largest member first; a candidate that
 // agrees with a map regrown before (the join test of assembly, partial_map_agrees) is skipped,
 // since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the
-// choice does not depend on the thread count. The regrown maps only shape the symmetry maps: the pairs of
-// /discrete/pairs stay those of the search.
+// choice does not depend on the thread count. The consensus map (above) joins the assembled
+// maps before all are measured, filtered and ordered by their whole-surface distortion. The
+// regrown maps only shape the symmetry maps: the pairs of /discrete/pairs stay those of the
+// search.
 void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
   std::vector<const GrownMap*> kept;
@@ -285,6 +337,8 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   views.insert(views.end(), kept_views.begin(), kept_views.end());
   for (std::size_t i = 0; i < kept.size(); ++i) view_map.push_back(static_cast<int>(i));
   std::vector<SymmetryMap> maps = assemble_symmetry_maps(shape.table, views, map_options);
+  if (std::optional<SymmetryMap> consensus = consensus_symmetry_map(shape, kept, static_cast<int>(extended.size())))
+    maps.push_back(std::move(*consensus));
   measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, map_options);
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);

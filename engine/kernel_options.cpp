@@ -72,6 +72,13 @@ SymmetryMapOptions symmetry_map_options(const DetectParameters& p) {
   return options;
 }
 
+LandmarkSymmetryMapOptions landmark_symmetry_map_options(const DetectParameters& p) {
+  LandmarkSymmetryMapOptions options;
+  options.radius = p.radius();
+  options.landmarks = p.symmetry_map_landmarks;
+  return options;
+}
+
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples) {
   SymmetryFactoredEmbeddingOptions options;
   options.sigma = p.sfe_sigma;

@@ -9,6 +9,7 @@
 #include "kernels/candidate_selection.h"
 #include "kernels/discrete_candidates.h"
 #include "kernels/isometric_region_growing.h"
+#include "kernels/landmark_symmetry_map.h"
 #include "kernels/poisson_sampling.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/symmetry_maps.h"
@@ -47,6 +48,7 @@ SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spac
 // differ by the growth's placement error, several epsilon far from their seeds); a map is
 // reported when it covers symmetry_map_min_domain of the samples.
 SymmetryMapOptions symmetry_map_options(const DetectParameters& p);
+LandmarkSymmetryMapOptions landmark_symmetry_map_options(const DetectParameters& p);
 
 // sigma and diam = 2 R; sfe_dimensions eigenpairs, at most num_samples (the rows of C~).
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples);

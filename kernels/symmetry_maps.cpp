@@ -213,7 +213,10 @@ void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector
       local.solve(sample_vertex[static_cast<std::size_t>(fl)], unlimited);
       for (int y = 0; y < num_samples; ++y) {
         const int fy = map.image[static_cast<std::size_t>(y)];
-        if (fy < 0) continue;
+        if (fy < 0) {  // outside the domain: as far from an isometry of the whole surface as can be
+          stretch.push_back(unlimited);
+          continue;
+        }
         const double d_source = from_order[k][static_cast<std::size_t>(y)];
         const double d_image = local.distance(sample_vertex[static_cast<std::size_t>(fy)]);
         stretch.push_back(std::isfinite(d_source) && std::isfinite(d_image) ? std::abs(d_source - d_image) : unlimited);

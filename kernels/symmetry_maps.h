@@ -24,9 +24,10 @@
 // Growth checks only pairs within R_t, so a chain of partial maps across a smooth part can
 // drift while every local pair keeps Eq. 2 and still cover most of the surface. A symmetry of
 // the whole surface preserves every geodesic distance, so measure_symmetry_map_distortion
-// compares far pairs too: for landmark samples l of the domain and every domain sample y,
-// |d(l, y) - d(f(l), f(y))| with whole-surface geodesics, and keeps the maps whose median
-// stays within `max_distortion`.
+// compares far pairs too: for landmark samples l of the domain and every sample y,
+// |d(l, y) - d(f(l), f(y))| with whole-surface geodesics (+inf where y has no image: the map
+// is meant for the whole surface, so a smaller domain ranks it lower), and keeps the maps
+// whose median stays within `max_distortion`.
 #pragma once
 
 #include <vector>
@@ -70,8 +71,8 @@ struct SymmetryMap {
   std::vector<int> image;  // S: the image sample of each sample, -1 outside the domain
   int domain_size = 0;     // samples with an image
   std::vector<SymmetryMapMember> members;  // in the order they joined
-  // Median over (landmark l, domain sample y) of |d(l, y) - d(f(l), f(y))| (mesh units), set by
-  // measure_symmetry_map_distortion; -1 before.
+  // Median over (landmark l, sample y) of |d(l, y) - d(f(l), f(y))| (mesh units; +inf where y
+  // has no image), set by measure_symmetry_map_distortion; -1 before.
   double distortion = -1;
 };
 
@@ -93,10 +94,9 @@ bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, c
 // (sample_vertex: the S sample vertices the maps' sample indices refer to), removes the maps
 // whose distortion exceeds options.max_distortion (when > 0) and orders the rest least
 // distorted first (ties keep their order): the first is the map nearest an isometry of the
-// whole surface, whatever its domain. Landmarks are samples, so a map's landmark images f(l)
-// are samples too; pairs whose d(f(l), f(y)) is not reached (another component) count as
-// distorted by +inf. Runs the maps in parallel; the result
-// does not depend on the thread count. Throws std::invalid_argument on a bad option.
+// whole surface. Landmarks are samples, so a map's landmark images f(l) are samples too;
+// pairs whose d(f(l), f(y)) is not reached (another component) count as distorted by +inf.
+// Runs the maps in parallel; the result does not depend on the thread count. Throws std::invalid_argument on a bad option.
 void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                      std::vector<SymmetryMap>& maps, const SymmetryMapOptions& options);
 

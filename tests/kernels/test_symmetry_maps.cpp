@@ -2,6 +2,7 @@
 // whose symmetries are known exactly: rotations x -> x + k and mirrors x -> k - x (mod N).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -200,27 +201,29 @@ TEST_CASE("measure_symmetry_map_distortion keeps the isometries of an ellipsoid"
   mirror.orientation = -1;
   mirror.image = vertex_map(triangles, mirror_x);
   turn.image = vertex_map(triangles, quarter_turn);
-  half = mirror;  // the mirror on the half x > 0 only: still an isometry where it is defined
+  half = mirror;  // the mirror on x > 0.3 only: an isometry of less than half the surface
   for (int v = 0; v < triangles.num_vertices(); ++v)
-    if (triangles.vertices(v, 0) < 0) half.image[static_cast<std::size_t>(v)] = -1;
+    if (triangles.vertices(v, 0) <= 0.3) half.image[static_cast<std::size_t>(v)] = -1;
   std::vector<rsym::SymmetryMap> maps{turn, half, mirror};
   rsym::SymmetryMapOptions options;
   options.agreement_distance = 0.1;
   rsym::measure_symmetry_map_distortion(mesh, sample_vertex, maps, options);
   REQUIRE(maps.size() == 3);
-  // Least distorted first; the quarter turn moves far pairs by a sizeable part of the axes.
+  // Least distorted first; the quarter turn moves far pairs by a sizeable part of the axes, and
+  // the partial mirror leaves most of the surface unmapped, which counts as distorted.
+  CHECK(maps[0].orientation == -1);
+  CHECK(maps[0].image == mirror.image);
   CHECK(maps[0].distortion < 0.03);
-  CHECK(maps[1].distortion < 0.03);
-  CHECK(maps[2].orientation == 1);
-  CHECK(maps[2].distortion > 0.06);
-  CHECK(maps[2].distortion > 3 * maps[1].distortion);
+  CHECK(maps[1].orientation == 1);
+  CHECK(maps[1].distortion > 0.06);
+  CHECK(maps[1].distortion > 3 * maps[0].distortion);
+  CHECK(maps[2].image == half.image);
+  CHECK(std::isinf(maps[2].distortion));
   options.max_distortion = 0.05;
   std::vector<rsym::SymmetryMap> kept{turn, half, mirror};
   rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options);
-  REQUIRE(kept.size() == 2);
-  CHECK(kept[0].orientation == -1);
-  CHECK(kept[1].orientation == -1);
-  CHECK(kept[0].distortion <= kept[1].distortion);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].image == mirror.image);
   // Bad options and a map that is not one image per sample.
   options.max_distortion = -1;
   CHECK_THROWS_AS(rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options), std::invalid_argument);
