@@ -225,14 +225,15 @@ std::optional<SymmetryMap> consensus_symmetry_map(const ShapeState& shape, const
     const RegionGrowingSeed& seed = kept[static_cast<std::size_t>(m)]->seed;
     seeds.push_back({seed.source, seed.target, seed.orientation, m});
   }
+  const auto orientation_of = [](const GrownMap* map) { return map->seed.orientation >= 0 ? 1 : -1; };
   for (const int orientation : {-1, 1}) {
     std::size_t total = 0;
     for (const GrownMap* map : kept)
-      if ((map->seed.orientation >= 0 ? 1 : -1) == orientation) total += map->region.size();
+      if (orientation_of(map) == orientation) total += map->region.size();
     const std::size_t stride = std::max<std::size_t>(1, total / static_cast<std::size_t>(options.max_candidates));
     std::size_t index = 0;
     for (std::size_t m = 0; m < kept.size(); ++m) {
-      if ((kept[m]->seed.orientation >= 0 ? 1 : -1) != orientation) continue;
+      if (orientation_of(kept[m]) != orientation) continue;
       for (std::size_t i = 0; i < kept[m]->region.size(); ++i, ++index)
         if (index % stride == 0) entries.push_back({kept[m]->region[i], kept[m]->image[i], orientation, static_cast<int>(m)});
     }

@@ -279,7 +279,6 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
   LandmarkSymmetryMap result;
   result.orientation = best->orientation;
   result.members = best->members;
-  result.median_residual = median_of(residual);
   result.image.assign(static_cast<std::size_t>(num_samples), -1);
   for (int x = 0; x < num_samples; ++x)
     if (residual[static_cast<std::size_t>(x)] <= options.max_residual * r) {

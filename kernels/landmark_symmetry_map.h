@@ -63,7 +63,6 @@ struct LandmarkSymmetryMap {
   int orientation = 1;
   std::vector<int> image;          // S: image sample of each sample, -1 outside the domain
   int domain_size = 0;
-  double median_residual = 0;      // over all samples (mesh units)
   std::vector<int> members;        // distinct `map` ids of the consensus correspondences
 };
 

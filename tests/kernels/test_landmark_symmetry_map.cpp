@@ -18,6 +18,13 @@ int nearest_vertex(const rsym::TriangleMesh& mesh, const Eigen::Vector3d& p) {
   return best;
 }
 
+// Every vertex is a sample.
+std::vector<int> every_vertex(int n) {
+  std::vector<int> sample_vertex(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) sample_vertex[static_cast<std::size_t>(v)] = v;
+  return sample_vertex;
+}
+
 Eigen::Vector3d mirror_x(const Eigen::Vector3d& p) { return {-p.x(), p.y(), p.z()}; }
 
 }  // namespace
@@ -26,8 +33,7 @@ TEST_CASE("landmark_symmetry_map recovers the proposed mirror of an ellipsoid am
   const rsym::TriangleMesh triangles = rsym::ellipsoid(1.2, 0.9, 0.6, 1200);
   const rsym::HalfedgeMesh mesh(triangles);
   const int n = triangles.num_vertices();
-  std::vector<int> sample_vertex(static_cast<std::size_t>(n));
-  for (int v = 0; v < n; ++v) sample_vertex[static_cast<std::size_t>(v)] = v;
+  const std::vector<int> sample_vertex = every_vertex(n);
   // Proposals as partial maps give them: the x mirror on 40 vertices away from its plane, and
   // as many wrong ones of either orientation, interleaved.
   std::vector<rsym::SampleCorrespondence> proposals;
@@ -63,8 +69,7 @@ TEST_CASE("landmark_symmetry_map gives nothing for the identity or too few propo
   const rsym::TriangleMesh triangles = rsym::ellipsoid(1.2, 0.9, 0.6, 600);
   const rsym::HalfedgeMesh mesh(triangles);
   const int n = triangles.num_vertices();
-  std::vector<int> sample_vertex(static_cast<std::size_t>(n));
-  for (int v = 0; v < n; ++v) sample_vertex[static_cast<std::size_t>(v)] = v;
+  const std::vector<int> sample_vertex = every_vertex(n);
   rsym::LandmarkSymmetryMapOptions options;
   options.radius = 0.2;
   // Every vertex onto itself fits every distance but moves nothing.
