@@ -31,8 +31,12 @@ void print_summary(const ShapeState& shape) {
               shape.prepared.remesh_edge_length_used > 0 ? " (remeshed)" : "");
   std::printf("  scales     R = %.4f, r = %.4f, s = %.4f, R_t = %.4f (area %.0f)\n",
               p.intrinsic_radius(), p.radius(), p.spacing(), p.table_radius(), p.target_area);
-  std::printf("  samples    %zu%s\n", samples,
-              shape.samples.every_vertex_is_sample ? " (every vertex: mesh coarser than s)" : "");
+  if (static_cast<int>(samples) < shape.samples_at_spacing)
+    std::printf("  samples    %zu kept of %d, %.4f apart (--max-samples %d; the slippage disks use all %d)\n",
+                samples, shape.samples_at_spacing, shape.samples.spacing, p.max_samples, shape.samples_at_spacing);
+  else
+    std::printf("  samples    %zu%s\n", samples,
+                shape.samples.every_vertex_is_sample ? " (every vertex: mesh coarser than s)" : "");
   std::printf("  geodesics  %lld table entries, %.1f per sample\n", shape.table_entries,
               samples ? double(shape.table_entries) / samples : 0.0);
   std::array<long, 4> classes{};

@@ -147,7 +147,10 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
                                  shape.samples.sample_of_vertex, job.block, shape.table);
           shape.rows_done += job.end - job.begin;
         });
-        std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block, nullptr});
+        // Rows stream to the file as they are done, unless a sample cap keeps a subset: the file
+        // then gets the restricted table, written whole with the first later message.
+        if (shape.samples.kept.empty())
+          std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block, nullptr});
         if (--shape.blocks_remaining == 0) {  // the shape's last block: tables complete
           run_job(shape, kStageGeodesics, interrupted, [&] { shape.table.link_reverse_directions(); });
           shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
@@ -161,7 +164,9 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         int num_samples = 0;
         run_stage(*shape, kStageSlippage, interrupted, [&] {
           const DetectParameters& p = shape->job.parameters;
-          num_samples = static_cast<int>(shape->samples.sample_vertex.size());
+          // The disks of the kept samples only, measured on the rows of every sample at s.
+          const std::vector<int>& kept = shape->samples.kept;
+          num_samples = static_cast<int>(kept.empty() ? shape->samples.sample_vertex.size() : kept.size());
           const SlippageOptions slippage = slippage_options(p);
           shape->slippage = empty_slippage_result(num_samples, slippage);
           shape->slippage_solvers =
@@ -177,8 +182,12 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
       graph, flow::unlimited, [&](const SampleBlock& job, DiskBlockStage::output_ports_type& out) {
         ShapeState& shape = *job.shape;
         run_job(shape, kStageSlippage, interrupted, [&] {
-          analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, job.begin, job.end,
-                                   shape.slippage);
+          if (shape.samples.kept.empty())
+            analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, job.begin, job.end,
+                                     shape.slippage);
+          else
+            analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, shape.samples.kept, job.begin,
+                                     job.end, shape.slippage);
           shape.progress.disks_done += job.end - job.begin;
         });
         if (--shape.slippage_blocks_remaining == 0) {  // the shape's last disk block

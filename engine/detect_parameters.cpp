@@ -67,6 +67,10 @@ std::vector<Field> make_table() {
       real("table_radius_factor", "--table-radius-factor", kScales, "geodesic table radius R_t as a multiple of r",
            0.1, 10.0, &P::table_radius_factor),
       unsigned_integer("seed", "--seed", kScales, "seed of the Poisson-disk sampling", &P::seed),
+      integer("max_samples", "--max-samples", kScales,
+              "keep at most this many samples for the discrete stage and the file, a Poisson-disk subset of those "
+              "at s, whose slippage disks still use every sample (0 = keep all)", 0, 100000000,
+              &P::max_samples),
       real("remesh_edge_length", "--remesh-edge-length", kMesh,
            "isotropic remeshing to this edge length (area-100 units; 0 = off)", 0.0, 100.0, &P::remesh_edge_length),
       integer("max_faces", "--max-faces", kMesh, "cap on the remeshed face count", 100, 100000000, &P::max_faces),

@@ -17,6 +17,11 @@ struct DetectParameters {
   double spacing_fraction = 0.1;   // s = spacing_fraction * r (Section 5.1: s = 0.1 r)
   double table_radius_factor = 2;  // R_t = factor * r: 2 r, the diameter of an r-disk
   std::uint64_t seed = 1;          // Poisson-disk visiting order
+  int max_samples = 0;             // > 0: a Poisson-disk subset of at most this many samples
+                                   // is kept for the discrete stage and the file (their
+                                   // slippage disks keep the density of s). Off by default: it
+                                   // halves Watertight's time at a small cost in recall, uneven
+                                   // over the classes (docs/DISCRETE.md, "A cap on the samples")
   double remesh_edge_length = 0;   // 0: keep the input triangles (area-100 units otherwise)
   int max_faces = 400000;          // cap on the remeshed face count
   int rows_per_block = 256;        // geodesic rows / disks per parallel block (memory / latency)

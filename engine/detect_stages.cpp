@@ -107,23 +107,41 @@ void prepare_mesh_stage(ShapeState& shape, const DetectGraphOptions& options) {
 void sample_vertices_stage(ShapeState& shape, const DetectGraphOptions& options) {
   const DetectParameters& p = shape.job.parameters;
   shape.samples = poisson_disk_sample_vertices(*shape.halfedge, poisson_sampling_options(p));
+  shape.samples_at_spacing = static_cast<int>(shape.samples.sample_vertex.size());
   if (shape.samples.every_vertex_is_sample) {
     char message[256];
     std::snprintf(message, sizeof message,
                   "the mesh is coarser than the sample spacing s = %.4g (mean edge length %.4g): "
                   "every vertex is a sample",
-                  p.spacing(), shape.halfedge->mean_edge_length());
+                  shape.samples.spacing, shape.halfedge->mean_edge_length());
     warn(shape, options, shape.job.input + ": " + message);
   }
 }
 
-// Section 3.3: the epsilon of the discrete stage from the samples' actual spacing, the threshold
-// in force for it, and the class of every sample.
+namespace {
+
+// Under --max-samples: the samples and the table become the kept ones (the file's, and the
+// discrete stage's); their slippage rows are already the kept samples' disks.
+void keep_capped_samples(ShapeState& shape) {
+  if (shape.samples.kept.empty()) return;
+  shape.table = restrict_geodesic_table(shape.table, shape.samples.kept, shape.job.parameters.rows_per_block);
+  shape.num_blocks = shape.table.num_blocks();
+  shape.samples = kept_samples(shape.samples);
+}
+
+}  // namespace
+
+// Section 3.3: the threshold in force, the class of every sample, and the epsilon of the
+// discrete stage from the samples' actual spacing. Under a sample cap the stretch rule's
+// epsilon is that of the density the disks were measured at (every sample at s: the spectra's
+// discretization floor follows it), and the discrete stage's that of the kept samples (region
+// growth needs 1-2 of their spacings); without one the two are the same epsilon.
 void classify_slippage_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
+  shape.slippage_threshold = p.slippage_threshold_in_force(p.epsilon_factor * effective_sample_spacing(shape.table));
+  keep_capped_samples(shape);
   shape.sample_spacing = effective_sample_spacing(shape.table);
   shape.epsilon = p.epsilon_factor * shape.sample_spacing;
-  shape.slippage_threshold = p.slippage_threshold_in_force(shape.epsilon);
   shape.slippability = classify_slippability(shape.slippage.eigenvalues, shape.slippage_threshold);
 }
 

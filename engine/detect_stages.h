@@ -63,8 +63,9 @@ void read_mesh_stage(ShapeState& shape);
 void prepare_mesh_stage(ShapeState& shape, const DetectGraphOptions& options);
 // sample_vertices: Poisson-disk samples s apart.
 void sample_vertices_stage(ShapeState& shape, const DetectGraphOptions& options);
-// analyse_slippage, after the shape's last disk block (Section 3.3): epsilon from the samples'
-// actual spacing, the threshold in force, the classes.
+// analyse_slippage, after the shape's last disk block (Section 3.3): the threshold in force, the
+// kept samples and their table under a sample cap, epsilon from the samples' actual spacing,
+// the classes.
 void classify_slippage_stage(ShapeState& shape);
 // find_candidates (Section 4.1): sources, targets, pruned pairs and seeds; sets up the growth.
 void find_candidates_stage(ShapeState& shape);

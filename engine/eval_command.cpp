@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <unordered_map>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -101,6 +102,11 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   for (const std::array<int, 2>& pair : input_pairs)
     pairs.push_back({loaded.nearest_processed_vertex[pair[0]], loaded.nearest_processed_vertex[pair[1]]});
 
+  // x has several true images when the truth pairs it with more than one vertex (a rotational
+  // orbit such as the octopus' tentacle tips): one answer per point can hold only one of them.
+  std::unordered_map<int, int> truth_images;
+  for (const std::array<int, 2>& pair : truth.pairs) ++truth_images[pair[0]];
+
   const HalfedgeMesh mesh(loaded.mesh);
   // Pairs within factor * r of each other on the processed mesh are left out (EvalCommand).
   if (eval.min_pair_distance_factor > 0) {
@@ -162,6 +168,16 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.recall = result.recall;
   shape.dense_error = dense.error;
   shape.dense_recall = dense.recall;
+  // The headline error: the dense map's where x has one true image, the best of K where it has
+  // several (docs/EVAL.md).
+  shape.several_images.resize(pairs.size());
+  shape.headline_error = dense.error;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    shape.several_images[i] = truth_images[input_pairs[i][0]] > 1;
+    if (shape.several_images[i]) shape.headline_error[i] = result.error[i];
+  }
+  shape.headline_recall =
+      summarize_recall(shape.headline_error, std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.stage_seconds = loaded.stage_seconds;
   shape.eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return shape;

@@ -28,6 +28,9 @@ struct SetSummary {
   SymmetryRecall recall;        // best of K, pooled
   SymmetryRecall dense_recall;  // dense map, pooled
   SymmetryRecall maps_recall;   // best of the symmetry maps, pooled
+  SymmetryRecall headline_recall;  // dense, best of K where x has several true images, pooled
+  long several_image_pairs = 0;    // pairs whose x has several true images
+  double several_image_median_k = std::numeric_limits<double>::quiet_NaN();  // their median K
   CoverageFigures coverage;
   double median_symmetry_maps = std::numeric_limits<double>::quiet_NaN();  // per evaluated shape
   std::vector<double> mean_stage_seconds;  // NaN when no shape has the stage
@@ -91,7 +94,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
   }
   const std::size_t num_stages = timing_stage_names().size();
   for (SetSummary& set : sets) {
-    std::vector<double> error, dense_error, maps_error, maps;
+    std::vector<double> error, dense_error, maps_error, headline_error, several_k, maps;
     std::vector<std::uint8_t> slippability;
     std::vector<char> has_dense_image;
     std::vector<int> image_count;
@@ -109,6 +112,12 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       slippability.insert(slippability.end(), shape->slippability.begin(), shape->slippability.end());
       dense_error.insert(dense_error.end(), shape->dense_error.begin(), shape->dense_error.end());
       maps_error.insert(maps_error.end(), shape->maps_error.begin(), shape->maps_error.end());
+      headline_error.insert(headline_error.end(), shape->headline_error.begin(), shape->headline_error.end());
+      for (std::size_t i = 0; i < shape->several_images.size(); ++i) {
+        if (!shape->several_images[i]) continue;
+        ++set.several_image_pairs;
+        if (shape->image_count[i] > 0) several_k.push_back(shape->image_count[i]);
+      }
       has_dense_image.insert(has_dense_image.end(), shape->has_dense_image.begin(), shape->has_dense_image.end());
       image_count.insert(image_count.end(), shape->image_count.begin(), shape->image_count.end());
       maps.push_back(static_cast<double>(shape->symmetry_maps));
@@ -122,6 +131,9 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
     set.recall = summarize_recall(error, slippability, options);
     set.dense_recall = summarize_recall(dense_error, std::vector<std::uint8_t>(dense_error.size(), kNoSlippability), options);
     set.maps_recall = summarize_recall(maps_error, std::vector<std::uint8_t>(maps_error.size(), kNoSlippability), options);
+    set.headline_recall =
+        summarize_recall(headline_error, std::vector<std::uint8_t>(headline_error.size(), kNoSlippability), options);
+    set.several_image_median_k = median(several_k);
     set.coverage = coverage_figures(dense_error, has_dense_image, image_count, options.thresholds);
     set.median_symmetry_maps = median(maps);
     for (std::size_t s = 0; s < num_stages; ++s)
@@ -187,6 +199,16 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
                            set.median_symmetry_maps, set.maps_recall)
        << "\n";
   md << "\nSymmetry maps: the median number per shape.\n";
+
+  md << "\n## Headline recall per set\n\nOne answer per point where the truth gives x one image (the dense map's); "
+        "where it gives several (a rotational orbit, such as the octopus' tentacle tips), one map can hold only one "
+        "of them, and the figure takes the best of x's K reported images instead (median K of those pairs stated).\n\n"
+     << "| set | pairs | pairs with several true images (median K) | headline recall " << th << " |\n"
+     << "|---|---:|---:|---|\n";
+  for (const SetSummary& set : sets)
+    md << "| " << set.name << " | " << set.recall.overall.pairs << " | " << set.several_image_pairs
+       << (set.several_image_pairs ? " (" + cell(set.several_image_median_k, 1) + ")" : std::string())
+       << " | " << fractions_cell(set.headline_recall.overall) << " |\n";
 
   md << "\n## Best-of-K recall by slippability of the source sample (" << th << ", pairs in parentheses)\n\n"
      << "| set | 0-slippable | 1-slippable | 2-slippable | 3-slippable |\n|---|---|---|---|---|\n";
@@ -262,6 +284,8 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
   for (double t : options.thresholds) csv << ",recall_" << threshold_name(t);
   csv << ",median_k,pair_coverage";
   for (double t : options.thresholds) csv << ",maps_recall_" << threshold_name(t);
+  csv << ",several_image_pairs";
+  for (double t : options.thresholds) csv << ",headline_recall_" << threshold_name(t);
   for (int c = 0; c < 4; ++c)
     for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
   for (int c = 0; c < 4; ++c) csv << ",pairs_slip" << c;
@@ -291,6 +315,9 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
     number(coverage.median_k, 1);
     number(coverage.pair_coverage, 6);
     for (std::size_t k = 0; k < options.thresholds.size(); ++k) number(ok ? s.maps_recall.overall.fraction[k] : NAN, 6);
+    count(static_cast<long>(std::count(s.several_images.begin(), s.several_images.end(), 1)));
+    for (std::size_t k = 0; k < options.thresholds.size(); ++k)
+      number(ok ? s.headline_recall.overall.fraction[k] : NAN, 6);
     for (int c = 0; c < 4; ++c)
       for (std::size_t k = 0; k < options.thresholds.size(); ++k)
         number(ok ? s.recall.by_slippability[c].fraction[k] : NAN, 6);

@@ -38,9 +38,12 @@ struct ShapeEvaluation {
   std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
+  std::vector<char> several_images;        // the truth gives x more than one image (rotations)
+  std::vector<double> headline_error;      // dense_error, or error where several_images
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
   SymmetryRecall maps_recall;              // best of the symmetry maps (overall only)
+  SymmetryRecall headline_recall;          // headline_error (overall only)
   // One per timing_stage_names() entry; empty when the file has no such attribute.
   std::vector<std::optional<double>> stage_seconds;
   double eval_seconds = 0;  // wall time of this evaluation (reading, truth, kernel)

@@ -16,6 +16,7 @@ PoissonSamplingOptions poisson_sampling_options(const DetectParameters& p) {
   PoissonSamplingOptions options;
   options.spacing = p.spacing();
   options.seed = p.seed;
+  options.max_samples = p.max_samples;
   return options;
 }
 

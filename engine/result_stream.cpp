@@ -36,7 +36,7 @@ std::unique_ptr<ResultFileWriter> open_results(const ShapeState& shape) {
   header.area_scale = shape.prepared.area_scale;
   header.intrinsic_radius = p.intrinsic_radius();
   header.radius = p.radius();
-  header.sample_spacing = p.spacing();
+  header.sample_spacing = shape.samples.spacing;  // s, or more where max_samples binds
   file->write_header(header);
   file->write_mesh(shape.prepared.mesh, shape.prepared.input_vertex,
                         shape.prepared.nearest_processed_vertex);

@@ -70,9 +70,12 @@ struct ShapeState {
   // prepare_mesh
   PreparedMesh prepared;
   std::unique_ptr<HalfedgeMesh> halfedge;
-  // sample_vertices
+  // sample_vertices; under --max-samples, the samples at s until the slippage disks are
+  // measured, then the kept subset (keep_capped_samples_stage)
   PoissonSamplingResult samples;
-  // compute_geodesic_rows: block b of the table is filled by the job of block b
+  int samples_at_spacing = 0;  // how many samples s gave (more than the kept ones under the cap)
+  // compute_geodesic_rows: block b of the table is filled by the job of block b (the rows of
+  // every sample at s; restricted to the kept ones with the samples)
   GeodesicTable table;
   std::unique_ptr<tbb::enumerable_thread_specific<LocalGeodesicSolver>> solvers;
   std::chrono::steady_clock::time_point geodesics_started;

@@ -146,6 +146,38 @@ GeodesicRow GeodesicTable::copy_row(int i) const {
   return row;
 }
 
+GeodesicTable restrict_geodesic_table(const GeodesicTable& table, const std::vector<int>& kept, int rows_per_block) {
+  std::vector<int> position(static_cast<std::size_t>(table.num_rows()), -1);
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    const int k = kept[j];
+    if (k < 0 || k >= table.num_rows() || (j > 0 && k <= kept[j - 1]))
+      throw InvalidInputException("restrict_geodesic_table: kept samples must be increasing row indices");
+    position[static_cast<std::size_t>(k)] = static_cast<int>(j);
+  }
+  GeodesicTable restricted(static_cast<int>(kept.size()), rows_per_block, table.max_distance());
+  tbb::parallel_for(tbb::blocked_range<int>(0, restricted.num_blocks(), 1), [&](const tbb::blocked_range<int>& range) {
+    for (int block = range.begin(); block < range.end(); ++block) {
+      std::vector<GeodesicRow> rows;
+      for (int j = restricted.block_begin(block); j < restricted.block_end(block); ++j) {
+        const GeodesicTable::Row& source = table.row(kept[static_cast<std::size_t>(j)]);
+        GeodesicRow row;
+        row.boundary_distance = source.boundary_distance;
+        for (std::size_t e = 0; e < source.size(); ++e) {
+          const int k = position[static_cast<std::size_t>(source.neighbor[e])];
+          if (k < 0) continue;
+          row.neighbor.push_back(k);
+          row.distance.push_back(source.distance[e]);
+          row.angle.push_back(source.angle[e]);
+        }
+        rows.push_back(std::move(row));
+      }
+      restricted.set_block(block, rows);
+    }
+  });
+  restricted.link_reverse_directions();
+  return restricted;
+}
+
 GeodesicTable::BlockEntries GeodesicTable::block_entries(int block) const {
   const Block& b = blocks_[block];
   return {ArrayView<std::int32_t>(b.neighbor.data(), b.neighbor.size()),

@@ -157,6 +157,12 @@ struct GeodesicTableOptions {
 GeodesicTable compute_geodesic_table(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                      const GeodesicTableOptions& options);
 
+// The table of a subset of its samples: row j is row kept[j] of `table` with only the entries
+// of kept samples, renumbered to their positions in kept (increasing sample indices, each
+// < table.num_rows()); blocks of rows_per_block, parallel over blocks, reverse directions
+// linked. The directions are the same floats (recomputed from the same angles).
+GeodesicTable restrict_geodesic_table(const GeodesicTable& table, const std::vector<int>& kept, int rows_per_block);
+
 // sample_of_vertex for compute_geodesic_row: V entries, -1 where a vertex is no sample.
 std::vector<int> sample_of_vertex(int num_vertices, const std::vector<int>& sample_vertex);
 

@@ -1,6 +1,9 @@
 #include "kernels/poisson_sampling.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "kernels/local_geodesics.h"
 
@@ -29,24 +32,72 @@ std::vector<int> seeded_permutation(int n, std::uint64_t seed) {
   return order;
 }
 
-PoissonSamplingResult poisson_disk_sample_vertices(const HalfedgeMesh& mesh,
-                                                   const PoissonSamplingOptions& options) {
-  const int num_v = mesh.num_vertices();
-  PoissonSamplingResult result;
-  result.sample_of_vertex.assign(num_v, -1);
-  std::vector<char> covered(num_v, 0);
-  LocalGeodesicSolver solver(mesh);
-  for (int v : seeded_permutation(num_v, options.seed)) {
-    if (covered[v]) continue;
-    result.sample_of_vertex[v] = static_cast<int>(result.sample_vertex.size());
-    result.sample_vertex.push_back(v);
-    solver.solve(v, options.spacing);
+namespace {
+
+// One dart-throwing pass over `order` (mesh vertices, each visited once): the vertices chosen,
+// in the order chosen.
+std::vector<int> dart_throwing(const HalfedgeMesh& mesh, const std::vector<int>& order, double spacing,
+                               LocalGeodesicSolver& solver) {
+  std::vector<char> covered(static_cast<std::size_t>(mesh.num_vertices()), 0);
+  std::vector<int> chosen;
+  for (int v : order) {
+    if (covered[static_cast<std::size_t>(v)]) continue;
+    chosen.push_back(v);
+    solver.solve(v, spacing);
     for (int u : solver.reached()) {
-      if (solver.distance(u) < options.spacing) covered[u] = 1;
+      if (solver.distance(u) < spacing) covered[static_cast<std::size_t>(u)] = 1;
     }
   }
+  return chosen;
+}
+
+}  // namespace
+
+PoissonSamplingResult poisson_disk_sample_vertices(const HalfedgeMesh& mesh,
+                                                   const PoissonSamplingOptions& options) {
+  if (!(options.spacing > 0)) throw std::invalid_argument("poisson_disk_sample_vertices: spacing must be positive");
+  if (options.max_samples < 0) throw std::invalid_argument("poisson_disk_sample_vertices: max_samples must be >= 0");
+  const int num_v = mesh.num_vertices();
+  LocalGeodesicSolver solver(mesh);
+  PoissonSamplingResult result;
+  result.spacing = options.spacing;
+  result.sample_vertex = dart_throwing(mesh, seeded_permutation(num_v, options.seed), options.spacing, solver);
+  result.sample_of_vertex.assign(static_cast<std::size_t>(num_v), -1);
+  for (std::size_t k = 0; k < result.sample_vertex.size(); ++k)
+    result.sample_of_vertex[static_cast<std::size_t>(result.sample_vertex[k])] = static_cast<int>(k);
   result.every_vertex_is_sample = static_cast<int>(result.sample_vertex.size()) == num_v;
+
+  const auto cap = static_cast<std::size_t>(options.max_samples);
+  if (cap == 0 || result.sample_vertex.size() <= cap) return result;
+  // The kept subset: dart throwing over the samples only, in a seeded order of their own.
+  std::vector<int> order;
+  for (int k : seeded_permutation(static_cast<int>(result.sample_vertex.size()), options.seed))
+    order.push_back(result.sample_vertex[static_cast<std::size_t>(k)]);
+  double spacing = options.spacing;
+  std::size_t count = result.sample_vertex.size();
+  std::vector<int> chosen;
+  while (count > cap) {
+    spacing *= 1.02 * std::sqrt(static_cast<double>(count) / static_cast<double>(cap));
+    chosen = dart_throwing(mesh, order, spacing, solver);
+    count = chosen.size();
+  }
+  for (int v : chosen) result.kept.push_back(result.sample_of_vertex[static_cast<std::size_t>(v)]);
+  std::sort(result.kept.begin(), result.kept.end());
+  result.kept_spacing = spacing;
   return result;
+}
+
+PoissonSamplingResult kept_samples(const PoissonSamplingResult& sampled) {
+  if (sampled.kept.empty()) return sampled;
+  PoissonSamplingResult kept;
+  kept.spacing = sampled.kept_spacing;
+  kept.sample_of_vertex.assign(sampled.sample_of_vertex.size(), -1);
+  for (int k : sampled.kept) {
+    kept.sample_of_vertex[static_cast<std::size_t>(sampled.sample_vertex[static_cast<std::size_t>(k)])] =
+        static_cast<int>(kept.sample_vertex.size());
+    kept.sample_vertex.push_back(sampled.sample_vertex[static_cast<std::size_t>(k)]);
+  }
+  return kept;
 }
 
 }  // namespace rsym

@@ -289,16 +289,31 @@ SlippageResult empty_slippage_result(int num_samples, const SlippageOptions& opt
   return result;
 }
 
+namespace {
+
+// Row `row` of result: the disk of sample `sample`.
+void analyse_slippage_sample(SlippageSolver& solver, const GeodesicTable& table, int sample, int row,
+                             std::vector<double>& eigenvalues, SlippageResult& result) {
+  solver.solve(table, sample, eigenvalues.data());
+  result.eigenvalues.row(row) = Eigen::Map<const Eigen::RowVectorXd>(eigenvalues.data(), eigenvalues.size());
+  result.mean_eigenvalue[row] = solver.mean_eigenvalue();
+  result.disk_size[row] = static_cast<int>(solver.disk().size());
+  result.skipped_pairs[row] = solver.skipped_pairs();
+}
+
+}  // namespace
+
 void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, int begin, int end,
                               SlippageResult& result) {
   std::vector<double> eigenvalues(result.eigenvalues.cols());
-  for (int sample = begin; sample < end; ++sample) {
-    solver.solve(table, sample, eigenvalues.data());
-    result.eigenvalues.row(sample) = Eigen::Map<const Eigen::RowVectorXd>(eigenvalues.data(), eigenvalues.size());
-    result.mean_eigenvalue[sample] = solver.mean_eigenvalue();
-    result.disk_size[sample] = static_cast<int>(solver.disk().size());
-    result.skipped_pairs[sample] = solver.skipped_pairs();
-  }
+  for (int sample = begin; sample < end; ++sample) analyse_slippage_sample(solver, table, sample, sample, eigenvalues, result);
+}
+
+void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, const std::vector<int>& samples,
+                              int begin, int end, SlippageResult& result) {
+  std::vector<double> eigenvalues(result.eigenvalues.cols());
+  for (int j = begin; j < end; ++j)
+    analyse_slippage_sample(solver, table, samples[static_cast<std::size_t>(j)], j, eigenvalues, result);
 }
 
 SlippageResult compute_slippage_spectra(const GeodesicTable& table, const SlippageOptions& options) {
@@ -316,26 +331,12 @@ SlippageResult compute_slippage_spectra(const GeodesicTable& table, const Slippa
   const int num_samples = static_cast<int>(samples.size());
   for (int s : samples)
     if (s < 0 || s >= table.num_rows()) throw InvalidInputException("slippage analysis: sample index out of range");
-  const int k = options.num_eigenvalues;
   SlippageSolver check(options);  // validates the options on the calling thread
-  SlippageResult result;
-  // Row-major scratch so each sample writes a contiguous row.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(num_samples, k);
-  result.mean_eigenvalue.assign(num_samples, 0.0);
-  result.disk_size.assign(num_samples, 0);
-  result.skipped_pairs.assign(num_samples, 0);
+  SlippageResult result = empty_slippage_result(num_samples, options);
   tbb::enumerable_thread_specific<SlippageSolver> solvers([&options] { return SlippageSolver(options); });
-  tbb::parallel_for(tbb::blocked_range<int>(0, num_samples, 1),
-                    [&](const tbb::blocked_range<int>& range) {
-                      SlippageSolver& solver = solvers.local();
-                      for (int s = range.begin(); s < range.end(); ++s) {
-                        solver.solve(table, samples[s], values.row(s).data());
-                        result.mean_eigenvalue[s] = solver.mean_eigenvalue();
-                        result.disk_size[s] = static_cast<int>(solver.disk().size());
-                        result.skipped_pairs[s] = solver.skipped_pairs();
-                      }
-                    });
-  result.eigenvalues = values;
+  tbb::parallel_for(tbb::blocked_range<int>(0, num_samples, 1), [&](const tbb::blocked_range<int>& range) {
+    analyse_slippage_samples(solvers.local(), table, samples, range.begin(), range.end(), result);
+  });
   return result;
 }
 

@@ -140,6 +140,10 @@ SlippageResult empty_slippage_result(int num_samples, const SlippageOptions& opt
 // give each thread its own solver and each call its own range.
 void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, int begin, int end,
                               SlippageResult& result);
+// The same for the samples samples[begin], ..., samples[end - 1] into rows [begin, end) of
+// `result` (sized for samples.size()); the disks still use every row of the table.
+void analyse_slippage_samples(SlippageSolver& solver, const GeodesicTable& table, const std::vector<int>& samples,
+                              int begin, int end, SlippageResult& result);
 
 // The slippage tolerance as a stretch (Section 3.2). For a motion d of the disk's samples whose
 // RMS displacement is delta, the pairwise geodesic distances change, to first order, by J d;

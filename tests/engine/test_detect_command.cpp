@@ -242,6 +242,48 @@ TEST_CASE("an interrupted run leaves nothing that looks finished", "[engine][err
   CHECK_FALSE(fs::exists(out.string() + ".tmp"));
 }
 
+TEST_CASE("--max-samples keeps a subset of the samples, with the slippage of the full density", "[engine][sampling]") {
+  const fs::path dir = fresh_directory("max-samples");
+  // The torus's 5,900 vertices are every one a sample at s = 0.01 R.
+  const auto detect = [&](const std::string& name, const std::string& options) {
+    const fs::path out = dir / (name + ".h5");
+    const CommandResult r = run_command(
+        rsym_binary() + " detect builtin:torus --max-candidates 0 " + options + " -o " + out.string(), dir / name);
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    return std::make_pair(out, r.out);
+  };
+  const auto [capped_path, capped_out] = detect("capped", "--max-samples 3000");
+  const auto uncapped_path = detect("uncapped", "").first;
+  const ResultFileReader capped(capped_path.string()), uncapped(uncapped_path.string());
+  const std::vector<int>& kept = capped.samples().vertex;
+  const std::vector<int>& all = uncapped.samples().vertex;
+  CHECK(kept.size() <= 3000);
+  CHECK(kept.size() > 2000);
+  // The stored spacing is the one in force, and the console says why it is not s.
+  CHECK(capped.header().sample_spacing > uncapped.header().sample_spacing);
+  CHECK(capped_out.find("kept of " + std::to_string(all.size())) != std::string::npos);
+  CHECK(capped.header().parameters_json.find("\"max_samples\": 3000") != std::string::npos);
+  // Each kept sample is one of the samples at s, and its disk's spectrum, threshold and class
+  // are the ones it has there: the disks are measured at the full density.
+  std::map<int, std::size_t> index_of;
+  for (std::size_t k = 0; k < all.size(); ++k) index_of[all[k]] = k;
+  const ResultSlippage &a = capped.slippage(), &b = uncapped.slippage();
+  CHECK(a.threshold == b.threshold);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const auto it = index_of.find(kept[k]);
+    REQUIRE(it != index_of.end());
+    CHECK(a.slippability[k] == b.slippability[it->second]);
+    for (Eigen::Index e = 0; e < a.eigenvalues.cols(); ++e) {
+      const double x = a.eigenvalues(static_cast<Eigen::Index>(k), e);
+      const double y = b.eigenvalues(static_cast<Eigen::Index>(it->second), e);
+      CHECK((x == y || (std::isnan(x) && std::isnan(y))));
+    }
+  }
+  // The table is the kept samples' own: rows and entries for them only.
+  CHECK(capped.geodesics().offsets.size() == kept.size() + 1);
+}
+
 TEST_CASE("isolated vertices are dropped with a warning, input ids are kept", "[engine]") {
   const fs::path dir = fresh_directory("isolated");
   TriangleMesh mesh = icosphere(1.0, 600);

@@ -20,7 +20,7 @@ namespace {
 // The `parameters` attribute as written with 17 significant digits (%.17g), default parameters.
 const char* const kLongFormDefaults =
     "{\"target_area\": 100, \"radius_fraction\": 0.10000000000000001, \"spacing_fraction\": 0.10000000000000001, "
-    "\"table_radius_factor\": 2, \"seed\": 1, \"remesh_edge_length\": 0, \"max_faces\": 400000, "
+    "\"table_radius_factor\": 2, \"seed\": 1, \"max_samples\": 0, \"remesh_edge_length\": 0, \"max_faces\": 400000, "
     "\"rows_per_block\": 256, \"R\": 5.6418958354775626, \"r\": 0.56418958354775628, "
     "\"sample_spacing\": 0.056418958354775631, \"table_radius\": 1.1283791670955126, "
     "\"slippage_threshold\": -1, \"slippage_slide_length\": 12, \"seed_threshold_factor\": 2.0000000000000002e-05, "
@@ -61,7 +61,7 @@ void check_same_fields(const DetectParameters& a, const DetectParameters& b) {
 
 TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine][parameters]") {
   const std::vector<std::string> expected = {
-      "target_area", "radius_fraction", "spacing_fraction", "table_radius_factor", "seed", "remesh_edge_length",
+      "target_area", "radius_fraction", "spacing_fraction", "table_radius_factor", "seed", "max_samples", "remesh_edge_length",
       "max_faces", "rows_per_block", "R", "r", "sample_spacing", "table_radius", "slippage_threshold",
       "slippage_slide_length", "seed_threshold_factor", "slippage_eigenvalues", "epsilon_factor", "candidate_spacing_fraction", "max_candidates",
       "target_spacing_fraction", "wks_tolerance", "best_matches", "context_rings", "wks_max_energy_factor",
@@ -173,6 +173,7 @@ TEST_CASE("kernel options carry every detect parameter", "[engine][parameters]")
   const PoissonSamplingOptions sampling = poisson_sampling_options(p);
   CHECK(sampling.spacing == p.spacing());
   CHECK(sampling.seed == p.seed);
+  CHECK(sampling.max_samples == p.max_samples);
 
   const SlippageOptions slippage = slippage_options(p);
   CHECK(slippage.radius == p.radius());

@@ -103,17 +103,6 @@ const fs::path& detect_output(const std::string& builtin, const std::string& opt
   return done.emplace(key, out).first->second;
 }
 
-// The tip samples of the arms body, from the generator's tip vertices (input numbering).
-std::vector<int> tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
-  std::vector<int> tips;
-  for (int v : body.tip_vertices) {
-    const int s = out.sample_of_vertex(out.nearest_processed_vertex.at(v));
-    REQUIRE(s >= 0);
-    tips.push_back(s);
-  }
-  return tips;
-}
-
 // Every ordered pair of tips has an image within 2 spacings of the true tip. offset[i] (none:
 // all 0) is how far tip i's sample lies from the tip itself: an image within 2 spacings of
 // that sample's true image (offset[i] from tip j, the arms being rigid copies) lies within
@@ -156,9 +145,16 @@ std::vector<int> nearest_tip_samples(const DiscreteOutput& out, const ArmsBody& 
   return tips;
 }
 
+// The samples nearest the arms body's tips (its generator's tip vertices, input numbering).
+std::vector<int> tip_samples(const DiscreteOutput& out, const ArmsBody& body) {
+  std::vector<double> offset;
+  return nearest_tip_samples(out, body, offset);
+}
+
 }  // namespace
 
-// On the 5.8k-vertex built-in every vertex is a sample and epsilon = 2 spacings = r / 2.2. The
+// On the 5.8k-vertex built-in every vertex is a sample and epsilon = 2 spacings = r / 2.2 (the
+// sample nearest each tip stands in for it, so the test needs no tip to be a sample). The
 // tips' own maps need epsilon of at least 1 spacing (at 0.8 spacings 13 of the 20 ordered pairs
 // fail, at 1 spacing one does): the tips' copies are sampled differently.
 TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images within 2 spacings",
@@ -166,7 +162,9 @@ TEST_CASE("arms: every ordered pair of tips is (epsilon, r)-symmetric, images wi
   const DiscreteOutput out = read_output(detect_output("arms"));
   const ArmsBody body = arms_body(5, 1, 6000);
   REQUIRE(out.nearest_processed_vertex.size() == static_cast<std::size_t>(body.mesh.num_vertices()));
-  require_every_tip_pair(out, tip_samples(out, body));
+  std::vector<double> offset;
+  const std::vector<int> tips = nearest_tip_samples(out, body, offset);
+  require_every_tip_pair(out, tips, offset);
 }
 
 TEST_CASE("arms: the tips form one class of the symmetry-factored embedding", "[engine][discrete][sfe]") {
@@ -247,9 +245,11 @@ TEST_CASE("export --field sfe colours the other tips blue and the body red, as F
 
 TEST_CASE("arms bent into different poses: the tip pairs are still found (intrinsic)",
           "[engine][discrete]") {
-  const DiscreteOutput out = read_output(detect_output("arms-bent"));
+    const DiscreteOutput out = read_output(detect_output("arms-bent"));
   const ArmsBody body = arms_body(5, 1, 6000, builtin_arm_bend_angles());
-  require_every_tip_pair(out, tip_samples(out, body));
+  std::vector<double> offset;
+  const std::vector<int> tips = nearest_tip_samples(out, body, offset);
+  require_every_tip_pair(out, tips, offset);
 }
 
 // The tripods are made for r = 0.4 R (kernels/shape_generators.h): there every r-disk holds part

@@ -172,6 +172,7 @@ struct EvalFixture {
   fs::path data = dir / "data", pristine = dir / "pristine";
   TriangleMesh mesh = ellipsoid(1.2, 0.9, 0.6, 2000);
   std::vector<std::array<int, 2>> involution_pairs, tosca_pairs;
+  long orbit_pairs = 0;  // ordered pairs of the 4-element orbits under the x and y mirrors
 
   EvalFixture() {
     fs::create_directories(data);
@@ -199,12 +200,33 @@ struct EvalFixture {
         sym << mirror[v] + 1 << '\n';
         tosca_pairs.push_back({v, mirror[v]});
       }
+    // landmark-orbits: 5 orbits {v, mirror_x(v), mirror_y(v), mirror_xy(v)}, so every landmark
+    // has three true images (as the octopus' tentacle tips have seven).
+    const auto image_under = [&](int v, bool flip_x, bool flip_y) {
+      Eigen::RowVector3d p = mesh.vertices.row(v);
+      if (flip_x) p.x() = -p.x();
+      if (flip_y) p.y() = -p.y();
+      return nearest_vertex(mesh.vertices, p);
+    };
+    std::ofstream landmarks(data / "egg.lmk"), orbits(data / "egg.sym.info");
+    int landmark = 0;
+    for (int v = 0, orbit = 0; v < mesh.num_vertices() && orbit < 5; ++v) {
+      if (!(mesh.vertices(v, 0) > 0.3 && mesh.vertices(v, 1) > 0.3)) continue;
+      for (int g = 0; g < 4; ++g) {
+        landmarks << image_under(v, g & 1, g & 2) << '\n';
+        orbits << landmark++ << (g < 3 ? ' ' : '\n');
+      }
+      orbit_pairs += 12;
+      ++orbit;
+    }
+    orbits << '\n';
     std::ofstream manifest(dir / "datasets.txt");
     manifest << "# test manifest\n"
              << "mirror egg egg.off involution sym.txt\n"
              << "lists egg egg.off tosca-sym egg.vts,egg.sym.vts\n"
              << "lists absent egg.off tosca-sym egg.vts,egg.sym.vts\n"
-             << "lists untruthed egg.off - -\n";
+             << "lists untruthed egg.off - -\n"
+             << "orbits egg egg.off landmark-orbits egg.lmk,egg.sym.info\n";
     for (const char* set : {"mirror", "lists"}) {
       fs::create_directories(pristine / set);
       const CommandResult detect = run_command(rsym_binary() + " detect -q " + (data / "egg.off").string() + " -o " +
@@ -212,6 +234,8 @@ struct EvalFixture {
                                                dir / "run");
       if (detect.exit_code != 0) throw std::runtime_error("rsym detect failed: " + detect.err);
     }
+    fs::create_directories(pristine / "orbits");
+    fs::copy(pristine / "mirror" / "egg.h5", pristine / "orbits" / "egg.h5");
   }
   ~EvalFixture() { fs::remove_all(dir); }
 };
@@ -238,6 +262,15 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
   const std::string eval_defaults = rsym_binary() + " eval " + results.string() + " " +
                                     (dir / "datasets.txt").string() + " --data-root " + data.string();
   const std::string eval = eval_defaults + " --min-pair-distance-factor 0";
+  // Mirror pairs and maps written into SET's results, then `command` on that set alone.
+  const auto eval_mirror_output = [&](const std::string& set, const std::string& command) {
+    add_mirror_pairs(results / set / "egg.h5");
+    add_mirror_maps(results / set / "egg.h5", f.mesh);
+    const CommandResult r = run_command(command + " --only '" + set + "/*'", dir / "run");
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    return std::make_pair(r, read_csv(results / "eval" / "report.csv").at(0));
+  };
 
   SECTION("a selection of no shape is a usage error") {
     const CommandResult r = run_command(eval + " --only 'nomatch/*'", dir / "run");
@@ -270,12 +303,7 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
 
   SECTION("dense map, best of K and coverage; pairs within 2 r are left out and counted") {
     const fs::path file = results / "mirror" / "egg.h5";
-    add_mirror_pairs(file);
-    add_mirror_maps(file, f.mesh);
-    const CommandResult r = run_command(eval_defaults + " --only 'mirror/*'", dir / "run");
-    INFO("stdout: " << r.out << "\nstderr: " << r.err);
-    REQUIRE(r.exit_code == kExitSuccess);
-    const auto row = read_csv(results / "eval" / "report.csv").at(0);
+    const auto [r, row] = eval_mirror_output("mirror", eval_defaults);
     const std::vector<std::array<int, 2>> kept = far_pairs(file, involution_pairs, 2.0);
     const long near = static_cast<long>(involution_pairs.size() - kept.size());
     // The pairs next to the mirror plane x = 0 are within 2 r; most are not.
@@ -320,6 +348,10 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(r.out.find("near left out") != std::string::npos);
     CHECK(r.out.find("dense recall@0.2") != std::string::npos);
     CHECK(r.out.find("best-of-K recall@0.2") != std::string::npos);
+    // One true image per point: the headline figure is the dense map's.
+    CHECK(std::stol(row.at("several_image_pairs")) == 0);
+    for (int k = 0; k < 3; ++k)
+      CHECK(row.at(std::string("headline_recall_") + thresholds[k]) == row.at(std::string("dense_recall_") + thresholds[k]));
     const std::string md = read_text(results / "eval" / "report.md");
     CHECK(md.find("| near pairs left out | dense recall 0.05 / 0.1 / 0.2 | dense coverage | dense precision@0.2 | "
                   "best-of-K recall 0.05 / 0.1 / 0.2 | median K | pair coverage | symmetry maps |") != std::string::npos);
@@ -336,6 +368,23 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(std::stol(read_csv(results / "eval" / "report.csv").at(0).at("near_pairs")) == 0);
   }
 
+  SECTION("where the truth gives a point several images, the headline figure is the best of K") {
+    const auto row = eval_mirror_output("orbits", eval).second;
+    REQUIRE(std::stol(row.at("truth_pairs")) == f.orbit_pairs);
+    CHECK(std::stol(row.at("several_image_pairs")) == f.orbit_pairs);
+    for (const char* t : {"0.05", "0.1", "0.2"}) {
+      INFO("threshold " << t);
+      CHECK(row.at(std::string("headline_recall_") + t) == row.at(std::string("recall_") + t));
+      // The mirror pairs hold one of each landmark's three images: a third of the pairs at most.
+      CHECK(std::stod(row.at(std::string("recall_") + t)) <= 1.0 / 3.0 + 1e-9);
+    }
+    CHECK(std::stod(row.at("recall_0.05")) > 0.25);
+    const std::string md = read_text(results / "eval" / "report.md");
+    CHECK(md.find("## Headline recall per set") != std::string::npos);
+    CHECK(md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (") !=
+          std::string::npos);
+  }
+
   SECTION("with mirror pairs the report matches the kernel") {
     add_mirror_pairs(results / "mirror" / "egg.h5");
     add_mirror_pairs(results / "lists" / "egg.h5");
@@ -348,7 +397,7 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(curves.width() > 100);
 
     const auto rows = read_csv(dir / "report" / "report.csv");
-    REQUIRE(rows.size() == 4);
+    REQUIRE(rows.size() == 5);
     const struct {
       const char* set;
       const std::vector<std::array<int, 2>>* pairs;

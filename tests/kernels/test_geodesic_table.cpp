@@ -155,6 +155,33 @@ TEST_CASE("GeodesicTable blocks filled in any order give the table of one block"
   CHECK(effective_sample_spacing(blocks) == effective_sample_spacing(whole));
 }
 
+TEST_CASE("restrict_geodesic_table gives the table the kept samples would have had", "[geodesic-table]") {
+  const HalfedgeMesh mesh(icosphere(1.0, 800));
+  std::vector<int> samples, kept, kept_vertices;
+  for (int v = 0; v < mesh.num_vertices(); v += 2) samples.push_back(v);
+  for (int k = 0; k < static_cast<int>(samples.size()); k += 3) kept.push_back(k), kept_vertices.push_back(samples[k]);
+  const GeodesicTable all = compute_geodesic_table(mesh, samples, {0.6, 64});
+  const GeodesicTable restricted = restrict_geodesic_table(all, kept, 10);
+  const GeodesicTable direct = compute_geodesic_table(mesh, kept_vertices, {0.6, 10});
+  REQUIRE(restricted.num_rows() == static_cast<int>(kept.size()));
+  CHECK(restricted.num_blocks() == direct.num_blocks());
+  CHECK(restricted.max_distance() == all.max_distance());
+  REQUIRE(restricted.has_reverse_directions());
+  REQUIRE(restricted.num_entries() == direct.num_entries());
+  REQUIRE(direct.num_entries() > 500);
+  for (int i = 0; i < direct.num_rows(); ++i) {
+    const GeodesicTable::Row &a = restricted.row(i), &b = direct.row(i);
+    REQUIRE(a.size() == b.size());
+    CHECK(std::equal(a.neighbor.begin(), a.neighbor.end(), b.neighbor.begin()));
+    CHECK(std::memcmp(a.distance.data(), b.distance.data(), 4 * a.size()) == 0);
+    CHECK(std::memcmp(a.angle.data(), b.angle.data(), 4 * a.size()) == 0);
+    CHECK(std::memcmp(a.reverse_direction, b.reverse_direction, 8 * a.size()) == 0);
+    CHECK(std::equal(a.by_distance, a.by_distance + a.size(), b.by_distance));
+  }
+  CHECK_THROWS_AS(restrict_geodesic_table(all, {3, 2}, 10), InvalidInputException);
+  CHECK_THROWS_AS(restrict_geodesic_table(all, {all.num_rows()}, 10), InvalidInputException);
+}
+
 TEST_CASE("GeodesicTable rejects rows whose arrays differ in length and blocks of the wrong size",
           "[geodesic-table]") {
   GeodesicRow bad;

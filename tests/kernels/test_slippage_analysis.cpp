@@ -326,6 +326,16 @@ TEST_CASE("slippage spectra are bitwise identical for 1 and 2 threads", "[slippa
                     sizeof(double) * one.eigenvalues.size()) == 0);
   CHECK(one.disk_size == two.disk_size);
   CHECK(one.skipped_pairs == two.skipped_pairs);
+  // Row j of a subset's result is the disk of sample subset[j], as the whole table's pass
+  // computes it (the unit the engine uses for a sample cap's kept samples).
+  SlippageResult whole = empty_slippage_result(p.rows.num_rows(), options);
+  SlippageSolver solver(options);
+  for (std::size_t j = 0; j < subset.size(); j += 7) {
+    analyse_slippage_samples(solver, p.rows, subset[j], subset[j] + 1, whole);
+    CHECK(std::memcmp(whole.eigenvalues.row(subset[j]).eval().data(), one.eigenvalues.row(j).eval().data(),
+                      sizeof(double) * one.eigenvalues.cols()) == 0);
+    CHECK(whole.disk_size[subset[j]] == one.disk_size[j]);
+  }
 }
 
 TEST_CASE("small disks are not analysed and invalid options are rejected", "[slippage]") {
