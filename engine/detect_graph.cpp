@@ -3,6 +3,8 @@
 //   job_source -> shape_limiter -> read_mesh -> prepare_mesh -> sample_vertices
 //     -> split_into_row_blocks --(row blocks)--> compute_geodesic_rows --(blocks)--> write_results
 //     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage       (after the last row block)
+//   (under --max-samples the rows of every sample are computed, the kept samples' disks measured
+//   on them, and the table restricted to the kept samples is written with the first later message)
 //     -> find_candidates -> plan_seed_wave --(seeds of one wave)--> grow_regions
 //          grow_regions --(wave grown)--> plan_seed_wave --(the wave's new maps)--> write_results
 //     -> assemble_symmetry_maps -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last wave)
