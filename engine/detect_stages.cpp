@@ -121,12 +121,14 @@ void sample_vertices_stage(ShapeState& shape, const DetectGraphOptions& options)
 namespace {
 
 // Under --max-samples: the samples and the table become the kept ones (the file's, and the
-// discrete stage's); their slippage rows are already the kept samples' disks.
-void keep_capped_samples(ShapeState& shape) {
-  if (shape.samples.kept.empty()) return;
+// discrete stage's); their slippage rows are already the kept samples' disks. False when every
+// sample is kept.
+bool keep_capped_samples(ShapeState& shape) {
+  if (shape.samples.kept.empty()) return false;
   shape.table = restrict_geodesic_table(shape.table, shape.samples.kept, shape.job.parameters.rows_per_block);
   shape.num_blocks = shape.table.num_blocks();
   shape.samples = kept_samples(shape.samples);
+  return true;
 }
 
 }  // namespace
@@ -138,9 +140,9 @@ void keep_capped_samples(ShapeState& shape) {
 // growth needs 1-2 of their spacings); without one the two are the same epsilon.
 void classify_slippage_stage(ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  shape.slippage_threshold = p.slippage_threshold_in_force(p.epsilon_factor * effective_sample_spacing(shape.table));
-  keep_capped_samples(shape);
-  shape.sample_spacing = effective_sample_spacing(shape.table);
+  const double measured_spacing = effective_sample_spacing(shape.table);
+  shape.slippage_threshold = p.slippage_threshold_in_force(p.epsilon_factor * measured_spacing);
+  shape.sample_spacing = keep_capped_samples(shape) ? effective_sample_spacing(shape.table) : measured_spacing;
   shape.epsilon = p.epsilon_factor * shape.sample_spacing;
   shape.slippability = classify_slippability(shape.slippage.eigenvalues, shape.slippage_threshold);
 }

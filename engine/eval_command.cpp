@@ -168,16 +168,10 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.recall = result.recall;
   shape.dense_error = dense.error;
   shape.dense_recall = dense.recall;
-  // The headline error: the dense map's where x has one true image, the best of K where it has
-  // several (docs/EVAL.md).
   shape.several_images.resize(pairs.size());
-  shape.headline_error = dense.error;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    shape.several_images[i] = truth_images[input_pairs[i][0]] > 1;
-    if (shape.several_images[i]) shape.headline_error[i] = result.error[i];
-  }
+  for (std::size_t i = 0; i < pairs.size(); ++i) shape.several_images[i] = truth_images[input_pairs[i][0]] > 1;
   shape.headline_recall =
-      summarize_recall(shape.headline_error, std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
+      summarize_recall(shape.headline_error(), std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.stage_seconds = loaded.stage_seconds;
   shape.eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return shape;

@@ -112,7 +112,8 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       slippability.insert(slippability.end(), shape->slippability.begin(), shape->slippability.end());
       dense_error.insert(dense_error.end(), shape->dense_error.begin(), shape->dense_error.end());
       maps_error.insert(maps_error.end(), shape->maps_error.begin(), shape->maps_error.end());
-      headline_error.insert(headline_error.end(), shape->headline_error.begin(), shape->headline_error.end());
+      const std::vector<double> headline = shape->headline_error();
+      headline_error.insert(headline_error.end(), headline.begin(), headline.end());
       for (std::size_t i = 0; i < shape->several_images.size(); ++i) {
         if (!shape->several_images[i]) continue;
         ++set.several_image_pairs;

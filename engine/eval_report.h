@@ -39,16 +39,23 @@ struct ShapeEvaluation {
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
   std::vector<char> several_images;        // the truth gives x more than one image (rotations)
-  std::vector<double> headline_error;      // dense_error, or error where several_images
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
   SymmetryRecall maps_recall;              // best of the symmetry maps (overall only)
-  SymmetryRecall headline_recall;          // headline_error (overall only)
+  SymmetryRecall headline_recall;          // headline_error() (overall only)
   // One per timing_stage_names() entry; empty when the file has no such attribute.
   std::vector<std::optional<double>> stage_seconds;
   double eval_seconds = 0;  // wall time of this evaluation (reading, truth, kernel)
 
   bool evaluated() const { return status == "ok" || status == "no discrete output"; }
+  // The headline error per pair: the dense map's where the truth gives x one image, the best
+  // of K where it gives several (docs/EVAL.md).
+  std::vector<double> headline_error() const {
+    std::vector<double> headline = dense_error;
+    for (std::size_t i = 0; i < headline.size(); ++i)
+      if (several_images[i]) headline[i] = error[i];
+    return headline;
+  }
 };
 
 struct EvalReportContext {

@@ -11,7 +11,6 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
-
 namespace rsym {
 namespace {
 
