@@ -70,7 +70,7 @@ struct DetectParameters {
                                    // maps, best supported first (engine/detect_stages.cpp)
   double symmetry_map_min_domain = 0.5;  // a merged map is a symmetry map when it covers this
                                    // fraction of the samples (kernels/symmetry_maps.h)
-  double symmetry_map_max_distortion = 0.5;  // and is kept when its median whole-surface distortion
+  double symmetry_map_max_distortion = 0.6;  // and is kept when its median whole-surface distortion
                                    // is at most this many r (0: every map; kernels/symmetry_maps.h)
   int symmetry_map_landmarks = 24;  // landmarks of the consensus map (kernels/landmark_symmetry_map.h);
                                     // 0: no consensus map

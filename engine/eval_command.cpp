@@ -102,12 +102,31 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   for (const std::array<int, 2>& pair : input_pairs)
     pairs.push_back({loaded.nearest_processed_vertex[pair[0]], loaded.nearest_processed_vertex[pair[1]]});
 
-  // x has several true images when the truth pairs it with more than one vertex (a rotational
-  // orbit such as the octopus' tentacle tips): one answer per point can hold only one of them.
-  std::unordered_map<int, int> truth_images;
-  for (const std::array<int, 2>& pair : truth.pairs) ++truth_images[pair[0]];
-
   const HalfedgeMesh mesh(loaded.mesh);
+
+  // x has several true images when the truth pairs it with vertices farther apart than 2 r (a
+  // rotational orbit such as the octopus' tentacle tips): one answer per point can hold only one
+  // of them. Images within 2 r of each other are one image listed twice (TOSCA's truth maps
+  // several of its lines to one vertex of the remeshed shape).
+  std::unordered_map<int, std::vector<int>> truth_images;
+  for (const std::array<int, 2>& pair : truth.pairs) {
+    std::vector<int>& images = truth_images[pair[0]];
+    if (std::find(images.begin(), images.end(), pair[1]) == images.end()) images.push_back(pair[1]);
+  }
+  std::unordered_map<int, char> has_several_images;
+  {
+    std::vector<int> sources;
+    std::vector<std::array<int, 2>> image_pairs;
+    for (const auto& [x, images] : truth_images)
+      for (std::size_t j = 1; j < images.size(); ++j) {
+        sources.push_back(x);
+        image_pairs.push_back({loaded.nearest_processed_vertex[images.front()], loaded.nearest_processed_vertex[images[j]]});
+      }
+    const double apart = 2 * loaded.radius;
+    const std::vector<double> distance = capped_pair_distances(mesh, image_pairs, apart);
+    for (std::size_t i = 0; i < sources.size(); ++i)
+      if (distance[i] > apart) has_several_images[sources[i]] = 1;
+  }
   // Pairs within factor * r of each other on the processed mesh are left out (EvalCommand).
   if (eval.min_pair_distance_factor > 0) {
     const double near = eval.min_pair_distance_factor * loaded.radius;
@@ -169,7 +188,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.dense_error = dense.error;
   shape.dense_recall = dense.recall;
   shape.several_images.resize(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) shape.several_images[i] = truth_images[input_pairs[i][0]] > 1;
+  for (std::size_t i = 0; i < pairs.size(); ++i) shape.several_images[i] = has_several_images.count(input_pairs[i][0]) > 0;
   shape.headline_recall =
       summarize_recall(shape.headline_error(), std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.stage_seconds = loaded.stage_seconds;

@@ -38,7 +38,7 @@ struct ShapeEvaluation {
   std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
-  std::vector<char> several_images;        // the truth gives x more than one image (rotations)
+  std::vector<char> several_images;        // the truth gives x images more than 2 r apart (rotations)
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
   SymmetryRecall maps_recall;              // best of the symmetry maps (overall only)

@@ -44,7 +44,8 @@ RegionGrowingSolver::RegionGrowingSolver(const GeodesicTable& table, const Regio
       frame_offset_(table.num_rows(), 0.0),
       image_offset_(2 * static_cast<std::size_t>(table.num_rows()), 0.0),
       tried_(table.num_rows(), 0),
-      retry_queued_(table.num_rows(), 0) {
+      retry_queued_(table.num_rows(), 0),
+      best_key_(table.num_rows(), kUnqueued) {
   if (options_.match_tolerance <= 0) options_.match_tolerance = 2 * options_.epsilon;
   if (!table.has_reverse_directions())
     throw std::invalid_argument("RegionGrowingSolver: the table's reverse directions are not linked");
@@ -55,6 +56,7 @@ void RegionGrowingSolver::reset() {
     image_of_[x] = -1;
     tried_[x] = 0;
     retry_queued_[x] = 0;
+    best_key_[x] = kUnqueued;
   }
   touched_.clear();
   queue_.clear();
@@ -67,6 +69,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
   const int orientation = seed.orientation >= 0 ? 1 : -1;
   const double epsilon = options_.epsilon;
   const double table_radius = options_.table_radius;
+  const double retry_radius = options_.retry_radius > 0 ? options_.retry_radius : options_.radius;
 
   auto map_sample = [&](int x, int y, double offset, float stretch, double dx, double dy) {
     image_of_[x] = y;
@@ -87,21 +90,31 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       const int k = row.neighbor[j];
       if (image_of_[k] >= 0) continue;
+      const double key_k = key + row.distance[j];
       if (tried_[k]) {
-        // k has been rejected. x, within R_t of it, has just joined V, so k's checks (spread
-        // over the mapped samples within R_t) and anchor differ: try k again. No cap on the
-        // retries: a capped sample stays a pinhole of V, and one pinhole removes every pair
-        // whose r-disk contains it (docs/DISCRETE.md, "Region growing"). One queued retry
-        // covers all the joins until it is popped.
-        if (retry_queued_[k]) continue;
+        // k has been rejected and x has just joined V within retry_radius of it, so k's nearest
+        // checks and maybe its anchor differ: try k again, at x's key (next, before the front
+        // moves on: a retry queued at k's own distance would come after growth has stopped for
+        // the pinholes near V's edge). No cap on the retries: a capped sample stays a pinhole of
+        // V, and one pinhole removes every pair whose r-disk contains it (docs/DISCRETE.md,
+        // "Region growing"). A farther join only moves one of k's spread checks. One queued
+        // retry covers all the joins until it is popped.
+        if (retry_queued_[k] || row.distance[j] > retry_radius) continue;
         retry_queued_[k] = 1;
+      } else {
+        // Not tried yet: it is tried at its least key (its distance from the seed along the
+        // front), so only an entry that lowers that key is queued.
+        if (key_k >= best_key_[k]) continue;
+        if (best_key_[k] == kUnqueued) touched_.push_back(k);
+        best_key_[k] = key_k;
       }
-      queue_.push_back({key + row.distance[j], k});
+      queue_.push_back({tried_[k] ? key : key_k, k});
       std::push_heap(queue_.begin(), queue_.end());
     }
   };
 
   tried_[seed.source] = 1;
+  best_key_[seed.source] = 0;
   touched_.push_back(seed.source);
   map_sample(seed.source, seed.target, seed.angle, 0.0f, 0.0, 0.0);
   push_neighbours(seed.source, 0.0);
@@ -136,14 +149,11 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       }
     }
     if (image_of_[x] >= 0) continue;
-    // Before its first try x was queued once per mapped sample within R_t; after it, only
+    // Before its first try x may hold several entries (each lowered its key); after it, only
     // the retry queued by a later join counts (the stale entries would repeat an older test).
     if (tried_[x] && !retry_queued_[x]) continue;
     retry_queued_[x] = 0;
-    if (!tried_[x]) {
-      tried_[x] = 1;
-      touched_.push_back(x);
-    }
+    tried_[x] = 1;
 
     // Mapped samples around x, nearest first: the anchor and the stretch checks.
     // Nearest first (x's row in distance order); then keep an evenly spread subset over the
@@ -231,7 +241,10 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
         const int entry = row_y.find(yb);
         if (entry < 0) {
           // d(y, f(b)) > R_t: a violation unless d(x, b) is within epsilon of R_t.
-          if (table_radius - check.distance > epsilon) missing_violation = true;
+          if (table_radius - check.distance > epsilon) {
+            missing_violation = true;
+            break;
+          }
           continue;
         }
         // u_{y_b->y} from y's own row (no access to y_b's); (0, 0) drops the term where

@@ -13,7 +13,7 @@
 // linearized distances d(exp_y(delta), z) ~ d(y, z) - u_yz . delta) keeps every checked pair
 // within epsilon becomes the image. Pairs farther apart than R_t
 // are not checked: every pair inside one r-disk is within 2r, which is what Definition 2 needs.
-// A sample that fails is tried again after another sample within R_t of it joins V, with no
+// A sample that fails is tried again after another sample within retry_radius (r) of it joins V, no
 // cap; two points of V may fit at the same image sample (their images are surface points).
 #pragma once
 
@@ -37,6 +37,8 @@ struct RegionGrowingOptions {
   int candidates_per_point = 4;  // samples nearest the prediction that are tried
   int max_region = 4000;         // stop after this many mapped samples (0: unlimited); a cost
                                  // bound, rsym detect's --max-region
+  double retry_radius = 0;       // a rejected sample is tried again when a sample joins V within
+                                 // this distance of it (mesh units; 0: radius)
   bool verify_disks = true;      // report a disk only if every pair of samples in it keeps
                                  // Eq. 2; false reports every disk inside V (growth checked
                                  // each sample against max_checks mapped samples only)
@@ -92,6 +94,8 @@ class RegionGrowingSolver {
   std::vector<double> image_offset_;
   std::vector<char> tried_;         // S: the sample has been tried (and rejected, unless mapped)
   std::vector<char> retry_queued_;  // S: a sample joined V near it since its last try
+  static constexpr double kUnqueued = 1e300;
+  std::vector<double> best_key_;    // S: least queued key of a sample not tried yet
   std::vector<int> touched_;
   struct QueueEntry {
     double key;

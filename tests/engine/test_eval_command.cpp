@@ -200,6 +200,19 @@ struct EvalFixture {
         sym << mirror[v] + 1 << '\n';
         tosca_pairs.push_back({v, mirror[v]});
       }
+    // The same pairs with every line listed twice, the second time with the vertex nearest the
+    // true image (as TOSCA's lists map several lines to one vertex of the remeshed shape): one
+    // image per point, listed twice.
+    std::ofstream dup_vts(data / "egg.dup.vts"), dup_sym(data / "egg.dup.sym.vts");
+    for (const std::array<int, 2>& pair : tosca_pairs) {
+      int next = -1;
+      for (int u = 0; u < mesh.num_vertices(); ++u)
+        if (u != pair[1] && (next < 0 || (mesh.vertices.row(u) - mesh.vertices.row(pair[1])).norm() <
+                                             (mesh.vertices.row(next) - mesh.vertices.row(pair[1])).norm()))
+          next = u;
+      dup_vts << pair[0] + 1 << '\n' << pair[0] + 1 << '\n';
+      dup_sym << pair[1] + 1 << '\n' << next + 1 << '\n';
+    }
     // landmark-orbits: 5 orbits {v, mirror_x(v), mirror_y(v), mirror_xy(v)}, so every landmark
     // has three true images (as the octopus' tentacle tips have seven).
     const auto image_under = [&](int v, bool flip_x, bool flip_y) {
@@ -226,7 +239,8 @@ struct EvalFixture {
              << "lists egg egg.off tosca-sym egg.vts,egg.sym.vts\n"
              << "lists absent egg.off tosca-sym egg.vts,egg.sym.vts\n"
              << "lists untruthed egg.off - -\n"
-             << "orbits egg egg.off landmark-orbits egg.lmk,egg.sym.info\n";
+             << "orbits egg egg.off landmark-orbits egg.lmk,egg.sym.info\n"
+             << "dups egg egg.off tosca-sym egg.dup.vts,egg.dup.sym.vts\n";
     for (const char* set : {"mirror", "lists"}) {
       fs::create_directories(pristine / set);
       const CommandResult detect = run_command(rsym_binary() + " detect -q " + (data / "egg.off").string() + " -o " +
@@ -234,8 +248,10 @@ struct EvalFixture {
                                                dir / "run");
       if (detect.exit_code != 0) throw std::runtime_error("rsym detect failed: " + detect.err);
     }
-    fs::create_directories(pristine / "orbits");
-    fs::copy(pristine / "mirror" / "egg.h5", pristine / "orbits" / "egg.h5");
+    for (const char* set : {"orbits", "dups"}) {
+      fs::create_directories(pristine / set);
+      fs::copy(pristine / "mirror" / "egg.h5", pristine / set / "egg.h5");
+    }
   }
   ~EvalFixture() { fs::remove_all(dir); }
 };
@@ -385,6 +401,15 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
           std::string::npos);
   }
 
+  SECTION("images within 2 r of each other are one image: the headline figure stays the dense map's") {
+    const auto row = eval_mirror_output("dups", eval).second;
+    REQUIRE(std::stol(row.at("truth_pairs")) > 0);
+    CHECK(std::stol(row.at("several_image_pairs")) == 0);
+    for (const char* t : {"0.05", "0.1", "0.2"})
+      CHECK(row.at(std::string("headline_recall_") + t) == row.at(std::string("dense_recall_") + t));
+    CHECK(std::stod(row.at("dense_recall_0.2")) > 0.3);
+  }
+
   SECTION("with mirror pairs the report matches the kernel") {
     add_mirror_pairs(results / "mirror" / "egg.h5");
     add_mirror_pairs(results / "lists" / "egg.h5");
@@ -397,7 +422,7 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(curves.width() > 100);
 
     const auto rows = read_csv(dir / "report" / "report.csv");
-    REQUIRE(rows.size() == 5);
+    REQUIRE(rows.size() == 6);
     const struct {
       const char* set;
       const std::vector<std::array<int, 2>>* pairs;
