@@ -538,10 +538,10 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 }
 
 // The discrete stage on real data, at the defaults (skipped without the benchmark data): two
-// TOSCA shapes through `rsym batch` and `rsym eval`. At the defaults, pairs within 2 r left out,
-// the dense map's recall at 0.2 is 0.942 (david0) and 0.935 (michael0), best of K 0.859 and
-// 0.840; the floors of 0.8 (dense) and 0.4 (best of K) per shape leave room for small changes
-// and fail on a large loss of recall.
+// TOSCA shapes through `rsym batch` and `rsym eval`, pairs within 2 r left out. Both reference
+// poses have an exact mirror, so the dense map is right almost everywhere; the floors of 0.8
+// (dense) and 0.4 (best of K) per shape leave room for small changes and fail on a large loss
+// of recall (docs/RESULTS.md has the measured figures).
 TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % best-of-K recall",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
