@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -113,7 +114,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
     std::vector<int>& images = truth_images[pair[0]];
     if (std::find(images.begin(), images.end(), pair[1]) == images.end()) images.push_back(pair[1]);
   }
-  std::unordered_map<int, char> has_several_images;
+  std::unordered_set<int> has_several_images;
   {
     std::vector<int> sources;
     std::vector<std::array<int, 2>> image_pairs;
@@ -125,7 +126,7 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
     const double apart = 2 * loaded.radius;
     const std::vector<double> distance = capped_pair_distances(mesh, image_pairs, apart);
     for (std::size_t i = 0; i < sources.size(); ++i)
-      if (distance[i] > apart) has_several_images[sources[i]] = 1;
+      if (distance[i] > apart) has_several_images.insert(sources[i]);
   }
   // Pairs within factor * r of each other on the processed mesh are left out (EvalCommand).
   if (eval.min_pair_distance_factor > 0) {

@@ -90,7 +90,7 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
     for (std::size_t j = 0; j < row.neighbor.size(); ++j) {
       const int k = row.neighbor[j];
       if (image_of_[k] >= 0) continue;
-      const double key_k = key + row.distance[j];
+      double queued_key = key;
       if (tried_[k]) {
         // k has been rejected and x has just joined V within retry_radius of it, so k's nearest
         // checks and maybe its anchor differ: try k again, at x's key (next, before the front
@@ -104,11 +104,12 @@ GrownRegion RegionGrowingSolver::grow(const RegionGrowingSeed& seed) {
       } else {
         // Not tried yet: it is tried at its least key (its distance from the seed along the
         // front), so only an entry that lowers that key is queued.
-        if (key_k >= best_key_[k]) continue;
+        queued_key = key + row.distance[j];
+        if (queued_key >= best_key_[k]) continue;
         if (best_key_[k] == kUnqueued) touched_.push_back(k);
-        best_key_[k] = key_k;
+        best_key_[k] = queued_key;
       }
-      queue_.push_back({tried_[k] ? key : key_k, k});
+      queue_.push_back({queued_key, k});
       std::push_heap(queue_.begin(), queue_.end());
     }
   };

@@ -13,8 +13,9 @@
 // linearized distances d(exp_y(delta), z) ~ d(y, z) - u_yz . delta) keeps every checked pair
 // within epsilon becomes the image. Pairs farther apart than R_t
 // are not checked: every pair inside one r-disk is within 2r, which is what Definition 2 needs.
-// A sample that fails is tried again after another sample within retry_radius (r) of it joins V, no
-// cap; two points of V may fit at the same image sample (their images are surface points).
+// A sample that fails is tried again, with no cap, whenever another sample within retry_radius
+// (r) of it joins V; two points of V may fit at the same image sample (their images are
+// surface points).
 #pragma once
 
 #include <cstdint>
