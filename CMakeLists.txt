@@ -22,11 +22,14 @@ option(RSYM_BUILD_BENCH "Build the benchmarks under bench/" ON)
 # (tools/run-sanitizers.sh); any report aborts the process, so a finding fails its test.
 # RSYM_FUZZ: the libFuzzer targets of tests/fuzz (clang only, tools/fuzz.sh); the libraries
 # get coverage instrumentation and the same sanitizers.
+# The dynamic-type (vptr) check alone is recoverable, so that tests/fuzz/ubsan.supp can
+# silence the one report that lies in oneTBB's own headers; the scripts run with
+# UBSAN_OPTIONS=halt_on_error=1, so any other vptr report still aborts.
 option(RSYM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(RSYM_FUZZ "Build the libFuzzer targets under tests/fuzz/ (needs clang)" OFF)
 if(RSYM_SANITIZE OR RSYM_FUZZ)
   set(RSYM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
-                           -fno-omit-frame-pointer)
+                           -fsanitize-recover=vptr -fno-omit-frame-pointer)
   add_compile_options(${RSYM_SANITIZER_FLAGS})
   add_link_options(${RSYM_SANITIZER_FLAGS})
 endif()

@@ -31,9 +31,20 @@ COPY tools/hash-results.py tools/rsym_results.py tools/
 # the local Slurm cluster) and needs files and tools deliberately left out of this stage.
 RUN useradd --create-home --uid 1000 builder && chown -R builder /src
 USER builder
+# A compiler cache the builder may lend, read-only (tools/container-check.sh lends the host's):
+#   --volume DIR:/ccache:ro --build-arg CCACHE_DIR=/ccache --build-arg CCACHE_READONLY=true
+# Without one, ccache starts empty and everything is compiled.
+ARG CCACHE_DIR=/home/builder/.cache/ccache
+ARG CCACHE_READONLY=false
+ENV CCACHE_BASEDIR=/src CCACHE_SLOPPINESS=locale CCACHE_TEMPDIR=/tmp
+# The tests the stage runs: "all" (the suite but the delivery checks) or "unit" (the kernels and
+# io executables; CI passes it, having run the whole suite on the same packages just before).
+ARG RSYM_IMAGE_TESTS=all
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRSYM_BUILD_BENCH=OFF \
  && cmake --build build -j"$(nproc)" \
- && ctest --test-dir build --output-on-failure --label-exclude delivery \
+ && if [ "$RSYM_IMAGE_TESTS" = unit ]; then set -- --label-regex unit; \
+    else set -- --label-exclude delivery; fi \
+ && ctest --test-dir build --output-on-failure "$@" \
  && strip build/rsym
 
 FROM debian:bookworm-slim AS runtime

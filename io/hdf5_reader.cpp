@@ -1,10 +1,9 @@
 // Reading side of io/hdf5_file.h: Hdf5Reader.
 #include "io/hdf5_file.h"
 
+#include <algorithm>
 #include <cstring>
-#include <filesystem>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -109,16 +108,41 @@ std::size_t Hdf5Reader::element_count(const std::string& path) const {
   Handle space(H5Dget_space(d.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
-  // A dataset's declared shape is not bounded by its storage (unwritten chunks read as the fill
-  // value), so a damaged or hostile file could make read() allocate without limit. Deflate
-  // expands at most ~1032:1, so no dataset rsym writes holds more than 2048 bytes per byte of
-  // file; anything larger is refused before allocating.
-  std::error_code size_error;
-  const std::uintmax_t file_bytes = std::filesystem::file_size(path_, size_error);
+  if (n == 0) return 0;
+  // A dataset's declared shape is not bounded by its storage (unwritten chunks and unallocated
+  // data read as the fill value), so a damaged or hostile file could make read() allocate
+  // without limit, or return fill values as if they had been written. rsym writes every chunk
+  // of every dataset it declares, so a chunk missing from the file means damage.
+  Handle dcpl(H5Dget_create_plist(d.get()), H5Pclose);
+  if (!dcpl.valid()) throw InvalidInputException(path_ + ": cannot read the layout of dataset " + p + hdf5_reason());
+  if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0))), chunk(dims.size());
+    if (rank <= 0 || H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0 ||
+        H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank)
+      throw InvalidInputException(path_ + ": cannot read the chunks of dataset " + p + hdf5_reason());
+    long double expected = 1;
+    for (int i = 0; i < rank; ++i) {
+      if (chunk[i] == 0) throw InvalidInputException(path_ + ": dataset " + p + " has a chunk of size 0");
+      expected *= static_cast<long double>((dims[i] + chunk[i] - 1) / chunk[i]);
+    }
+    hsize_t stored_chunks = 0;
+    if (H5Dget_num_chunks(d.get(), space.get(), &stored_chunks) < 0)
+      throw InvalidInputException(path_ + ": cannot count the chunks of dataset " + p + hdf5_reason());
+    if (static_cast<long double>(stored_chunks) < expected)
+      throw InvalidInputException(path_ + ": dataset " + p + " stores " + std::to_string(stored_chunks) + " of its " +
+                                  std::to_string(static_cast<long long>(expected)) + " chunks (the file is damaged)");
+  }
+  // Deflate expands at most ~1032:1, so no dataset rsym writes holds more than 2048 bytes (of up
+  // to 8 per value) per stored byte; anything larger is refused before allocating. The bound is
+  // the dataset's own storage, not the file's size, so it also holds for a dataset reached
+  // through an external link.
+  const long double stored_bytes = static_cast<long double>(H5Dget_storage_size(d.get()));
   const long double declared_bytes = static_cast<long double>(n) * 8;
-  if (!size_error && declared_bytes > 2048.0L * file_bytes + (1u << 20))
+  if (declared_bytes > 2048.0L * stored_bytes + 65536.0L)
     throw InvalidInputException(path_ + ": dataset " + p + " declares " + std::to_string(n) +
-                                " values, more than a file of " + std::to_string(file_bytes) + " bytes can hold");
+                                " values, more than its " + std::to_string(static_cast<long long>(stored_bytes)) +
+                                " stored bytes can hold");
   return static_cast<std::size_t>(n);
 }
 

@@ -307,6 +307,8 @@ void read_ply_body(const std::vector<PlyElement>& elements, const PlyElement* ve
   const long long vertex_count = vertex_element->count;
   std::vector<int> corners;
   for (const PlyElement& element : elements) {
+    // An element without properties occupies no bytes, however many items it declares.
+    if (element.properties.empty()) continue;
     values.position.element = &element;
     for (long long item = 0; item < element.count; ++item) {
       values.position.index = item;
@@ -411,6 +413,15 @@ MeshReadResult read_ply(std::string_view data, const ErrorReporter& errors) {
   }
 
   const std::string_view body = data.substr(header.body_offset);
+  // Every item of an element with properties takes at least one byte of the body (a binary
+  // scalar, or an ASCII token), so a count beyond the body's size cannot be read.
+  for (const PlyElement& element : header.elements) {
+    if (!element.properties.empty() && element.count > static_cast<long long>(body.size())) {
+      errors.fail_at_line(element.header_line, "element " + quote_token(element.name) + " declares " +
+                                                   str(element.count) + " items, but the body has only " +
+                                                   str(static_cast<long long>(body.size())) + " bytes");
+    }
+  }
   MeshBuilder builder;
   builder.reserve(capped_reservation(vertex_element->count, body.size(), 4),
                   face_element ? capped_reservation(face_element->count, body.size(), 4) : 0);

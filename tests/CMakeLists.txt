@@ -8,18 +8,27 @@ add_library(rsym_cgal_reference STATIC support/cgal_reference.cpp)
 target_link_libraries(rsym_cgal_reference PUBLIC rsym_kernels PRIVATE CGAL::CGAL)
 target_compile_definitions(rsym_cgal_reference PRIVATE CGAL_EIGEN3_ENABLED)
 
+# The repository and rsym binary paths, defined for this one source only (support/test_paths.h).
+add_library(rsym_test_paths STATIC support/test_paths.cpp)
+target_include_directories(rsym_test_paths PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(rsym_test_paths PRIVATE
+  RSYM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  RSYM_BINARY="$<TARGET_FILE:rsym>")
+
 foreach(area kernels io engine)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(sources)
     add_executable(test_${area} ${sources})
-    target_link_libraries(test_${area} PRIVATE rsym_test_main rsym_engine rsym_cgal_reference)
-    target_compile_definitions(test_${area} PRIVATE
-      RSYM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      RSYM_BINARY="$<TARGET_FILE:rsym>")
+    target_link_libraries(test_${area} PRIVATE rsym_test_main rsym_test_paths rsym_engine rsym_cgal_reference)
     add_dependencies(test_${area} rsym)
+    if(area STREQUAL "io")
+      target_link_libraries(test_io PRIVATE hdf5::hdf5)  # files written with the C API as damage would leave them
+    endif()
     add_test(NAME ${area} COMMAND test_${area})
   endif()
 endforeach()
+# The two executables of library-level tests (the Dockerfile's RSYM_IMAGE_TESTS=unit runs them).
+set_tests_properties(kernels io PROPERTIES LABELS unit)
 
 # Delivery checks (tests/tools mirrors tools/): they check the CI host's view of the Dockerfile
 # and the Slurm scripts, not the engine, so the Docker build stage excludes the label.

@@ -15,7 +15,7 @@
     those libraries pull in come with apt's dependencies and are not listed.
 (d) The build stage COPYs every top-level path the build and the tests read: CMakeLists.txt,
     each ${CMAKE_SOURCE_DIR}/DIR that a CMakeLists.txt globs or adds as a subdirectory (except
-    OPTIONAL_SUBDIRS that the Dockerfile turns off), and each RSYM_SOURCE_DIR "/NAME" a test
+    OPTIONAL_SUBDIRS that the Dockerfile turns off), and each rsym_test::source_dir() + "/NAME" a test
     opens.
 Runtime packages that the binary does not link are reported as warnings (image bloat).
 Prints one line per problem and exits 1 if there is any error, 0 otherwise.
@@ -130,7 +130,7 @@ def paths_the_build_reads(repo):
                         needed.setdefault(match.group(1), f"add_subdirectory in {relative}")
             elif relative.startswith("tests" + os.sep) and name.endswith((".cpp", ".h")):
                 with open(path) as f:
-                    for match in re.finditer(r'RSYM_SOURCE_DIR\)?\s*\+\s*"/?([\w.-]+)', f.read()):
+                    for match in re.finditer(r'source_dir\(\)\)?\s*\+\s*"/?([\w.-]+)', f.read()):
                         if match.group(1) != "..":
                             needed.setdefault(match.group(1), f"read by {relative}")
     return needed

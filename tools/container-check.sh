@@ -10,8 +10,11 @@
 #   5. the same without --user (the image's own uid 1000 on a foreign directory): exit 4;
 #   6. `podman kill -s INT` during a longer detect: exit code 130 through tini, and no file
 #      (neither the result nor its temporary) left in the mounted directory.
-#   tools/container-check.sh             (as root; .ci/install-deps installs podman and runc)
+#   tools/container-check.sh             (as root; .ci/install-deps installs podman and runc;
+#                                        .ci/run runs it after the test suite)
 #   tools/container-check.sh --no-build  checks 3-6 on the image an earlier run left
+#   RSYM_IMAGE_TESTS=unit tools/container-check.sh   the build stage runs only the kernels and
+#                                        io tests (the Dockerfile's RSYM_IMAGE_TESTS; .ci/run)
 # No registry is used: debian:bookworm and debian:bookworm-slim are both the minimal bookworm
 # that tools/docker-emulate.py prepare makes with debootstrap (run by .ci/install-deps), imported
 # into podman. apt-get inside the build runs with --network host. The image stays in podman's
@@ -51,7 +54,14 @@ step "importing $tarball as debian:bookworm and debian:bookworm-slim"
 podman import --quiet "$tarball" localhost/rsym-base:bookworm >/dev/null
 podman tag localhost/rsym-base:bookworm docker.io/library/debian:bookworm docker.io/library/debian:bookworm-slim
 
-build=(podman build --pull=never --network host)
+build=(podman build --pull=never --network host --build-arg "RSYM_IMAGE_TESTS=${RSYM_IMAGE_TESTS:-all}")
+# The host's compiler cache, lent read-only to the build stage (the Dockerfile's CCACHE_DIR and
+# CCACHE_READONLY arguments): after tools/build.sh has compiled the same sources, the stage's
+# compiles are cache hits, and it still links rsym and runs the test suite itself.
+ccache_dir=$(ccache --get-config cache_dir 2>/dev/null || true)
+if [ -n "$ccache_dir" ] && [ -d "$ccache_dir" ]; then
+  build+=(--volume "$ccache_dir:/ccache:ro" --build-arg CCACHE_DIR=/ccache --build-arg CCACHE_READONLY=true)
+fi
 if [ "${1:-}" = --no-build ]; then
   podman image exists "$image" || fail "--no-build: no $image yet"
   echo "container-check: --no-build: checks 1 and 2 skipped, using $image"
@@ -60,6 +70,7 @@ else
   "${build[@]}" -t "$image" "$repo" > "$work/build.log" 2>&1 ||
     { tail -n 80 "$work/build.log"; fail "podman build failed (log above)"; }
   echo "ok: podman build of the Dockerfile: $(grep -A1 'RUN /usr/local/bin/rsym --version' "$work/build.log" | tail -n 1)"
+  grep -E "^(100% tests passed|Total Test time)" "$work/build.log" | sed 's/^/container-check: in the build stage: /' || true
 
   step "control: the runtime stage without libtbb12"
   sed 's/ libtbb12 / /' "$repo/Dockerfile" > "$work/Dockerfile.no-tbb"

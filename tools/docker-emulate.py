@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Runs the Dockerfile's stages without a Docker engine: each stage in a chroot of a minimal
-Debian bookworm made by debootstrap, executing its own FROM/RUN/COPY/WORKDIR/USER/ENV lines.
+Debian bookworm made by debootstrap, executing its own FROM/RUN/COPY/WORKDIR/USER/ENV/ARG lines.
 
   tools/docker-emulate.py prepare
       debootstrap --variant=minbase bookworm once, kept as a tarball in the tools cache
@@ -201,9 +201,11 @@ def build(args):
             copy_into(paths[:-1], paths[-1], root, image, context)
         elif word == "USER":
             image["user"] = rest
-        elif word == "ENV":
-            key, _, value = rest.partition("=")
-            image["env"][key] = value
+        elif word in ("ENV", "ARG"):
+            # Both set the stage's environment here (an ARG's default; no --build-arg).
+            for pair in shlex.split(rest):
+                key, _, value = pair.partition("=")
+                image["env"][key] = value
         elif word in ("ENTRYPOINT", "CMD"):
             image[word.lower()] = json.loads(rest) if rest.startswith("[") else ["/bin/sh", "-c", rest]
         elif word != "LABEL":

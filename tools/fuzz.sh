@@ -23,9 +23,16 @@ cmake --build build-fuzz -j "$(nproc)" --target $targets
 if [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 # A failed allocation behaves as in a normal build (malloc returns NULL, new throws): HDF5
 # asks for terabytes when a damaged file says so and handles the NULL; a bad_alloc that
-# escapes rsym still stops the target. Leaks inside libhdf5 itself: tests/fuzz/lsan.supp.
-export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1
+# escapes rsym still stops the target. Any single request above 64 MiB fails that way
+# (max_allocation_size_mb): the inputs are at most a few tens of kB, rsym allocates at most
+# 2048 bytes per stored byte for them (io/hdf5_reader.cpp), and libhdf5 asks for up to the
+# gigabytes a damaged object header declares, which would otherwise cost each such input a
+# zeroed mapping of that size (or count as a crash under libFuzzer's own malloc limit).
+# Leaks inside libhdf5 itself: tests/fuzz/lsan.supp. Memory errors inside libhdf5 itself
+# (reached through its interceptors) are known and recorded: tests/fuzz/asan.supp.
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1:max_allocation_size_mb=64:suppressions=$PWD/tests/fuzz/asan.supp
 export LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$PWD/tests/fuzz/lsan.supp
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:+$UBSAN_OPTIONS:}halt_on_error=1:suppressions=$PWD/tests/fuzz/ubsan.supp
 
 status=0
 printf '%-22s %12s %8s %10s  %s\n' target executions seconds "exec/s" result > build-fuzz/fuzz-summary.txt

@@ -16,10 +16,11 @@ cmake --build build-sanitize -j "$(nproc)" --target rsym test_kernels test_io te
 # detect_leaks is the default on Linux; set here so that a local ASAN_OPTIONS cannot drop it.
 # A failed allocation behaves as in a normal build (tests/fuzz/regressions holds a results
 # file for which HDF5 asks for terabytes and handles the NULL); leaks inside libhdf5 itself
-# are suppressed (tests/fuzz/lsan.supp).
+# are suppressed (tests/fuzz/lsan.supp), and so is one vptr report inside oneTBB's headers
+# (tests/fuzz/ubsan.supp; every other report halts).
 export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=1:abort_on_error=0:halt_on_error=1:allocator_may_return_null=1
 export LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$PWD/tests/fuzz/lsan.supp
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:+$UBSAN_OPTIONS:}print_stacktrace=1:halt_on_error=1
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:+$UBSAN_OPTIONS:}print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/fuzz/ubsan.supp
 # Catch2 test spec of the engine cases (comma: any of the tags); see the header.
 engine_cases=${RSYM_SANITIZE_ENGINE_CASES:-[manifest],[options],[parameters],[errors],[render]}
 status=0

@@ -10,6 +10,7 @@
 #include "engine/dataset_manifest.h"
 #include "engine/detect_options.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_paths.h"
 
 using namespace rsym;
 using namespace rsym::testing;
@@ -107,7 +108,7 @@ TEST_CASE("every overridable parameter is named as in to_json() and changes its 
 }
 
 TEST_CASE("the repository's datasets.txt parses: 202 shapes with ground truth", "[engine][manifest]") {
-  const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
+  const DatasetManifest manifest = read_dataset_manifest(std::string(rsym_test::source_dir()) + "/datasets.txt");
   CHECK(manifest.entries.size() == 202);
   for (const ManifestEntry& entry : manifest.entries) {
     INFO(entry.key());

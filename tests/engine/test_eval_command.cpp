@@ -26,6 +26,7 @@
 #include "kernels/symmetry_evaluation.h"
 #include "tests/support/run_command.h"
 #include "tests/support/mesh_files.h"
+#include "tests/support/test_paths.h"
 
 using namespace rsym;
 using namespace rsym::testing;
@@ -507,7 +508,7 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
 // The real benchmark truth (when the data is on this machine; skipped otherwise): every shape
 // of datasets.txt has truth files that parse against its mesh and give pairs.
 TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine][eval][datasets]") {
-  const std::string manifest_path = std::string(RSYM_SOURCE_DIR) + "/datasets.txt";
+  const std::string manifest_path = std::string(rsym_test::source_dir()) + "/datasets.txt";
   const DatasetManifest manifest = read_dataset_manifest(manifest_path);
   // Without ../shared/datasets the default root falls back to the manifest's own directory,
   // which exists but holds no meshes: test for the data itself.
@@ -544,7 +545,7 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 // of recall (docs/RESULTS.md has the measured figures).
 TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % best-of-K recall",
           "[engine][eval][datasets]") {
-  const DatasetManifest manifest = read_dataset_manifest(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
+  const DatasetManifest manifest = read_dataset_manifest(std::string(rsym_test::source_dir()) + "/datasets.txt");
   if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
     WARN("no benchmark data under " << manifest.default_data_root << ": skipped");
     return;
@@ -552,7 +553,7 @@ TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % 
   const fs::path dir = fresh_directory("eval-tosca");
   const fs::path results = dir / "RESULTS";
   {  // the two shapes' lines of datasets.txt
-    std::ifstream in(std::string(RSYM_SOURCE_DIR) + "/datasets.txt");
+    std::ifstream in(std::string(rsym_test::source_dir()) + "/datasets.txt");
     std::ofstream out(dir / "datasets.txt");
     for (std::string line; std::getline(in, line);)
       if (line.rfind("tosca_isometric david0 ", 0) == 0 || line.rfind("tosca_isometric michael0 ", 0) == 0)

@@ -175,7 +175,7 @@ short-eigenvalues|a = f["slippage/eigenvalues"][:-5]; del f["slippage/eigenvalue
 short-disk-size|a = f["slippage/disk_size"][:-1]; del f["slippage/disk_size"]; f["slippage/disk_size"] = a|/slippage/disk_size has
 bad-face|v = f["mesh/faces"]; a = v[...]; a[2, 2] = 1 << 30; v[...] = a|/mesh/faces has vertex index
 bad-sample|v = f["samples/vertex"]; a = v[...]; a[0] = -7; v[...] = a|/samples/vertex has vertex index
-huge|del f["mesh/vertices"]; f.create_dataset("mesh/vertices", shape=(1 << 36, 3), dtype="f8", chunks=(65536, 3))|dataset /mesh/vertices declares
+huge|del f["mesh/vertices"]; f.create_dataset("mesh/vertices", shape=(1 << 36, 3), dtype="f8", chunks=(65536, 3))|dataset /mesh/vertices stores 0 of its 1048576 chunks
 version-2|f.attrs["format_version"] = np.int64(2)|format_version 2 is not one this rsym reads (1)
 CASES
   ;;

@@ -19,6 +19,7 @@
 #include "kernels/local_geodesics.h"
 #include "kernels/slippage_analysis.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_paths.h"
 
 using namespace rsym;
 using namespace rsym::testing;
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string data_root() { return default_data_root(std::string(RSYM_SOURCE_DIR) + "/datasets.txt"); }
+std::string data_root() { return default_data_root(std::string(rsym_test::source_dir()) + "/datasets.txt"); }
 
 bool have(const std::string& relative) { return fs::exists(resolve_data_path(data_root(), relative)); }
 

@@ -9,7 +9,7 @@ set(sources
   io/off_reader.cpp io/obj_reader.cpp io/ply_reader.cpp io/stl_reader.cpp io/mesh_reader_common.cpp
   kernels/polygon_triangulation.cpp kernels/slippage_analysis.cpp
   io/symmetry_truth.cpp
-  io/result_reader.cpp io/hdf5_reader.cpp io/hdf5_common.cpp
+  io/result_reader.cpp io/hdf5_reader.cpp io/hdf5_common.cpp io/input_file.cpp
   engine/dataset_manifest.cpp engine/detect_options.cpp engine/detect_parameters.cpp
   engine/kernel_options.cpp)
 list(TRANSFORM sources PREPEND ${CMAKE_SOURCE_DIR}/)

@@ -12,11 +12,12 @@
 #include <catch2/catch.hpp>
 
 #include "tests/fuzz/fuzz_inputs.h"
+#include "tests/support/test_paths.h"
 
 namespace fs = std::filesystem;
 
 TEST_CASE("inputs found by the fuzz targets are read or rejected cleanly", "[io][fuzz]") {
-  const fs::path root = fs::path(RSYM_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
+  const fs::path root = fs::path(rsym_test::source_dir()) / "tests" / "fuzz" / "regressions";
   std::vector<fs::path> inputs;
   for (const auto& target : fs::directory_iterator(root)) {
     if (!target.is_directory()) continue;
@@ -35,11 +36,12 @@ TEST_CASE("inputs found by the fuzz targets are read or rejected cleanly", "[io]
   }
 }
 
-TEST_CASE("a results file whose dataspace claims more values than the file can hold is rejected",
+TEST_CASE("a results file whose dataspace claims more values than its storage can hold is rejected",
           "[io][fuzz]") {
-  // /samples/boundary_distance of a 13.7 kB file claims 42,949,672,964 floats (160 GiB).
-  const std::string path = std::string(RSYM_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_result_reader/huge-dataspace.hdf5";
+  // /samples/boundary_distance of a 13.7 kB file claims 42,949,672,964 floats (160 GiB) over
+  // the 16 bytes it stores.
+  const std::string path = std::string(rsym_test::source_dir()) + "/tests/fuzz/regressions/fuzz_result_reader/huge-dataspace.hdf5";
   const rsym::ResultFileReader reader(path);
   CHECK_THROWS_WITH(reader.samples(), Catch::Contains("/samples/boundary_distance declares 42949672964 values") &&
-                                          Catch::Contains("more than a file of 13736 bytes can hold"));
+                                          Catch::Contains("more than its 16 stored bytes can hold"));
 }

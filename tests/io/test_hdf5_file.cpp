@@ -3,6 +3,7 @@
 // messages, and an independent check of the files with h5py (/usr/bin/python3).
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -437,6 +438,45 @@ TEST_CASE("Hdf5 errors are one line naming the file and the object", "[io][hdf5]
   CHECK(stderr_text.empty());  // HDF5's own error stack is not printed
   CHECK_FALSE(fs::exists(tmp.file("cols.h5")));
   CHECK_FALSE(fs::exists(tmp.file("cols.h5.tmp")));
+}
+
+TEST_CASE("Hdf5Reader refuses a dataset with chunks missing", "[io][hdf5]") {
+  // Written with the HDF5 C API as a damaged file would look: /x declares 8 floats in chunks
+  // of 4, and only the first chunk was ever written (the rest would read as fill values).
+  TempDir tmp;
+  const std::string path = tmp.file("partial.h5");
+  {
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    const hsize_t dims[1] = {8}, chunk[1] = {4}, count[1] = {4}, start[1] = {0};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, chunk);
+    H5Pset_deflate(dcpl, 4);
+    const float values[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    for (const char* name : {"/whole", "/partial"}) {
+      const hid_t d = H5Dcreate2(file, name, H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      REQUIRE(d >= 0);
+      if (std::string(name) == "/whole") {
+        H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+      } else {
+        const hid_t part = H5Scopy(space);
+        H5Sselect_hyperslab(part, H5S_SELECT_SET, start, nullptr, count, nullptr);
+        const hid_t memory = H5Screate_simple(1, count, nullptr);
+        H5Dwrite(d, H5T_NATIVE_FLOAT, memory, part, H5P_DEFAULT, values);
+        H5Sclose(memory);
+        H5Sclose(part);
+      }
+      H5Dclose(d);
+    }
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  Hdf5Reader r(path);
+  CHECK(r.read<float>("/whole") == std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8});
+  const auto message = message_of<InvalidInputException>([&] { r.read<float>("/partial"); });
+  CHECK(message == path + ": dataset /partial stores 1 of its 2 chunks (the file is damaged)");
 }
 
 TEST_CASE("Hdf5 files read back by h5py (independent reader)", "[io][hdf5][h5py]") {

@@ -15,6 +15,7 @@
 
 #include "io/mesh_reader.h"
 #include "test_mesh_reader_support.h"
+#include "tests/support/test_paths.h"
 
 using namespace mesh_reader_test;
 namespace fs = std::filesystem;
@@ -249,7 +250,7 @@ TEST_CASE("mesh_reader: real OFF files match their headers", "[io][mesh_reader][
   for (const char* relative : {"../shared/datasets/watertight/Meshes/121.off",
                                "../shared/datasets/tosca_isometric/vtx_5k/cat0.off",
                                "../shared/datasets/kids/0001.null.0.off"}) {
-    const std::string path = std::string(RSYM_SOURCE_DIR) + "/" + relative;
+    const std::string path = std::string(rsym_test::source_dir()) + "/" + relative;
     if (!fs::exists(path)) {
       WARN("skipped, not present: " << path);
       continue;

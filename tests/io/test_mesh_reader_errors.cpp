@@ -296,3 +296,26 @@ TEST_CASE("mesh_reader error: a file larger than 2 GiB is refused before it is r
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));
   fs::remove(path);
 }
+
+TEST_CASE("mesh_reader error: PLY element counts beyond the body are refused, empty elements skipped",
+          "[io][mesh_reader][errors]") {
+  const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                             "property float y\nproperty float z\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string body;
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  body.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  body.push_back(3);
+  for (int v : {0, 1, 2}) body.append(reinterpret_cast<const char*>(&v), 4);
+  // An element with a property needs a byte per item: 10^13 items cannot fit in 49 bytes.
+  check_error(write_file("huge_count.ply", header + "element normal 10000000000000\nproperty uchar n\n" + faces + body),
+              "element 'normal' declares 10000000000000 items, but the body has only 49 bytes");
+  // Without properties it occupies nothing, and the reader does not count through its items
+  // (the fuzzer's input: 10^13 empty items read for minutes).
+  const auto start = std::chrono::steady_clock::now();
+  const rsym::MeshReadResult read =
+      rsym::read_mesh(write_file("empty_element.ply", header + "element marker 10000000000000\n" + faces + body));
+  CHECK(read.mesh.num_vertices() == 3);
+  CHECK(read.mesh.num_faces() == 1);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+}

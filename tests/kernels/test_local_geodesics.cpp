@@ -19,6 +19,7 @@
 #include "kernels/shape_generators.h"
 #include "tests/support/cgal_reference.h"
 #include "tests/support/geodesic_checks.h"
+#include "tests/support/test_paths.h"
 
 using namespace rsym;
 using rsym::testing::ErrorStatistics;
@@ -164,7 +165,7 @@ TEST_CASE("geodesics match CGAL's exact shortest paths on curved meshes", "[geod
 TEST_CASE("geodesics match CGAL's exact shortest paths on benchmark meshes", "[geodesics][exact][data]") {
   for (const char* relative : {"/../shared/datasets/tosca_isometric/vtx_5k/cat0.off",
                                "/../shared/datasets/watertight/Meshes/121.off"}) {
-    const std::string path = std::string(RSYM_SOURCE_DIR) + relative;
+    const std::string path = std::string(rsym_test::source_dir()) + relative;
     if (!std::ifstream(path)) {
       WARN("benchmark mesh not found, skipped: " << path);
       continue;

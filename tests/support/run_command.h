@@ -10,6 +10,7 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/support/test_paths.h"
 
 namespace rsym::testing {
 
@@ -48,6 +49,6 @@ inline std::filesystem::path fresh_directory(const std::string& name) {
   return dir;
 }
 
-inline std::string rsym_binary() { return RSYM_BINARY; }
+inline std::string rsym_binary() { return rsym_test::rsym_binary_path(); }
 
 }  // namespace rsym::testing
