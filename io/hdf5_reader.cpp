@@ -1,7 +1,6 @@
 // Reading side of io/hdf5_file.h: Hdf5Reader.
 #include "io/hdf5_file.h"
 
-#include <algorithm>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -74,6 +73,16 @@ Handle open_attribute(hid_t file, const std::string& display, const std::string&
   return attr;
 }
 
+// The extent of a dataset's dataspace, one entry per dimension (none for a scalar).
+std::vector<hsize_t> dataspace_dims(const Handle& space, const std::string& display, const std::string& p) {
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw InvalidInputException(display + ": cannot read the shape of dataset " + p + hdf5_reason());
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
+    throw InvalidInputException(display + ": cannot read the shape of dataset " + p + hdf5_reason());
+  return dims;
+}
+
 H5T_class_t attribute_class(const Handle& attr) {
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   return H5Tget_class(type.get());
@@ -94,11 +103,7 @@ std::vector<std::size_t> Hdf5Reader::shape(const std::string& path) const {
   const std::string p = normalize(path);
   Handle d = open_dataset(file_, path_, p);
   Handle space(H5Dget_space(d.get()), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-  if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
-    throw InvalidInputException(path_ + ": cannot read the shape of dataset " + p + hdf5_reason());
+  const std::vector<hsize_t> dims = dataspace_dims(space, path_, p);
   return std::vector<std::size_t>(dims.begin(), dims.end());
 }
 
@@ -116,10 +121,10 @@ std::size_t Hdf5Reader::element_count(const std::string& path) const {
   Handle dcpl(H5Dget_create_plist(d.get()), H5Pclose);
   if (!dcpl.valid()) throw InvalidInputException(path_ + ": cannot read the layout of dataset " + p + hdf5_reason());
   if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
-    const int rank = H5Sget_simple_extent_ndims(space.get());
-    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0))), chunk(dims.size());
-    if (rank <= 0 || H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0 ||
-        H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank)
+    const std::vector<hsize_t> dims = dataspace_dims(space, path_, p);
+    std::vector<hsize_t> chunk(dims.size());
+    const int rank = static_cast<int>(dims.size());
+    if (rank == 0 || H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank)
       throw InvalidInputException(path_ + ": cannot read the chunks of dataset " + p + hdf5_reason());
     long double expected = 1;
     for (int i = 0; i < rank; ++i) {

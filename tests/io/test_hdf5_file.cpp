@@ -441,8 +441,8 @@ TEST_CASE("Hdf5 errors are one line naming the file and the object", "[io][hdf5]
 }
 
 TEST_CASE("Hdf5Reader refuses a dataset with chunks missing", "[io][hdf5]") {
-  // Written with the HDF5 C API as a damaged file would look: /x declares 8 floats in chunks
-  // of 4, and only the first chunk was ever written (the rest would read as fill values).
+  // Written with the HDF5 C API as a damaged file would look: /partial declares 8 floats in
+  // chunks of 4, and only the first chunk was ever written (the rest would read as fill values).
   TempDir tmp;
   const std::string path = tmp.file("partial.h5");
   {
@@ -454,21 +454,17 @@ TEST_CASE("Hdf5Reader refuses a dataset with chunks missing", "[io][hdf5]") {
     H5Pset_chunk(dcpl, 1, chunk);
     H5Pset_deflate(dcpl, 4);
     const float values[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-    for (const char* name : {"/whole", "/partial"}) {
-      const hid_t d = H5Dcreate2(file, name, H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-      REQUIRE(d >= 0);
-      if (std::string(name) == "/whole") {
-        H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
-      } else {
-        const hid_t part = H5Scopy(space);
-        H5Sselect_hyperslab(part, H5S_SELECT_SET, start, nullptr, count, nullptr);
-        const hid_t memory = H5Screate_simple(1, count, nullptr);
-        H5Dwrite(d, H5T_NATIVE_FLOAT, memory, part, H5P_DEFAULT, values);
-        H5Sclose(memory);
-        H5Sclose(part);
-      }
-      H5Dclose(d);
-    }
+    const hid_t whole = H5Dcreate2(file, "/whole", H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    const hid_t partial = H5Dcreate2(file, "/partial", H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(whole >= 0);
+    REQUIRE(partial >= 0);
+    H5Dwrite(whole, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+    const hid_t first_chunk = H5Scopy(space);
+    H5Sselect_hyperslab(first_chunk, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const hid_t memory = H5Screate_simple(1, count, nullptr);
+    H5Dwrite(partial, H5T_NATIVE_FLOAT, memory, first_chunk, H5P_DEFAULT, values);
+    for (hid_t s : {memory, first_chunk}) H5Sclose(s);
+    for (hid_t d : {whole, partial}) H5Dclose(d);
     H5Pclose(dcpl);
     H5Sclose(space);
     H5Fclose(file);
