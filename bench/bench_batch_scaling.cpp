@@ -74,7 +74,8 @@ const std::vector<std::string> kDefaultSubset = {
 
 // The result datasets whose bytes must not depend on the thread count (docs/FORMAT.md).
 const std::vector<std::string> kHashedDatasets = {
-    "/geodesics/distance", "/slippage/eigenvalues", "/discrete/pairs", "/sfe/embedding",
+    "/geodesics/distance", "/slippage/eigenvalues", "/discrete/pairs/sample", "/discrete/pairs/image",
+    "/discrete/pairs/map", "/sfe/embedding",
 };
 
 struct BenchOptions {

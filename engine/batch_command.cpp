@@ -19,6 +19,7 @@
 
 #include "engine/batch_results.h"
 #include "engine/batch_summary.h"
+#include "engine/cli_help.h"
 #include "engine/dataset_manifest.h"
 #include "engine/detect_graph.h"
 #include "engine/detect_options.h"
@@ -180,11 +181,6 @@ void add_batch_command(CLI::App& app, BatchCommand& batch) {
   command->add_option("--data-root", batch.data_root,
                       "directory the manifest's paths are relative to "
                       "(default: ../shared/datasets next to the manifest if present, else its directory)");
-  command->add_option("--threads", batch.threads, "worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 4096))->capture_default_str();
-  command->add_option("--shapes-in-flight", batch.shapes_in_flight,
-                      "shapes held in memory at once (their per-sample jobs share the cores)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
   command->add_flag("--resume", batch.resume,
                     "skip shapes whose results file matches the input hash, parameters and version");
   command->add_option("--shard", batch.shard,
@@ -196,7 +192,21 @@ void add_batch_command(CLI::App& app, BatchCommand& batch) {
       });
   command->add_option("--only", batch.only, "only shapes whose set/shape matches this glob, e.g. 'scape/*'");
   command->add_flag("-q,--quiet", batch.quiet, "no header, progress or final line");
+  // After the shape parameters, so that --help lists them in detect's order, the performance
+  // section (which these join) last.
   add_detect_parameter_options(*command, batch.parameters);
+  command->add_option("--threads", batch.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 4096))->capture_default_str()->group(kPerformanceGroup);
+  command->add_option("--shapes-in-flight", batch.shapes_in_flight,
+                      "shapes held in memory at once (their per-sample jobs share the cores)")
+      ->check(CLI::Range(1, 64))->capture_default_str()->group(kPerformanceGroup);
+  set_help_examples(*command,
+                    {{"rsym batch datasets.txt -o RES --data-root ../shared/datasets", "every shape, 2 at a time"},
+                     {"rsym batch datasets.txt -o RES --resume", "go on after a stop"},
+                     {"rsym batch datasets.txt -o RES --only 'scape/*'", "one set"},
+                     {"rsym batch datasets.txt -o RES --shard 0/4", "one of 4 array jobs; then rsym merge RES"}},
+                    "The detect options set every shape's parameters; a manifest line can override them.\n"
+                    "Then: rsym eval RES datasets.txt (docs/BATCH.md).");
   batch.command = command;
 }
 

@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include "engine/cli_help.h"
 #include "engine/detect_graph.h"
 #include "engine/detect_options.h"
 #include "engine/exit_codes.h"
@@ -93,9 +94,16 @@ void add_detect_command(CLI::App& app, DetectCommand& detect) {
       ->required();
   add_detect_parameter_options(*command, detect.job.parameters);
   command->add_option("--threads", detect.threads, "worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 4096))->capture_default_str();
+      ->check(CLI::Range(0, 4096))->capture_default_str()->group(kPerformanceGroup);
   command->add_flag("-q,--quiet", detect.quiet, "no progress line and no summary");
   command->add_flag("-v,--verbose", detect.verbose, "also print every parameter (as JSON) at the start");
+  set_help_examples(*command,
+                    {{"rsym detect builtin:cube -o cube.h5", "a generated shape (see rsym shapes)"},
+                     {"rsym detect cat0.off -o cat0.h5", "the defaults: r = 0.1 R, parts like fingers"},
+                     {"rsym detect cat0.off -o cat0-r3.h5 --radius-fraction 0.3", "larger parts (limbs)"},
+                     {"rsym detect scan.ply -o scan.h5 --max-samples 5000", "a large mesh, in less time"}},
+                    "Most runs set only -o and --radius-fraction; the defaults follow the paper (Section 5).\n"
+                    "Then: rsym render, rsym export, rsym view on the output (README, Quick start).");
   detect.command = command;
 }
 

@@ -13,14 +13,19 @@ namespace {
 
 using Field = DetectParameterField;
 
-constexpr const char* kScales = "Scales and sampling";
-constexpr const char* kMesh = "Mesh preparation";
-constexpr const char* kBlocks = "Parallel blocks";
-constexpr const char* kDerived = "Derived scales";
+// The --help sections. The few options most runs set come first (kMain); the others are
+// grouped by what they tune, the budgets and the result-neutral performance knobs apart.
+constexpr const char* kMain = "Most used";
+constexpr const char* kScales = "Scale and sampling";
 constexpr const char* kSlippage = "Slippage";
-constexpr const char* kCandidates = "Discrete candidates";
-constexpr const char* kGrowing = "Region growing";
-constexpr const char* kEmbedding = "Symmetry-factored embedding";
+constexpr const char* kCandidates = "Discrete symmetries: candidate pairs and seeds (Section 4.1)";
+constexpr const char* kGrowing = "Discrete symmetries: region growing (Eq. 2)";
+constexpr const char* kSymmetryMaps = "Discrete symmetries: symmetry maps";
+constexpr const char* kBudget = "Budget (time and memory)";
+constexpr const char* kEmbedding = "Symmetry-factored embedding (Section 4.2)";
+constexpr const char* kMesh = "Mesh preparation";
+constexpr const char* kPerformance = kPerformanceGroup;
+constexpr const char* kDerived = "Derived scales";
 
 Field real(const char* key, const char* flag, const char* group, const char* help, double min, double max,
            double DetectParameters::*member) {
@@ -60,21 +65,22 @@ std::vector<Field> make_table() {
   using P = DetectParameters;
   return {
       real("target_area", nullptr, kScales, "surface area after scaling (Section 5)", 0, 0, &P::target_area),
-      real("radius_fraction", "--radius-fraction", kScales, "r as a fraction of R = sqrt(area/pi)", 1e-4, 1.0,
+      real("radius_fraction", "--radius-fraction", kMain, "r, the radius of the disks compared, as a fraction of R = sqrt(area / pi): 0.1 finds fingers "
+           "and tentacle tips, 0.3 limbs", 1e-4, 1.0,
            &P::radius_fraction),
       real("spacing_fraction", "--spacing-fraction", kScales, "sample spacing s as a fraction of r", 1e-3, 10.0,
            &P::spacing_fraction),
       real("table_radius_factor", "--table-radius-factor", kScales, "geodesic table radius R_t as a multiple of r",
            0.1, 10.0, &P::table_radius_factor),
       unsigned_integer("seed", "--seed", kScales, "seed of the Poisson-disk sampling", &P::seed),
-      integer("max_samples", "--max-samples", kScales,
+      integer("max_samples", "--max-samples", kBudget,
               "keep at most this many samples for the discrete stage and the file, a Poisson-disk subset of those "
               "at s, whose slippage disks still use every sample (0 = keep all)", 0, 100000000,
               &P::max_samples),
       real("remesh_edge_length", "--remesh-edge-length", kMesh,
            "isotropic remeshing to this edge length (area-100 units; 0 = off)", 0.0, 100.0, &P::remesh_edge_length),
       integer("max_faces", "--max-faces", kMesh, "cap on the remeshed face count", 100, 100000000, &P::max_faces),
-      integer("rows_per_block", "--rows-per-block", kBlocks,
+      integer("rows_per_block", "--rows-per-block", kPerformance,
               "geodesic rows / slippage disks per parallel block (memory vs. scheduling overhead)", 1, 1000000,
               &P::rows_per_block),
       derived("R", "R = sqrt(area / pi)", &P::intrinsic_radius),
@@ -82,24 +88,24 @@ std::vector<Field> make_table() {
       derived("sample_spacing", "s = spacing_fraction * r", &P::spacing),
       derived("table_radius", "R_t = table_radius_factor * r", &P::table_radius),
       with_rule(real("slippage_threshold", "--slippage-threshold", kSlippage,
-                     "threshold T on the normalized slippage eigenvalues (default: the stretch rule "
-                     "T = (epsilon / (L r))^2; -1 in the stored parameters)",
+                     "T: a disk slides along a direction whose normalized eigenvalue is at most T (default: from "
+                     "epsilon, T = (epsilon / (L r))^2; stored as -1)",
                      0.0, 1e6, &P::slippage_threshold)),
-      real("slippage_slide_length", "--slippage-slide-length", kSlippage,
-           "L / r of the stretch rule: a slippage direction is one along which a slide of L stretches the "
-           "disk's distances by at most epsilon (RMS)",
+      real("slippage_slide_length", "--slippage-slide-length", kMain,
+           "the slippage tolerance: a disk slides along a direction when a slide of this many r stretches "
+           "its distances by at most epsilon (RMS); larger makes fewer disks slippable",
            0.01, 1e6, &P::slippage_slide_length),
       real("seed_threshold_factor", "--seed-threshold-factor", kCandidates,
            "seeds are the samples with no normalized eigenvalue <= factor (r / 0.3 R)^2 (a strict tolerance)",
            0.0, 1e6, &P::seed_threshold_factor),
       integer("slippage_eigenvalues", nullptr, kSlippage, "smallest eigenvalues kept per sample", 0, 0,
               &P::slippage_eigenvalues),
-      real("epsilon_factor", "--epsilon-factor", kGrowing,
-           "epsilon of Eq. 2 as a multiple of the samples' actual spacing", 0.01, 100.0, &P::epsilon_factor),
+      real("epsilon_factor", "--epsilon-factor", kMain,
+           "epsilon, the stretch a symmetry may have (Eq. 2), in sample spacings", 0.01, 100.0, &P::epsilon_factor),
       real("candidate_spacing_fraction", "--candidate-spacing-fraction", kCandidates,
            "non-slippable samples enter the pairwise search this far apart (fraction of r)", 0.0, 10.0,
            &P::candidate_spacing_fraction),
-      integer("max_candidates", "--max-candidates", kCandidates, "cap on the candidate samples per shape", 0,
+      integer("max_candidates", "--max-candidates", kBudget, "cap on the candidate samples per shape", 0,
               100000000, &P::max_candidates),
       real("target_spacing_fraction", "--target-spacing-fraction", kCandidates,
            "the candidates' matches are sought among non-slippable samples this far apart (fraction of r)", 0.0,
@@ -113,15 +119,16 @@ std::vector<Field> make_table() {
               "rings, then WKS (0 = WKS only)",
               0, 1000, &P::context_rings),
       real("wks_max_energy_factor", "--wks-max-energy-factor", kCandidates,
-           "top of the local WKS energy grid, E_max = min(f / h^2, (8 / r)^2) (kernels/wave_kernel.h)", 0.01, 1000.0,
+           "the finest detail the disks' wave-kernel signatures see: their highest energy is this / h^2 "
+           "for mean edge length h, at most (8 / r)^2", 0.01, 1000.0,
            &P::wks_max_energy_factor),
       integer("alignments_per_pair", "--alignments-per-pair", kCandidates,
               "seeds per candidate pair and orientation (the best distinct WKM alignments)", 1, 1000,
               &P::alignments_per_pair),
-      real("growth_radius_factor", "--growth-radius-factor", kGrowing,
+      real("growth_radius_factor", "--growth-radius-factor", kBudget,
            "a region grows at most this multiple of r from its seed (0 = unlimited)", 0.0, 1000.0,
            &P::growth_radius_factor),
-      integer("max_region", "--max-region", kGrowing, "a region stops at this many samples (0 = unlimited)", 0,
+      integer("max_region", "--max-region", kBudget, "a region stops at this many samples (0 = unlimited)", 0,
               100000000, &P::max_region),
       integer("seeds_per_wave", "--seeds-per-wave", kGrowing, "seeds grown in parallel between coverage updates", 1,
               100000, &P::seeds_per_wave),
@@ -131,26 +138,28 @@ std::vector<Field> make_table() {
       integer("seeds_per_source_turn", "--seeds-per-source-turn", kGrowing,
               "seed order: each source offers this many of its best seeds per turn (0 = all of one source's first)",
               0, 100000000, &P::seeds_per_source_turn),
-      integer("max_seeds_grown", "--max-seeds-grown", kGrowing, "cap on the seeds grown per shape (0 = no cap)", 0,
+      integer("max_seeds_grown", "--max-seeds-grown", kBudget, "cap on the seeds grown per shape (0 = no cap)", 0,
               100000000, &P::max_seeds_grown),
-      integer("max_grown_samples", "--max-grown-samples", kGrowing,
-              "no new wave of seeds once the grown regions hold this many samples in all (0 = no cap)", 0,
+      integer("max_grown_samples", "--max-grown-samples", kMain,
+              "the growth budget: no new wave of seeds once the grown maps hold this many samples in all "
+              "(0 = no cap)", 0,
               2000000000, &P::max_grown_samples),
-      integer("symmetry_map_extensions", "--symmetry-map-extensions", kGrowing,
+      integer("symmetry_map_extensions", "--symmetry-map-extensions", kBudget,
               "kept maps regrown to their full extent (no growth bounds) for the symmetry maps, best supported first", 0,
               100000, &P::symmetry_map_extensions),
-      real("symmetry_map_min_domain", "--symmetry-map-min-domain", kGrowing,
+      real("symmetry_map_min_domain", "--symmetry-map-min-domain", kSymmetryMaps,
            "partial maps that agree merge; a merged map covering this fraction of the samples is a symmetry map",
            0.0, 1.0, &P::symmetry_map_min_domain),
-      real("symmetry_map_max_distortion", "--symmetry-map-max-distortion", kGrowing,
+      real("symmetry_map_max_distortion", "--symmetry-map-max-distortion", kSymmetryMaps,
            "a symmetry map is kept when the median of |d(l, y) - d(f(l), f(y))| over far pairs is at most this "
            "many r (0 = keep all)",
            0.0, 100.0, &P::symmetry_map_max_distortion),
-      integer("symmetry_map_landmarks", "--symmetry-map-landmarks", kGrowing,
+      integer("symmetry_map_landmarks", "--symmetry-map-landmarks", kSymmetryMaps,
               "one more symmetry map from the partial maps' mutually consistent correspondences and this many "
               "geodesic-distance landmarks (0 = none)",
               0, 1000, &P::symmetry_map_landmarks),
-      real("sfe_sigma", "--sfe-sigma", kEmbedding, "sigma of C~ = exp(-(S / (sigma diam))^2) (Section 4.2)", 1e-6,
+      real("sfe_sigma", "--sfe-sigma", kEmbedding, "kernel width sigma, a fraction of the diameter: two samples are similar when one lies within "
+           "about sigma diam of the other or of its images, C~ = exp(-(S / (sigma diam))^2)", 1e-6,
            100.0, &P::sfe_sigma),
       integer("sfe_dimensions", "--sfe-dimensions", kEmbedding, "eigenpairs of the symmetry-factored embedding", 1,
               1000, &P::sfe_dimensions),
@@ -221,8 +230,8 @@ const std::vector<DetectParameterField>& detect_parameter_table() {
 }
 
 const std::vector<std::string>& detect_parameter_groups() {
-  static const std::vector<std::string> groups = {kScales,     kMesh,     kBlocks,   kSlippage,
-                                                  kCandidates, kGrowing, kEmbedding};
+  static const std::vector<std::string> groups = {kMain,   kScales,    kSlippage, kCandidates, kGrowing,
+                                                  kSymmetryMaps, kBudget, kEmbedding, kMesh,   kPerformance};
   return groups;
 }
 

@@ -11,6 +11,10 @@
 
 namespace rsym {
 
+// The --help section of the options that change speed and memory but not the results (the
+// parameter table's rows_per_block, the commands' --threads).
+inline constexpr const char* kPerformanceGroup = "Performance (results do not depend on these)";
+
 struct DetectParameters {
   double target_area = 100.0;      // Section 5: every surface is scaled to area 100
   double radius_fraction = 0.1;    // r = radius_fraction * R, R = sqrt(area / pi)
@@ -119,7 +123,8 @@ struct DetectParameterField {
 // Every parameter, in JSON order.
 const std::vector<DetectParameterField>& detect_parameter_table();
 
-// The groups of the settable entries, in the order of the stages they tune (--help sections).
+// The --help sections of the settable entries, in display order: the few options most runs
+// set, then one section per stage they tune, the budgets, the mesh preparation, performance.
 const std::vector<std::string>& detect_parameter_groups();
 
 // Parses a to_json() text (any number form that reads back as the same value, so files written

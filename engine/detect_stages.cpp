@@ -161,7 +161,7 @@ void find_candidates_stage(ShapeState& shape) {
   shape.non_slippable_samples = static_cast<int>(selection.non_slippable.size());
   shape.candidates = find_discrete_candidates(*shape.halfedge, shape.samples.sample_vertex, shape.table,
                                               selection.candidates, discrete_candidates_options(p),
-                                              selection.targets);
+                                              selection.targets, &shape.progress.candidates);
   const double spacing = shape.sample_spacing;
   const RegionGrowingOptions growing = region_growing_options(p, spacing, shape.epsilon);
   const GeodesicTable* table = &shape.table;
@@ -326,6 +326,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   };
   constexpr std::size_t kRegrowthWave = 4;
   const std::size_t max_extensions = static_cast<std::size_t>(std::max(0, p.symmetry_map_extensions));
+  shape.progress.regrowth_limit = static_cast<long long>(std::min(max_extensions, candidates.size()));
   std::vector<GrownRegion> extended;
   std::vector<int> extended_map;  // the kept map each regrowth extends
   std::size_t next = 0;
@@ -339,6 +340,8 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
     std::vector<GrownRegion> grown(wave.size());
     tbb::parallel_for(std::size_t(0), wave.size(), [&](std::size_t k) {
       grown[k] = solvers.local().grow(kept[static_cast<std::size_t>(wave[k])]->seed);
+      ++shape.progress.regrowths_done;
+      shape.progress.regrown_samples += static_cast<long long>(grown[k].region.size());
     });
     for (std::size_t k = 0; k < wave.size(); ++k) {
       std::vector<int> image(static_cast<std::size_t>(shape.table.num_rows()), -1);
@@ -350,6 +353,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
     }
   }
   shape.symmetry_maps_regrown = static_cast<long long>(extended.size());
+  shape.progress.assembling = true;
 
   // The regrown maps first, then every kept map; view_map: the map id (row of /discrete/maps).
   std::vector<PartialMapView> views;

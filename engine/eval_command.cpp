@@ -13,6 +13,7 @@
 #include <tbb/info.h>
 
 #include "engine/batch_results.h"
+#include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/dataset_manifest.h"
 #include "engine/eval_report.h"
@@ -59,11 +60,11 @@ LoadedResults load_results(const std::string& path) {
   loaded.sample_images.resize(num_samples);
   loaded.has_discrete = file.has_discrete();
   if (loaded.has_discrete) {
-    const Eigen::MatrixXd& pairs = file.discrete().pairs;
-    loaded.discrete_pairs = static_cast<long>(pairs.rows());
-    for (Eigen::Index r = 0; r < pairs.rows(); ++r)
-      loaded.sample_images[static_cast<std::size_t>(pairs(r, 0))].push_back(static_cast<int>(pairs(r, 1)));
     const ResultDiscrete& discrete = file.discrete();
+    const SymmetricPairTable& pairs = discrete.pairs;
+    loaded.discrete_pairs = static_cast<long>(pairs.size());
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      loaded.sample_images[static_cast<std::size_t>(pairs.sample[p])].push_back(pairs.image[p]);
     for (const SymmetryMapRecord& map : discrete.symmetry_maps) loaded.map_images.push_back(map.image);
   }
   loaded.image_count = sample_image_counts(file, static_cast<int>(num_samples));
@@ -222,6 +223,10 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   eval.command->add_flag("-q,--quiet", eval.quiet, "no per-shape lines");
+  set_help_examples(*eval.command,
+                    {{"rsym eval RES datasets.txt --data-root ../shared/datasets", "RES/eval/report.md and report.csv"},
+                     {"rsym eval RES datasets.txt --only 'tosca_isometric/*' -o TOSCA", "one set, its own report"}},
+                    "The headline recall is that of the dense symmetry map, one image per point (docs/EVAL.md).");
 }
 
 int run_eval_command(const EvalCommand& eval) {

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
@@ -162,6 +163,11 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
     if (export_command.format == "ply" && export_command.field == "sfe" && !export_command.from.given())
       throw CLI::ValidationError("--from", "--field sfe needs --from VERTEX or --from-input VERTEX");
   });
+  set_help_examples(*command,
+                    {{"rsym export cat0.h5 -o cat0.ply", "the input mesh with every per-vertex field"},
+                     {"rsym export cat0.h5 --field sfe --from-input 1200 -o sfe.ply", "coloured by SFE distance"},
+                     {"rsym export cat0.h5 --format csv -o pairs.csv", "the pairs on input vertex ids"},
+                     {"rsym export cat0.h5 --field map -o cat0.map", "the dense symmetry map, a line per vertex"}});
   export_command.command = command;
 }
 

@@ -7,6 +7,7 @@
 
 #include "engine/batch_command.h"
 #include "engine/cli_errors.h"
+#include "engine/cli_help.h"
 #include "engine/detect_command.h"
 #include "engine/eval_command.h"
 #include "engine/exit_codes.h"
@@ -63,6 +64,13 @@ int main(int argc, char** argv) {
       {registered(app, view, add_view_command), [&] { return run_view_command(view); }},
       {registered(app, shapes, add_shapes_command), [&] { return run_shapes_command(shapes); }},
   };
+  // Set after the subcommands are registered: CLI11 copies the parent's footer into each new one.
+  set_help_examples(app,
+                    {{"rsym detect builtin:cube -o cube.h5", "one shape into an HDF5 file"},
+                     {"rsym render cube.h5 --field slippability -o cube.png", "look at it"},
+                     {"rsym batch datasets.txt -o RES", "every shape of a manifest"},
+                     {"rsym eval RES datasets.txt", "recall against the ground truth"}},
+                    "rsym COMMAND --help gives each command's options and examples.");
 
   try {
     app.parse(argc, argv);

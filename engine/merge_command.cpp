@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/batch_results.h"
+#include "engine/cli_help.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
 #include "kernels/errors.h"
@@ -30,6 +31,7 @@ void add_merge_command(CLI::App& app, MergeCommand& merge) {
       "merge", "Combine the shard summaries and results files of RESULTS/ into summary.ndjson and index.h5");
   command->add_option("results", merge.results_dir, "results directory of rsym batch")->required();
   command->add_flag("-q,--quiet", merge.quiet, "no final line");
+  set_help_examples(*command, {{"rsym merge RES", "after every rsym batch ... --shard K/N has finished"}});
   merge.command = command;
 }
 

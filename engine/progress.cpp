@@ -26,6 +26,13 @@ ShapeProgress shape_progress(const ShapeState& shape) {
   p.max_grown_samples = shape.job.parameters.max_grown_samples;
   p.maps_kept = c.maps_kept;
   p.pairs = c.pairs;
+  p.candidate_step = c.candidates.step;
+  p.candidate_done = c.candidates.done;
+  p.candidate_total = c.candidates.total;
+  p.regrowth_limit = c.regrowth_limit;
+  p.regrowths_done = c.regrowths_done;
+  p.regrown_samples = c.regrown_samples;
+  p.assembling = c.assembling;
   return p;
 }
 
@@ -37,7 +44,15 @@ std::string stage_progress_text(const ShapeProgress& p) {
     case kStageSample: return "sampling";
     case kStageGeodesics: return "geodesics " + n(p.rows_done) + "/" + n(p.samples) + " rows";
     case kStageSlippage: return "slippage " + n(p.disks_done) + "/" + n(p.samples) + " disks";
-    case kStageCandidates: return "candidates: matching among " + n(p.non_slippable) + " non-slippable samples";
+    case kStageCandidates: {
+      const std::string work = n(p.candidate_done) + "/" + n(p.candidate_total);
+      switch (p.candidate_step) {
+        case 1: return "candidates: describing " + work + " disks";
+        case 2: return "candidates: matching " + work + " sources";
+        case 3: return "candidates: aligning " + work + " kept pairs";
+        default: return "candidates: choosing among " + n(p.non_slippable) + " non-slippable samples";
+      }
+    }
     case kStageRegionGrowing: {
       std::string text = "region_growing " + n(p.samples_grown);
       if (p.max_grown_samples > 0) text += "/" + n(p.max_grown_samples);
@@ -45,7 +60,13 @@ std::string stage_progress_text(const ShapeProgress& p) {
       if (p.seeds_explained > 0) text += " (" + n(p.seeds_explained) + " explained)";
       return text + ", " + n(p.maps_kept) + " maps kept";
     }
-    case kStageSymmetryMaps: return "symmetry_maps from " + n(p.maps_kept) + " partial maps";
+    case kStageSymmetryMaps: {
+      const std::string from = " from " + n(p.maps_kept) + " partial maps";
+      if (p.assembling) return "symmetry_maps: merging and measuring" + from;
+      if (p.regrowth_limit == 0) return "symmetry_maps: merging" + from;
+      return "symmetry_maps: " + n(p.regrowths_done) + "/" + n(p.regrowth_limit) + " maps regrown (" +
+             n(p.regrown_samples) + " samples)," + from;
+    }
     case kStageEmbedding: return "embedding " + n(p.pairs) + " pairs over " + n(p.samples) + " samples";
     case kStageWrite: return "writing";
     default: return "waiting";

@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "kernels/discrete_candidates.h"
+
 namespace rsym {
 
 struct ShapeState;
@@ -28,11 +30,16 @@ struct ShapeProgressCounters {
   std::atomic<long long> samples{0};          // S, once sampled
   std::atomic<long long> disks_done{0};       // slippage disks analysed
   std::atomic<long long> non_slippable{0};    // 0-slippable samples, the candidates' pool
+  DiscreteCandidatesProgress candidates;      // the candidate search's step and its work
   std::atomic<long long> seeds{0};            // seeds after pruning
   std::atomic<long long> seeds_grown{0};      // seeds whose growth has finished
   std::atomic<long long> seeds_explained{0};  // seeds skipped: a kept map explains them
   std::atomic<long long> samples_grown{0};    // the grown regions' sizes so far (the budget's unit)
   std::atomic<long long> maps_kept{0};        // maps kept so far
+  std::atomic<long long> regrowth_limit{0};   // kept maps the symmetry maps may regrow
+  std::atomic<long long> regrowths_done{0};   // ... regrown so far (some are skipped: explained)
+  std::atomic<long long> regrown_samples{0};  // the regrown maps' sizes so far
+  std::atomic<bool> assembling{false};        // regrowth over: merging, measuring distortion
   std::atomic<long long> pairs{0};            // the pairs the embedding factors
 };
 
@@ -41,13 +48,19 @@ struct ShapeProgress {
   int stage = -1;  // Stage (engine/shape_state.h) last entered; -1: not started
   long long samples = 0, rows_done = 0, disks_done = 0, non_slippable = 0, seeds = 0, seeds_grown = 0,
             seeds_explained = 0, samples_grown = 0, max_grown_samples = 0, maps_kept = 0, pairs = 0;
+  int candidate_step = 0;  // DiscreteCandidatesProgress::step
+  long long candidate_done = 0, candidate_total = 0;
+  long long regrowth_limit = 0, regrowths_done = 0, regrown_samples = 0;
+  bool assembling = false;
 };
 
 // The snapshot of `shape` (safe while the graph runs: reads only atomics and the job).
 ShapeProgress shape_progress(const ShapeState& shape);
 
 // What the current stage has done, in its own unit, e.g. "geodesics 1200/5048 rows",
-// "region_growing 12000/250000 samples grown, 40/864 seeds (10 explained), 30 maps kept".
+// "candidates: aligning 900/2400 kept pairs",
+// "region_growing 12000/250000 samples grown, 40/864 seeds (10 explained), 30 maps kept",
+// "symmetry_maps: 5/16 maps regrown (20000 samples), from 30 partial maps".
 std::string stage_progress_text(const ShapeProgress& progress);
 
 // "45s", "3m05s", "2h07m".

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/cli_checks.h"
+#include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
@@ -54,6 +55,10 @@ void add_reclassify_command(CLI::App& app, ReclassifyCommand& reclassify) {
     if (output->count() == 0 && in_place->count() == 0)
       throw CLI::ValidationError("-o", "give -o OUT.h5 for a relabelled copy, or --in-place");
   });
+  set_help_examples(*command,
+                    {{"rsym reclassify cat0.h5 --threshold 1e-2 -o cat0-t.h5", "a relabelled copy"},
+                     {"rsym reclassify cat0.h5 --threshold 1e-2 --in-place", "relabel the file itself"}},
+                    "The discrete results stay those of the threshold they were found at; the copy says so.");
   reclassify.command = command;
 }
 

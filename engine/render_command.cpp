@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/cli_checks.h"
+#include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/interrupt.h"
 #include "io/output_file.h"
@@ -154,17 +155,17 @@ FieldPicture sfe_picture(const ResultFileReader& file, const ResultsMesh& result
 FieldPicture pairs_picture(const ResultFileReader& file, const ResultsMesh& results, int from_vertex) {
   FieldPicture picture;
   const std::size_t num_samples = results.sample_vertex.size();
-  const Eigen::MatrixXd& pairs = file.discrete().pairs;  // sample and image checked in [0, S)
+  const SymmetricPairTable& pairs = file.discrete().pairs;  // sample and image checked in [0, S)
   const int from_sample = from_vertex >= 0 ? checked_from_vertex(file, results, from_vertex) : -1;
   std::vector<bool> has_image(num_samples, false);
   std::set<int> images_of_from;
-  std::set<double> maps;
-  for (Eigen::Index p = 0; p < pairs.rows(); ++p) {
-    const double sample = pairs(p, 0), image = pairs(p, 1);
-    maps.insert(pairs(p, 2));
+  std::set<int> maps;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const int sample = pairs.sample[p], image = pairs.image[p];
+    maps.insert(pairs.map[p]);
     if (sample == image) continue;  // the identity is no symmetric image
     has_image[static_cast<std::size_t>(sample)] = true;
-    if (static_cast<int>(sample) == from_sample) images_of_from.insert(static_cast<int>(image));
+    if (sample == from_sample) images_of_from.insert(image);
   }
   picture.sample_colours.resize(num_samples);
   std::size_t with_image = 0;
@@ -172,7 +173,7 @@ FieldPicture pairs_picture(const ResultFileReader& file, const ResultsMesh& resu
     picture.sample_colours[i] = has_image[i] ? kHasImageColour : kNoImageColour;
     with_image += has_image[i];
   }
-  picture.legend.title = shape_name(file) + ": symmetric pairs (" + std::to_string(pairs.rows()) + " pairs, " +
+  picture.legend.title = shape_name(file) + ": symmetric pairs (" + std::to_string(pairs.size()) + " pairs, " +
                          std::to_string(maps.size()) + " maps)";
   picture.legend.entries.push_back({kHasImageColour, "has an image (" + std::to_string(with_image) + ")"});
   picture.legend.entries.push_back({kNoImageColour, "no image (" + std::to_string(num_samples - with_image) + ")"});
@@ -264,6 +265,10 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
       ->check(CLI::IsMember({"white", "grey"}))
       ->capture_default_str();
   render->add_flag("--no-legend", line.no_legend, "mesh only: no title, legend or colour bar");
+  set_help_examples(*render,
+                    {{"rsym render cat0.h5 --field slippability -o slip.png", "the four classes (Fig. 1-4)"},
+                     {"rsym render cat0.h5 --field sfe --from-input 1200 -o sfe.png", "SFE distance (Fig. 5)"},
+                     {"rsym render cat0.h5 --field pairs --from-input 1200 -o pairs.png", "a point's images"}});
   return render;
 }
 

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_help.h"
 #include "engine/exit_codes.h"
 #include "kernels/shape_generators.h"
 
@@ -11,6 +12,8 @@ namespace rsym {
 
 void add_shapes_command(CLI::App& app, ShapesCommand& shapes) {
   shapes.command = app.add_subcommand("shapes", "List the built-in example shapes");
+  set_help_examples(*shapes.command, {{"rsym shapes", "their names and what each shows"},
+                                      {"rsym detect builtin:torus -o torus.h5", "run one"}});
 }
 
 int run_shapes_command(const ShapesCommand&) {

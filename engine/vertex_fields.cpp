@@ -146,11 +146,10 @@ InputUnitsMesh input_units_mesh(const ResultFileReader& file) {
 std::vector<int> sample_image_counts(const ResultFileReader& file, int num_samples) {
   std::vector<int> counts(num_samples, 0);
   if (!file.has_discrete()) return counts;
-  const Eigen::MatrixXd& pairs = file.discrete().pairs;
+  const SymmetricPairTable& pairs = file.discrete().pairs;
   std::vector<std::pair<int, int>> distinct;
-  distinct.reserve(pairs.rows());
-  for (Eigen::Index p = 0; p < pairs.rows(); ++p)
-    distinct.emplace_back(static_cast<int>(pairs(p, 0)), static_cast<int>(pairs(p, 1)));
+  distinct.reserve(pairs.size());
+  for (std::size_t p = 0; p < pairs.size(); ++p) distinct.emplace_back(pairs.sample[p], pairs.image[p]);
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   for (const auto& [sample, image] : distinct)
@@ -163,13 +162,11 @@ std::vector<std::array<int, 3>> input_vertex_pairs(const ResultFileReader& file)
   if (!file.has_discrete()) return rows;
   const std::vector<int>& input_vertex = checked_input_vertex(file);
   const std::vector<int>& sample_vertex = file.samples().vertex;
-  const Eigen::MatrixXd& pairs = file.discrete().pairs;
-  rows.reserve(pairs.rows());
-  for (Eigen::Index p = 0; p < pairs.rows(); ++p) {
-    const int sample = static_cast<int>(pairs(p, 0)), image = static_cast<int>(pairs(p, 1));
-    rows.push_back({input_vertex[sample_vertex[sample]], input_vertex[sample_vertex[image]],
-                    static_cast<int>(pairs(p, 2))});
-  }
+  const SymmetricPairTable& pairs = file.discrete().pairs;
+  rows.reserve(pairs.size());
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    rows.push_back({input_vertex[sample_vertex[pairs.sample[p]]], input_vertex[sample_vertex[pairs.image[p]]],
+                    pairs.map[p]});
   std::sort(rows.begin(), rows.end());
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
   return rows;

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/detect_parameters.h"
 #include "engine/exit_codes.h"
@@ -123,15 +124,14 @@ std::string data_object(const ResultFileReader& file) {
   std::vector<double> maps;
   if (file.has_discrete()) {
     const ResultDiscrete& discrete = file.discrete();
-    pairs.resize(3 * static_cast<std::size_t>(discrete.pairs.rows()));
-    for (Eigen::Index p = 0; p < discrete.pairs.rows(); ++p)
-      for (int k = 0; k < 3; ++k) pairs[3 * p + k] = static_cast<std::int32_t>(discrete.pairs(p, k));
-    if (discrete.maps.rows() > 0 && discrete.maps.cols() != 6)
-      throw InvalidInputException(file.path() + ": /discrete/maps has " + std::to_string(discrete.maps.cols()) +
-                                  " columns, not 6");
-    maps.resize(6 * static_cast<std::size_t>(discrete.maps.rows()));
-    for (Eigen::Index m = 0; m < discrete.maps.rows(); ++m)
-      for (int k = 0; k < 6; ++k) maps[6 * m + k] = discrete.maps(m, k);
+    // The page takes the tables as rows: (sample, image, map) per pair and the six columns of
+    // /discrete/maps per map.
+    const SymmetricPairTable& p = discrete.pairs;
+    for (std::size_t k = 0; k < p.size(); ++k) pairs.insert(pairs.end(), {p.sample[k], p.image[k], p.map[k]});
+    const GrownMapTable& m = discrete.maps;
+    for (std::size_t k = 0; k < m.size(); ++k)
+      maps.insert(maps.end(), {double(m.source_sample[k]), double(m.target_sample[k]), m.angle[k],
+                               double(m.orientation[k]), double(m.region_size[k]), m.max_stretch[k]});
   }
 
   const std::string& input = file.header().input_path;
@@ -168,6 +168,7 @@ void add_view_command(CLI::App& app, ViewCommand& view) {
   command->add_option("results", view.results_path, "rsym results file (.h5)")->required();
   command->add_option("-o,--output", view.output_path, "output HTML page (written as OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
+  set_help_examples(*command, {{"rsym view cat0.h5 -o cat0.html", "then open cat0.html in a browser"}});
   view.command = command;
 }
 

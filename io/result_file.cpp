@@ -22,6 +22,14 @@ void write_embedding_group(Hdf5Writer& file, const Eigen::MatrixXd& coordinates,
   file.write_attribute(schema::sfe::kGroup, schema::sfe::kSigma, sigma);
 }
 
+// Writes `pairs` as the /discrete/pairs columns (whole datasets).
+void write_pair_table(Hdf5Writer& file, const SymmetricPairTable& pairs) {
+  file.write_dataset(schema::discrete::pairs::kSample, pairs.sample);
+  file.write_dataset(schema::discrete::pairs::kImage, pairs.image);
+  file.write_dataset(schema::discrete::pairs::kMap, pairs.map);
+  file.write_dataset(schema::discrete::pairs::kStretch, pairs.stretch);
+}
+
 }  // namespace
 
 // The growable geodesic datasets, fed block by block.
@@ -31,11 +39,38 @@ struct ResultFileWriter::Streams {
   AppendableDataset<float> direction;
 };
 
-// The growable /discrete datasets: one row per map and per pair, appended as maps arrive.
+// The growable /discrete columns: one entry per map and per pair, appended as maps arrive.
 struct ResultFileWriter::DiscreteStreams {
-  AppendableDataset<double> maps;   // source, target, angle, orientation, region size, max stretch
-  AppendableDataset<double> pairs;  // sample, image, map id, stretch
-  std::vector<double> buffer;
+  explicit DiscreteStreams(Hdf5Writer& f)
+      : map_source(f.create_appendable<std::int32_t>(schema::discrete::maps::kSourceSample)),
+        map_target(f.create_appendable<std::int32_t>(schema::discrete::maps::kTargetSample)),
+        map_angle(f.create_appendable<double>(schema::discrete::maps::kAngle)),
+        map_orientation(f.create_appendable<std::int32_t>(schema::discrete::maps::kOrientation)),
+        map_region_size(f.create_appendable<std::int32_t>(schema::discrete::maps::kRegionSize)),
+        map_max_stretch(f.create_appendable<double>(schema::discrete::maps::kMaxStretch)),
+        pair_sample(f.create_appendable<std::int32_t>(schema::discrete::pairs::kSample)),
+        pair_image(f.create_appendable<std::int32_t>(schema::discrete::pairs::kImage)),
+        pair_map(f.create_appendable<std::int32_t>(schema::discrete::pairs::kMap)),
+        pair_stretch(f.create_appendable<double>(schema::discrete::pairs::kStretch)) {}
+  void close() {
+    map_source.close();
+    map_target.close();
+    map_angle.close();
+    map_orientation.close();
+    map_region_size.close();
+    map_max_stretch.close();
+    pair_sample.close();
+    pair_image.close();
+    pair_map.close();
+    pair_stretch.close();
+  }
+  AppendableDataset<std::int32_t> map_source, map_target;
+  AppendableDataset<double> map_angle;
+  AppendableDataset<std::int32_t> map_orientation, map_region_size;
+  AppendableDataset<double> map_max_stretch;
+  AppendableDataset<std::int32_t> pair_sample, pair_image, pair_map;
+  AppendableDataset<double> pair_stretch;
+  SymmetricPairTable buffer;
 };
 
 ResultFileWriter::ResultFileWriter(const std::string& final_path)
@@ -131,45 +166,50 @@ void ResultFileWriter::write_slippage(const SlippageRecord& record) {
 
 void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
   const DiscreteCandidates& c = *record.candidates;
-  std::vector<double> candidates;
-  candidates.reserve(4 * c.pairs_after_descriptor.size());
+  CandidatePairTable candidates;
   for (const CandidatePair& pair : c.pairs_after_descriptor) {
-    candidates.push_back(pair.source);
-    candidates.push_back(pair.target);
-    candidates.push_back(pair.descriptor_distance);
-    candidates.push_back(pair.context_distance);
+    candidates.source_sample.push_back(pair.source);
+    candidates.target_sample.push_back(pair.target);
+    candidates.wks_distance.push_back(pair.descriptor_distance);
+    candidates.context_distance.push_back(pair.context_distance);
   }
-  file_->write_dataset(schema::discrete::kCandidates, candidates, 4);
+  namespace columns = schema::discrete::candidates;
+  file_->write_dataset(columns::kSourceSample, candidates.source_sample);
+  file_->write_dataset(columns::kTargetSample, candidates.target_sample);
+  file_->write_dataset(columns::kWksDistance, candidates.wks_distance);
+  file_->write_dataset(columns::kContextDistance, candidates.context_distance);
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
   file_->write_dataset(schema::discrete::kCandidateSamples, candidate_samples);
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kEpsilon, record.epsilon);
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, record.slippage_threshold);
-  discrete_.reset(new DiscreteStreams{file_->create_appendable<double>(schema::discrete::kMaps, 6),
-                                      file_->create_appendable<double>(schema::discrete::kPairs, 4), {}});
+  discrete_ = std::make_unique<DiscreteStreams>(*file_);
 }
 
 void ResultFileWriter::append_grown_map(const RegionGrowingSeed& seed, int region_size, double max_stretch,
                                         const std::vector<SymmetricSamplePair>& pairs) {
-  const double map_row[6] = {double(seed.source), double(seed.target), seed.angle, double(seed.orientation),
-                             double(region_size), max_stretch};
-  discrete_->maps.append(map_row, 1);
-  std::vector<double>& buffer = discrete_->buffer;
-  buffer.clear();
-  for (const SymmetricSamplePair& pair : pairs) {
-    buffer.push_back(pair.sample);
-    buffer.push_back(pair.image);
-    buffer.push_back(static_cast<double>(maps_written_));
-    buffer.push_back(pair.stretch);
-  }
-  discrete_->pairs.append(buffer.data(), pairs.size());
+  DiscreteStreams& d = *discrete_;
+  const std::int32_t source = seed.source, target = seed.target, orientation = seed.orientation, size = region_size;
+  d.map_source.append(&source, 1);
+  d.map_target.append(&target, 1);
+  d.map_angle.append(&seed.angle, 1);
+  d.map_orientation.append(&orientation, 1);
+  d.map_region_size.append(&size, 1);
+  d.map_max_stretch.append(&max_stretch, 1);
+  SymmetricPairTable& buffer = d.buffer;
+  buffer = SymmetricPairTable();
+  for (const SymmetricSamplePair& pair : pairs)
+    buffer.push_back(pair.sample, pair.image, static_cast<std::int32_t>(maps_written_), pair.stretch);
+  d.pair_sample.append(buffer.sample);
+  d.pair_image.append(buffer.image);
+  d.pair_map.append(buffer.map);
+  d.pair_stretch.append(buffer.stretch);
   ++maps_written_;
   pairs_written_ += static_cast<long long>(pairs.size());
 }
 
 void ResultFileWriter::end_discrete() {
   if (!discrete_) return;
-  discrete_->maps.close();
-  discrete_->pairs.close();
+  discrete_->close();
 }
 
 void ResultFileWriter::write_symmetry_maps(const std::vector<SymmetryMapRecord>& maps,
@@ -242,8 +282,18 @@ void ResultFileUpdater::write_discrete_threshold(double threshold) {
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, threshold);
 }
 
-void ResultFileUpdater::write_discrete_pairs(const std::vector<double>& rows) {
-  file_->write_dataset(schema::discrete::kPairs, rows, 4);
+void ResultFileUpdater::write_discrete_maps(const GrownMapTable& maps) {
+  namespace columns = schema::discrete::maps;
+  file_->write_dataset(columns::kSourceSample, maps.source_sample);
+  file_->write_dataset(columns::kTargetSample, maps.target_sample);
+  file_->write_dataset(columns::kAngle, maps.angle);
+  file_->write_dataset(columns::kOrientation, maps.orientation);
+  file_->write_dataset(columns::kRegionSize, maps.region_size);
+  file_->write_dataset(columns::kMaxStretch, maps.max_stretch);
+}
+
+void ResultFileUpdater::write_discrete_pairs(const SymmetricPairTable& pairs) {
+  write_pair_table(*file_, pairs);
 }
 
 void ResultFileUpdater::write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues,

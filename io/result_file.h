@@ -46,6 +46,56 @@ struct SlippageRecord {
   double radius = 0;           // r
 };
 
+// The tables of /discrete (docs/FORMAT.md), one vector per named column, every column of a
+// table the same length (an entry per row). Samples are indices into /samples/vertex.
+// /discrete/candidates: the point pairs kept by descriptor pruning.
+struct CandidatePairTable {
+  std::vector<std::int32_t> source_sample, target_sample;
+  std::vector<double> wks_distance, context_distance;
+  std::size_t size() const { return source_sample.size(); }
+  bool operator==(const CandidatePairTable& o) const {
+    return source_sample == o.source_sample && target_sample == o.target_sample && wks_distance == o.wks_distance &&
+           context_distance == o.context_distance;
+  }
+};
+// /discrete/maps: the grown maps that found pairs, entry index = map id.
+struct GrownMapTable {
+  std::vector<std::int32_t> source_sample, target_sample;  // the seed
+  std::vector<double> angle;                                // the seed's rotation (radians)
+  std::vector<std::int32_t> orientation;                    // +1 preserving, -1 reversing
+  std::vector<std::int32_t> region_size;                    // samples in V
+  std::vector<double> max_stretch;                          // largest checked stretch
+  std::size_t size() const { return source_sample.size(); }
+  void push_back(std::int32_t source, std::int32_t target, double a, std::int32_t o, std::int32_t size, double stretch) {
+    source_sample.push_back(source);
+    target_sample.push_back(target);
+    angle.push_back(a);
+    orientation.push_back(o);
+    region_size.push_back(size);
+    max_stretch.push_back(stretch);
+  }
+  bool operator==(const GrownMapTable& o) const {
+    return source_sample == o.source_sample && target_sample == o.target_sample && angle == o.angle &&
+           orientation == o.orientation && region_size == o.region_size && max_stretch == o.max_stretch;
+  }
+};
+// /discrete/pairs: the (epsilon, r)-symmetric sample pairs.
+struct SymmetricPairTable {
+  std::vector<std::int32_t> sample, image;  // s and f(s)
+  std::vector<std::int32_t> map;            // the map id (entry of GrownMapTable)
+  std::vector<double> stretch;              // the largest stretch over s's disk
+  std::size_t size() const { return sample.size(); }
+  void push_back(std::int32_t s, std::int32_t f, std::int32_t m, double e) {
+    sample.push_back(s);
+    image.push_back(f);
+    map.push_back(m);
+    stretch.push_back(e);
+  }
+  bool operator==(const SymmetricPairTable& o) const {
+    return sample == o.sample && image == o.image && map == o.map && stretch == o.stretch;
+  }
+};
+
 // What /discrete starts with (paper Section 4.1).
 struct DiscreteRecord {
   const DiscreteCandidates* candidates = nullptr;
@@ -147,8 +197,10 @@ class ResultFileUpdater {
   void write_slippability(const std::vector<std::uint8_t>& classes, double threshold, const std::string& rule);
   // Sets /discrete's slippage_threshold attribute: the threshold the discrete stages ran at.
   void write_discrete_threshold(double threshold);
-  // Replaces /discrete/pairs with rows of (sample, image, map id, stretch): rows.size() / 4 pairs.
-  void write_discrete_pairs(const std::vector<double>& rows);
+  // Replace /discrete/maps or /discrete/pairs with the table (hand-made files in tests; a
+  // pair's map must be an entry of the maps table for the reader to accept it).
+  void write_discrete_maps(const GrownMapTable& maps);
+  void write_discrete_pairs(const SymmetricPairTable& pairs);
   // Replaces the /sfe group's embedding (S x K), eigenvalues (K) and sigma.
   void write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues, double sigma);
   // Removes the /discrete or /sfe group (no-op if absent).

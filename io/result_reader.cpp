@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "io/hdf5_file.h"
 #include "io/result_schema.h"
@@ -68,11 +69,30 @@ Eigen::MatrixXd read_matrix(const Hdf5Reader& file, const char* dataset, std::si
                                           static_cast<Eigen::Index>(shape[1]));
 }
 
-// Any float64 table (1-D as N x 1), whatever its shape.
-Eigen::MatrixXd read_table_if_present(const Hdf5Reader& file, const char* dataset) {
-  if (!file.has(dataset)) return {};
-  const std::vector<std::size_t> shape = file.shape(dataset);
-  return read_matrix(file, dataset, shape.empty() ? 0 : shape[0], 0);
+// One column of a /discrete table: a 1-D dataset of `length` entries (any length when the
+// first column of its table is read: length = nullopt), which sets `length`.
+template <class T>
+std::vector<T> read_column(const Hdf5Reader& file, const char* dataset, std::optional<std::size_t>& length) {
+  const std::vector<std::size_t> shape = file.shape(dataset);  // "dataset ... not found" if absent
+  if (shape.size() != 1)
+    throw InvalidInputException(file.path() + ": " + dataset + " is not a 1-D column");
+  if (length && shape[0] != *length)
+    throw InvalidInputException(file.path() + ": " + dataset + " has " + std::to_string(shape[0]) +
+                                " entries where the other columns of its table have " + std::to_string(*length));
+  length = shape[0];
+  std::vector<T> values = file.read<T>(dataset);
+  if constexpr (std::is_floating_point_v<T>) require_finite(file.path(), dataset, values, 1);
+  return values;
+}
+
+// Throws "FILE: DATASET entry K is V, outside [lo, hi)" for any value outside the range.
+void require_in_range(const std::string& file, const char* dataset, const std::vector<std::int32_t>& values,
+                      std::int64_t lo, std::int64_t hi) {
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (values[k] < lo || values[k] >= hi)
+      throw InvalidInputException(file + ": " + dataset + " entry " + std::to_string(k) + " is " +
+                                  std::to_string(values[k]) + ", outside [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + ")");
 }
 
 }  // namespace
@@ -259,33 +279,54 @@ const ResultSlippage& ResultFileReader::slippage() const {
   return *slippage_;
 }
 
-bool ResultFileReader::has_discrete() const { return file_->has(schema::discrete::kPairs); }
+bool ResultFileReader::has_discrete() const { return file_->has(schema::discrete::pairs::kSample); }
 
 const ResultDiscrete& ResultFileReader::discrete() const {
   if (discrete_) return *discrete_;
   const Hdf5Reader& f = *file_;
-  const std::vector<std::size_t> shape = f.shape(schema::discrete::kPairs);  // "dataset ... not found" if absent
-  if (shape.size() != 2 || shape[1] != 4)
-    throw InvalidInputException(path_ + ": " + schema::discrete::kPairs + " is not a P x 4 dataset");
-  const std::size_t num_samples = rows_of(schema::samples::kVertex);
+  namespace d = schema::discrete;
+  const std::int64_t num_samples = static_cast<std::int64_t>(rows_of(schema::samples::kVertex));
   ResultDiscrete out;
-  out.pairs = read_matrix(f, schema::discrete::kPairs, shape[0], 4);
-  for (Eigen::Index p = 0; p < out.pairs.rows(); ++p) {
-    const double sample = out.pairs(p, 0), image = out.pairs(p, 1);
-    if (!(sample >= 0 && sample < num_samples && image >= 0 && image < num_samples) ||
-        sample != std::floor(sample) || image != std::floor(image))
-      throw InvalidInputException(path_ + ": " + schema::discrete::kPairs + " row " + std::to_string(p) +
-                                  " has a sample index outside [0, " + std::to_string(num_samples) + ")");
+  std::optional<std::size_t> maps, pairs, candidates;
+  if (f.has(d::maps::kGroup)) {
+    GrownMapTable& m = out.maps;
+    m.source_sample = read_column<std::int32_t>(f, d::maps::kSourceSample, maps);
+    m.target_sample = read_column<std::int32_t>(f, d::maps::kTargetSample, maps);
+    m.angle = read_column<double>(f, d::maps::kAngle, maps);
+    m.orientation = read_column<std::int32_t>(f, d::maps::kOrientation, maps);
+    m.region_size = read_column<std::int32_t>(f, d::maps::kRegionSize, maps);
+    m.max_stretch = read_column<double>(f, d::maps::kMaxStretch, maps);
+    require_in_range(path_, d::maps::kSourceSample, m.source_sample, 0, num_samples);
+    require_in_range(path_, d::maps::kTargetSample, m.target_sample, 0, num_samples);
+    require_in_range(path_, d::maps::kRegionSize, m.region_size, 0, num_samples + 1);
+    for (std::size_t k = 0; k < m.size(); ++k)
+      if (m.orientation[k] != 1 && m.orientation[k] != -1)
+        throw InvalidInputException(path_ + ": " + d::maps::kOrientation + " entry " + std::to_string(k) +
+                                    " is neither +1 nor -1");
   }
-  require_finite(path_, schema::discrete::kPairs, out.pairs, 4);
-  out.candidate_samples = to_int(read_if_present<std::int32_t>(f, schema::discrete::kCandidateSamples));
+  SymmetricPairTable& p = out.pairs;
+  p.sample = read_column<std::int32_t>(f, d::pairs::kSample, pairs);
+  p.image = read_column<std::int32_t>(f, d::pairs::kImage, pairs);
+  p.map = read_column<std::int32_t>(f, d::pairs::kMap, pairs);
+  p.stretch = read_column<double>(f, d::pairs::kStretch, pairs);
+  require_in_range(path_, d::pairs::kSample, p.sample, 0, num_samples);
+  require_in_range(path_, d::pairs::kImage, p.image, 0, num_samples);
+  require_in_range(path_, d::pairs::kMap, p.map, 0, static_cast<std::int64_t>(out.maps.size()));
+  if (f.has(d::candidates::kGroup)) {
+    CandidatePairTable& c = out.candidates;
+    c.source_sample = read_column<std::int32_t>(f, d::candidates::kSourceSample, candidates);
+    c.target_sample = read_column<std::int32_t>(f, d::candidates::kTargetSample, candidates);
+    c.wks_distance = read_column<double>(f, d::candidates::kWksDistance, candidates);
+    c.context_distance = read_column<double>(f, d::candidates::kContextDistance, candidates);
+    require_in_range(path_, d::candidates::kSourceSample, c.source_sample, 0, num_samples);
+    require_in_range(path_, d::candidates::kTargetSample, c.target_sample, 0, num_samples);
+  }
+  out.candidate_samples = to_int(read_if_present<std::int32_t>(f, d::kCandidateSamples));
   for (int s : out.candidate_samples)
-    if (s < 0 || static_cast<std::size_t>(s) >= num_samples)
-      throw InvalidInputException(path_ + ": " + schema::discrete::kCandidateSamples + " has sample index " +
-                                  std::to_string(s) + " outside [0, " + std::to_string(num_samples) + ")");
-  out.candidates = read_table_if_present(f, schema::discrete::kCandidates);
-  out.maps = read_table_if_present(f, schema::discrete::kMaps);
-  out.epsilon = double_if_present(f, schema::discrete::kGroup, schema::discrete::kEpsilon);
+    if (s < 0 || s >= num_samples)
+      throw InvalidInputException(path_ + ": " + d::kCandidateSamples + " has sample index " + std::to_string(s) +
+                                  " outside [0, " + std::to_string(num_samples) + ")");
+  out.epsilon = double_if_present(f, d::kGroup, d::kEpsilon);
   read_symmetry_maps(out);
   discrete_ = std::move(out);
   return *discrete_;
@@ -297,7 +338,7 @@ void ResultFileReader::read_symmetry_maps(ResultDiscrete& out) const {
   out.has_symmetry_maps = f.has(d::kSymmetryMaps);
   if (!out.has_symmetry_maps) return;
   const std::size_t input_vertices = rows_of(schema::mesh::kNearestProcessedVertex);
-  const std::size_t num_maps_in_file = f.has(d::kPairs) ? static_cast<std::size_t>(out.maps.rows()) : 0;
+  const std::size_t num_maps_in_file = out.maps.size();
   const auto fail = [&](const char* dataset, const std::string& problem) {
     throw InvalidInputException(path_ + ": " + dataset + " " + problem);
   };

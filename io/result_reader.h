@@ -67,11 +67,13 @@ struct ResultSlippage {
 };
 
 // /discrete (paper Section 4.1). The int64 counts: ResultFileReader::discrete_count.
+// The tables are checked: columns of one length, samples in [0, S), pair map ids in [0, M),
+// orientations +1 or -1, finite reals.
 struct ResultDiscrete {
   std::vector<int> candidate_samples;  // C
-  Eigen::MatrixXd candidates;          // Q x 4 (Q x 3 in files without the context distance)
-  Eigen::MatrixXd maps;                // M x 6
-  Eigen::MatrixXd pairs;               // P x 4: sample, image (both integers in [0, S)), map id, stretch
+  CandidatePairTable candidates;       // Q (empty when the file has none)
+  GrownMapTable maps;                  // M
+  SymmetricPairTable pairs;            // P
   double epsilon = 0;
   // The global symmetry maps, largest domain first; empty when there are none or the file
   // predates them (has_symmetry_maps says which). Images in [-1, V_input), checked.

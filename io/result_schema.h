@@ -6,9 +6,10 @@
 namespace rsym {
 
 // The version the writer stamps in format_version.
-constexpr int kResultFormatVersion = 1;
+constexpr int kResultFormatVersion = 2;
 // Every format_version the reader (io/result_reader.h) accepts; other files are refused.
-constexpr int kReadableResultFormatVersions[] = {1};
+// Version 1 stored the candidate, map and pair tables as float64 matrices without column names.
+constexpr int kReadableResultFormatVersions[] = {2};
 
 // The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
 constexpr const char* kSlippageNormalization =
@@ -75,10 +76,34 @@ constexpr const char* kDiskSizeMean = "disk_size_mean";
 
 namespace discrete {
 constexpr const char* kGroup = "/discrete";
-constexpr const char* kCandidates = "/discrete/candidates";
 constexpr const char* kCandidateSamples = "/discrete/candidate_samples";
-constexpr const char* kMaps = "/discrete/maps";
-constexpr const char* kPairs = "/discrete/pairs";
+// Three tables, each a group with one 1-D dataset per named column, all of one length.
+// The point pairs kept by descriptor pruning (Q entries).
+namespace candidates {
+constexpr const char* kGroup = "/discrete/candidates";
+constexpr const char* kSourceSample = "/discrete/candidates/source_sample";        // int32
+constexpr const char* kTargetSample = "/discrete/candidates/target_sample";        // int32
+constexpr const char* kWksDistance = "/discrete/candidates/wks_distance";          // float64
+constexpr const char* kContextDistance = "/discrete/candidates/context_distance";  // float64
+}  // namespace candidates
+// The grown maps that found pairs (M entries; entry index = map id).
+namespace maps {
+constexpr const char* kGroup = "/discrete/maps";
+constexpr const char* kSourceSample = "/discrete/maps/source_sample";  // int32, the seed's source
+constexpr const char* kTargetSample = "/discrete/maps/target_sample";  // int32, the seed's target
+constexpr const char* kAngle = "/discrete/maps/angle";                 // float64
+constexpr const char* kOrientation = "/discrete/maps/orientation";     // int32, +1 or -1
+constexpr const char* kRegionSize = "/discrete/maps/region_size";      // int32
+constexpr const char* kMaxStretch = "/discrete/maps/max_stretch";      // float64
+}  // namespace maps
+// The (epsilon, r)-symmetric sample pairs (P entries).
+namespace pairs {
+constexpr const char* kGroup = "/discrete/pairs";
+constexpr const char* kSample = "/discrete/pairs/sample";    // int32
+constexpr const char* kImage = "/discrete/pairs/image";      // int32
+constexpr const char* kMap = "/discrete/pairs/map";          // int32, row of the maps table
+constexpr const char* kStretch = "/discrete/pairs/stretch";  // float64
+}  // namespace pairs
 // The global symmetry maps (kernels/symmetry_maps.h) on the input mesh's vertex ids.
 constexpr const char* kSymmetryMaps = "/discrete/symmetry_maps";              // G x V_input int32
 constexpr const char* kSymmetryMapInfo = "/discrete/symmetry_map_info";       // G x 4 int32

@@ -211,7 +211,8 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
                                             const GeodesicTable& rows,
                                             const std::vector<int>& candidate_samples,
                                             const DiscreteCandidatesOptions& options,
-                                            const std::vector<int>& target_samples) {
+                                            const std::vector<int>& target_samples,
+                                            DiscreteCandidatesProgress* progress) {
   if (!(options.radius > 0)) throw InvalidInputException("find_discrete_candidates: radius must be > 0");
   if (options.best_matches_per_sample < 1 || options.max_directions_per_pair < 1)
     throw InvalidInputException("find_discrete_candidates: best_matches_per_sample and max_directions_per_pair must be >= 1");
@@ -257,15 +258,26 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   const int num_targets = static_cast<int>(target_index.size());
   const int num_described = static_cast<int>(described.size());
   result.target_samples = num_targets;
+  const auto begin_step = [progress](int step, long long total) {
+    if (!progress) return;
+    progress->done = 0;
+    progress->total = total;
+    progress->step = step;
+  };
+  const auto add_done = [progress](long long work) {
+    if (progress) progress->done += work;
+  };
 
   // 1. Local descriptors, one r-disk per source or target.
   std::vector<Descriptor> descriptors(num_described);
+  begin_step(1, num_described);
   {
     tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&mesh] { return LocalGeodesicSolver(mesh); });
     tbb::parallel_for(tbb::blocked_range<int>(0, num_described, 4), [&](const tbb::blocked_range<int>& range) {
       LocalGeodesicSolver& solver = solvers.local();
       for (int i = range.begin(); i < range.end(); ++i)
         compute_descriptor(mesh, solver, sample_vertex[described[i]], energies, options, descriptors[i]);
+      add_done(range.size());
     });
   }
   for (int i : source_index) result.candidates_without_descriptor += descriptors[i].valid ? 0 : 1;
@@ -278,6 +290,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   std::vector<std::vector<std::pair<int, double>>> kept(n);  // index into described, distance
   std::vector<SourceStats> stats(n);
   const double separation = options.match_separation * r;
+  begin_step(2, n);
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& range) {
     std::vector<std::pair<double, int>> matches;
     for (int i = range.begin(); i < range.end(); ++i) {
@@ -309,6 +322,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
         if (!suppressed) kept[i].emplace_back(m.second, m.first);
       }
     }
+    add_done(range.size());
   });
   // Symmetric closure: (s, t) is kept if s kept t or t kept s (a true symmetry pairs both
   // ways, and the region growing from either end finds it; keeping both orders lets the
@@ -359,6 +373,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
   const double sweep_step = options.alignment_sweep_step;
   const int sweep_count = sweep_step > 0 ? std::max(1, static_cast<int>(std::ceil(kTwoPi / sweep_step - 1e-9))) : 0;
   const double final_step = 0.5 * kPi / 180.0;
+  begin_step(3, num_pairs);
   tbb::parallel_for(tbb::blocked_range<int>(0, num_pairs, 4), [&](const tbb::blocked_range<int>& range) {
     std::vector<std::pair<double, double>> directions;  // (theta_s, theta_t) per direction pair
     std::vector<double> mismatches;
@@ -451,6 +466,7 @@ DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std:
         }
       }
     }
+    add_done(range.size());
   });
   for (int p = 0; p < num_pairs; ++p) {
     result.direction_pairs += pair_directions[p];

@@ -51,6 +51,8 @@
 //    the neighbours of ONE copy of its true image and the other copies are lost.
 #pragma once
 
+#include <atomic>
+
 #include <vector>
 
 #include "kernels/angles.h"
@@ -160,6 +162,16 @@ struct DiscreteCandidatesOptions {
   int max_alignment_points = 96;
 };
 
+// What find_discrete_candidates has done so far, for a progress display on another thread:
+// step 1 describes the disks (done / total disks), step 2 prunes points (sources), step 3
+// aligns the kept pairs (pairs). `done` and `total` restart at each step; a reader may see
+// them one update apart.
+struct DiscreteCandidatesProgress {
+  std::atomic<int> step{0};
+  std::atomic<long long> done{0};
+  std::atomic<long long> total{0};
+};
+
 struct DiscreteCandidates {
   std::vector<int> candidate_samples;  // the non-slippable samples that entered (input order)
   // Ordered pairs (s, t) kept by point pruning, both (s, t) and (t, s), sorted by (s, t).
@@ -192,11 +204,12 @@ struct DiscreteCandidates {
 // rows: the geodesic table of ALL samples (R_t = 2 r), used for the
 // "closer than 2 r" test and the suppression. Parallel over samples and pairs with oneTBB;
 // the result is identical for every thread count. Throws InvalidInputException on bad options
-// or indices.
+// or indices. progress (optional) is updated as the work goes (DiscreteCandidatesProgress).
 DiscreteCandidates find_discrete_candidates(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
                                             const GeodesicTable& rows,
                                             const std::vector<int>& candidate_samples,
                                             const DiscreteCandidatesOptions& options,
-                                            const std::vector<int>& target_samples = {});
+                                            const std::vector<int>& target_samples = {},
+                                            DiscreteCandidatesProgress* progress = nullptr);
 
 }  // namespace rsym

@@ -23,12 +23,11 @@ def elements():
         out.append(('M%d' % k, M))
     return out
 G = elements()
-pairs = d['pairs'][:]
-P = V[sv[pairs[:, 0].astype(int)]]; Q = V[sv[pairs[:, 1].astype(int)]]
-best = np.full(len(pairs), np.inf)
+P = V[sv[d['pairs/sample'][:]]]; Q = V[sv[d['pairs/image'][:]]]
+best = np.full(len(P), np.inf)
 for name, g in G[1:]:
     best = np.minimum(best, np.linalg.norm(P @ g.T - Q, axis=1))
-print('pairs %d, within 2 spacings of a non-identity element: %.4f (spacing %.4f)' % (len(pairs), np.mean(best <= 2 * spacing), spacing))
+print('pairs %d, within 2 spacings of a non-identity element: %.4f (spacing %.4f)' % (len(P), np.mean(best <= 2 * spacing), spacing))
 if 'symmetry_maps' in d:
     M = d['symmetry_maps'][:]; info = d['symmetry_map_info'][:]
     for gi in range(M.shape[0]):

@@ -24,11 +24,10 @@ for path in sorted(glob.glob(os.path.join(sys.argv[1], 'tosca_isometric', '*.h5'
     x, t, px, pt = x[keep], t[keep], px[keep], pt[keep]
     d = f['discrete']; S = V[sv]
     cand = S[d['candidate_samples'][:]]
-    C = d['candidates'][:]; cs, ct = S[C[:, 0].astype(int)], S[C[:, 1].astype(int)]
-    M = d['maps'][:]; ms, mt = S[M[:, 0].astype(int)], S[M[:, 1].astype(int)]
-    P = d['pairs'][:]
+    cs, ct = S[d['candidates/source_sample'][:]], S[d['candidates/target_sample'][:]]
+    ms, mt = S[d['maps/source_sample'][:]], S[d['maps/target_sample'][:]]
     images = {}
-    for s_, i_ in zip(P[:, 0].astype(int), P[:, 1].astype(int)): images.setdefault(s_, set()).add(i_)
+    for s_, i_ in zip(d['pairs/sample'][:], d['pairs/image'][:]): images.setdefault(int(s_), set()).add(int(i_))
     dense = d['symmetry_maps'][0] if 'symmetry_maps' in d and d['symmetry_maps'].shape[0] else None
     counts = np.zeros(6)
     for k in range(len(x)):

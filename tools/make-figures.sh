@@ -50,11 +50,11 @@ most_paired_vertex() {
 import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
 samples = f["/samples/vertex"][...]
-if "/discrete/pairs" not in f or f["/discrete/pairs"].shape[0] == 0:
+if "/discrete/pairs" not in f or f["/discrete/pairs/sample"].shape[0] == 0:
     print(int(samples[0])); sys.exit()
-p = f["/discrete/pairs"][...]
+p = np.column_stack([f["/discrete/pairs/sample"][...], f["/discrete/pairs/image"][...]]).astype(np.int64)
 p = p[p[:, 0] != p[:, 1]]
-pairs = np.unique(p[:, :2].astype(np.int64), axis=0)
+pairs = np.unique(p, axis=0)
 counts = np.bincount(pairs[:, 0], minlength=len(samples))
 print(int(samples[int(np.argmax(counts))]))
 PY

@@ -24,9 +24,12 @@ import numpy as np
 
 __all__ = ["open", "Results", "PAIR_COLUMNS", "MAP_FIELDS"]
 
+# The format_version of the files this module reads (docs/FORMAT.md).
+FORMAT_VERSION = 2
 # The columns of Results.pairs() and of `rsym export --format csv`.
 PAIR_COLUMNS = ("input_vertex", "image_input_vertex", "map")
 # The fields of Results.maps(): the columns of /discrete/maps, then the seed's input vertices.
+_MAP_COLUMNS = ("source_sample", "target_sample", "angle", "orientation", "region_size", "max_stretch")
 MAP_FIELDS = ("source_sample", "target_sample", "angle", "orientation", "region_size", "max_stretch",
               "source_input_vertex", "target_input_vertex")
 
@@ -56,8 +59,8 @@ class Results:
         self.path = path
         self.file = h5py.File(path, "r")
         f = self.file
-        if int(f.attrs["format_version"]) != 1:
-            raise ValueError(f"{path}: format version {f.attrs['format_version']}, this reader knows 1")
+        if int(f.attrs["format_version"]) != FORMAT_VERSION:
+            raise ValueError(f"{path}: format version {f.attrs['format_version']}, this reader knows {FORMAT_VERSION}")
         self.area_scale = float(f.attrs["area_scale"])
         processed_vertices = f["mesh/vertices"][:]
         processed_faces = f["mesh/faces"][:].astype(np.int64)
@@ -94,26 +97,27 @@ class Results:
         self.close()
 
     def _raw_pairs(self):
+        """(sample, image, map) of /discrete/pairs as a P x 3 int64 array."""
         if "discrete/pairs" not in self.file:
-            return np.zeros((0, 4))
-        return self.file["discrete/pairs"][:]
+            return np.zeros((0, 3), dtype=np.int64)
+        g = self.file["discrete/pairs"]
+        return np.column_stack([g[name][:].astype(np.int64) for name in ("sample", "image", "map")])
 
     def pairs(self):
         """The distinct detected pairs on input vertex ids: an int64 array P x 3 of rows
         [input_vertex, image_input_vertex, map], sorted (as ``rsym export --format csv``).
         A sample's several images (several maps) are several rows; repeats are dropped."""
         raw = self._raw_pairs()
-        samples = raw[:, :2].astype(np.int64)
-        rows = np.column_stack([self.samples_input_vertex[samples[:, 0]],
-                                self.samples_input_vertex[samples[:, 1]],
-                                raw[:, 2].astype(np.int64)])
+        rows = np.column_stack([self.samples_input_vertex[raw[:, 0]],
+                                self.samples_input_vertex[raw[:, 1]],
+                                raw[:, 2]])
         if len(rows) == 0:
             return rows.reshape(0, 3)
         return np.unique(rows, axis=0)
 
     def image_counts(self):
         """Per sample, the number of distinct image samples it has over /discrete/pairs (S int)."""
-        raw = self._raw_pairs()[:, :2].astype(np.int64)
+        raw = self._raw_pairs()[:, :2]
         counts = np.zeros(len(self.sample_vertex), dtype=np.int64)
         if len(raw):
             distinct = np.unique(raw, axis=0)
@@ -124,10 +128,12 @@ class Results:
         """The kept maps (/discrete/maps), one record per map id, as a numpy structured array
         with the fields MAP_FIELDS (the seed's samples also on input vertex ids)."""
         dtype = [(name, np.float64 if name in ("angle", "max_stretch") else np.int64) for name in MAP_FIELDS]
-        raw = self.file["discrete/maps"][:] if "discrete/maps" in self.file else np.zeros((0, 6))
-        out = np.zeros(len(raw), dtype=dtype)
-        for c, name in enumerate(MAP_FIELDS[:6]):
-            out[name] = raw[:, c]
+        if "discrete/maps" not in self.file:
+            return np.zeros(0, dtype=dtype)
+        table = self.file["discrete/maps"]
+        out = np.zeros(len(table["source_sample"]), dtype=dtype)
+        for name in _MAP_COLUMNS:
+            out[name] = table[name][:]
         out["source_input_vertex"] = self.samples_input_vertex[out["source_sample"]]
         out["target_input_vertex"] = self.samples_input_vertex[out["target_sample"]]
         return out

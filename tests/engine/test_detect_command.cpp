@@ -64,7 +64,7 @@ TEST_CASE("detect on the built-in example writes a complete, consistent file", "
   CHECK_FALSE(fs::exists(out.string() + ".tmp"));
 
   const ResultFileReader file(out.string());
-  CHECK(file.format_version() == 1);
+  CHECK(file.format_version() == kResultFormatVersion);
   const ResultHeader& header = file.header();
   CHECK(header.input_path == "builtin:torus");
   CHECK(header.input_sha256.size() == 64);

@@ -35,7 +35,7 @@ struct DiscreteOutput {
   std::vector<std::int64_t> offsets;     // the geodesic table (CSR, within 2 r)
   std::vector<std::int32_t> neighbor;
   std::vector<float> distance;
-  Eigen::MatrixXd pairs;                 // P x 4: sample, image, map id, stretch
+  SymmetricPairTable pairs;              // /discrete/pairs
   Eigen::MatrixXd embedding;             // S x k (0 x 0 without pairs)
   double r = 0;
 
@@ -63,8 +63,8 @@ struct DiscreteOutput {
   }
   std::vector<int> images_of(int sample) const {
     std::vector<int> images;
-    for (Eigen::Index p = 0; p < pairs.rows(); ++p)
-      if (static_cast<int>(pairs(p, 0)) == sample) images.push_back(static_cast<int>(pairs(p, 1)));
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (pairs.sample[p] == sample) images.push_back(pairs.image[p]);
     return images;
   }
   double sfe_distance(int a, int b) const { return (embedding.row(a) - embedding.row(b)).norm(); }
@@ -289,12 +289,12 @@ TEST_CASE("a shape without repeated parts reports no pair farther apart than 2r"
 
   const double two_r = 2 * out.r;
   long far_pairs = 0;
-  for (Eigen::Index p = 0; p < out.pairs.rows(); ++p) {
-    const int a = static_cast<int>(out.pairs(p, 0)), b = static_cast<int>(out.pairs(p, 1));
+  for (std::size_t p = 0; p < out.pairs.size(); ++p) {
+    const int a = out.pairs.sample[p], b = out.pairs.image[p];
     // Table rows reach 2 r: a pair missing from the row is farther apart than 2 r.
     if (!(out.table_distance(a, b) <= two_r)) ++far_pairs;
   }
-  INFO(out.pairs.rows() << " pairs reported in all");
+  INFO(out.pairs.size() << " pairs reported in all");
   CHECK(far_pairs == 0);
 }
 
@@ -305,10 +305,10 @@ TEST_CASE("discrete stages give identical results for 1 and 2 threads", "[engine
   const auto same = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
     return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
   };
-  CHECK(same(one.discrete().candidates, two.discrete().candidates));
-  CHECK(same(one.discrete().maps, two.discrete().maps));
-  CHECK(same(one.discrete().pairs, two.discrete().pairs));
+  CHECK(one.discrete().candidates == two.discrete().candidates);
+  CHECK(one.discrete().maps == two.discrete().maps);
+  CHECK(one.discrete().pairs == two.discrete().pairs);
   CHECK(same(one.embedding().coordinates, two.embedding().coordinates));
   CHECK(same(one.embedding().eigenvalues, two.embedding().eigenvalues));
-  CHECK(one.discrete().pairs.rows() > 0);
+  CHECK(one.discrete().pairs.size() > 0);
 }

@@ -80,9 +80,8 @@ SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vecto
   const std::vector<std::uint8_t>& slippability = file.slippage().slippability;
   std::vector<std::vector<int>> images(samples.size());
   if (file.has_discrete()) {
-    const Eigen::MatrixXd& rows = file.discrete().pairs;
-    for (Eigen::Index r = 0; r < rows.rows(); ++r)
-      images[static_cast<int>(rows(r, 0))].push_back(static_cast<int>(rows(r, 1)));
+    const SymmetricPairTable& rows = file.discrete().pairs;
+    for (std::size_t r = 0; r < rows.size(); ++r) images[rows.sample[r]].push_back(rows.image[r]);
   }
   std::vector<std::array<int, 2>> pairs;
   for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
@@ -146,9 +145,11 @@ void add_mirror_maps(const fs::path& results, const TriangleMesh& input) {
 // Adds /discrete/pairs to a results file: each sample paired with the sample nearest its
 // mirror image (x -> -x), both directions, as rsym detect's discrete stage would.
 void add_mirror_pairs(const fs::path& results) {
-  std::vector<double> rows;
+  SymmetricPairTable rows;
+  bool has_map = false;  // the pairs name map 0: the file's own, or one added
   {
     const ResultFileReader file(results.string());
+    has_map = file.has_discrete() && file.discrete().maps.size() > 0;
     const TriangleMesh& mesh = file.mesh().mesh;
     const std::vector<int>& samples = file.samples().vertex;
     const std::vector<int> nearest = nearest_sample_of_vertex(HalfedgeMesh(mesh), samples);
@@ -157,10 +158,15 @@ void add_mirror_pairs(const fs::path& results) {
       mirror.x() = -mirror.x();
       const int image = nearest[nearest_vertex(mesh.vertices, mirror)];
       if (image == static_cast<int>(s)) continue;
-      rows.insert(rows.end(), {double(s), double(image), 0.0, 0.0});
+      rows.push_back(static_cast<std::int32_t>(s), image, 0, 0.0);
     }
   }
   ResultFileUpdater edit(results.string());
+  if (!has_map) {
+    GrownMapTable one_map;
+    one_map.push_back(rows.sample.at(0), rows.image.at(0), 0.0, -1, static_cast<std::int32_t>(rows.size()), 0.0);
+    edit.write_discrete_maps(one_map);
+  }
   edit.write_discrete_pairs(rows);
   edit.close();
 }

@@ -176,7 +176,9 @@ short-disk-size|a = f["slippage/disk_size"][:-1]; del f["slippage/disk_size"]; f
 bad-face|v = f["mesh/faces"]; a = v[...]; a[2, 2] = 1 << 30; v[...] = a|/mesh/faces has vertex index
 bad-sample|v = f["samples/vertex"]; a = v[...]; a[0] = -7; v[...] = a|/samples/vertex has vertex index
 huge|del f["mesh/vertices"]; f.create_dataset("mesh/vertices", shape=(1 << 36, 3), dtype="f8", chunks=(65536, 3))|dataset /mesh/vertices stores 0 of its 1048576 chunks
-version-2|f.attrs["format_version"] = np.int64(2)|format_version 2 is not one this rsym reads (1)
+short-pair-column|a = f["discrete/pairs/image"][:-1]; del f["discrete/pairs/image"]; f["discrete/pairs/image"] = a|/discrete/pairs/image has
+float-pair-map|n = len(f["discrete/pairs/map"]); del f["discrete/pairs/map"]; f["discrete/pairs/map"] = np.full(n, 1e9)|/discrete/pairs/map entry 0 is
+version-1|f.attrs["format_version"] = np.int64(1)|format_version 1 is not one this rsym reads (2)
 CASES
   ;;
 *) fail "unknown part $part" ;;

@@ -20,7 +20,15 @@ TEST_CASE("progress: each stage reports its own unit of work", "[progress]") {
   CHECK(stage_progress_text(p) == "slippage 512/5048 disks");
   p.stage = kStageCandidates;
   p.non_slippable = 330;
-  CHECK(stage_progress_text(p) == "candidates: matching among 330 non-slippable samples");
+  CHECK(stage_progress_text(p) == "candidates: choosing among 330 non-slippable samples");
+  p.candidate_step = 1;
+  p.candidate_done = 40;
+  p.candidate_total = 410;
+  CHECK(stage_progress_text(p) == "candidates: describing 40/410 disks");
+  p.candidate_step = 2;
+  CHECK(stage_progress_text(p) == "candidates: matching 40/410 sources");
+  p.candidate_step = 3;
+  CHECK(stage_progress_text(p) == "candidates: aligning 40/410 kept pairs");
   p.stage = kStageRegionGrowing;
   p.seeds = 864;
   p.seeds_grown = 61;
@@ -31,6 +39,14 @@ TEST_CASE("progress: each stage reports its own unit of work", "[progress]") {
   p.seeds_explained = 16;
   p.max_grown_samples = 0;  // no budget
   CHECK(stage_progress_text(p) == "region_growing 61518 samples grown, 61/864 seeds (16 explained), 42 maps kept");
+  p.stage = kStageSymmetryMaps;
+  CHECK(stage_progress_text(p) == "symmetry_maps: merging from 42 partial maps");
+  p.regrowth_limit = 16;
+  p.regrowths_done = 5;
+  p.regrown_samples = 20480;
+  CHECK(stage_progress_text(p) == "symmetry_maps: 5/16 maps regrown (20480 samples), from 42 partial maps");
+  p.assembling = true;
+  CHECK(stage_progress_text(p) == "symmetry_maps: merging and measuring from 42 partial maps");
   p.stage = kStageEmbedding;
   p.pairs = 212238;
   CHECK(stage_progress_text(p) == "embedding 212238 pairs over 5048 samples");
@@ -59,6 +75,16 @@ TEST_CASE("progress: a shape's snapshot reads its live counters", "[progress]") 
   CHECK(p.samples == 9);
   CHECK(p.max_grown_samples == 1000);
   CHECK(stage_progress_text(p) == "region_growing 300/1000 samples grown, 2/5 seeds, 1 maps kept");
+  shape.current_stage = kStageSymmetryMaps;
+  shape.progress.regrowth_limit = 3;
+  shape.progress.regrowths_done = 1;
+  shape.progress.regrown_samples = 40;
+  CHECK(stage_progress_text(shape_progress(shape)) == "symmetry_maps: 1/3 maps regrown (40 samples), from 1 partial maps");
+  shape.current_stage = kStageCandidates;
+  shape.progress.candidates.step = 3;
+  shape.progress.candidates.done = 8;
+  shape.progress.candidates.total = 12;
+  CHECK(stage_progress_text(shape_progress(shape)) == "candidates: aligning 8/12 kept pairs");
 }
 
 TEST_CASE("progress: durations", "[progress]") {

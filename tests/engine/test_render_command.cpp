@@ -269,15 +269,16 @@ TEST_CASE("render pairs: samples with an image in orange, the rest grey", "[engi
       const ResultFileReader file(results.string());
       vertices = file.mesh().mesh.vertices;
       samples = file.samples().vertex;
+      REQUIRE(file.discrete().maps.size() > 0);
     }
     const double lo = vertices.col(2).minCoeff(), hi = vertices.col(2).maxCoeff();
-    std::vector<double> pairs;
+    SymmetricPairTable pairs;
     for (std::size_t i = 0; i < samples.size(); ++i)
       if (vertices(samples[i], 2) > (lo + hi) / 2) {
-        pairs.insert(pairs.end(), {double(i), double((i + 1) % samples.size()), 0.0, 0.01});
+        pairs.push_back(static_cast<std::int32_t>(i), static_cast<std::int32_t>((i + 1) % samples.size()), 0, 0.01);
         upper_vertex = samples[i];
       }
-    ResultFileUpdater edit(results.string());
+    ResultFileUpdater edit(results.string());  // the pairs name map 0, one of the cube's own maps
     edit.write_discrete_pairs(pairs);
     edit.close();
   }

@@ -134,7 +134,7 @@ def results():
         os.makedirs(os.path.dirname(path), exist_ok=True)
         s = np.bytes_
         with h5py.File(path, "w", libver="earliest") as f:
-            f.attrs.update({"format_version": np.int64(1), "rsym_version": s(b"0.1.0"),
+            f.attrs.update({"format_version": np.int64(2), "rsym_version": s(b"0.1.0"),
                             "created_utc": s(b"2026-01-01T00:00:00Z"), "input_path": s(b"t.off"),
                             "input_sha256": s(b"0" * 64), "parameters": s(b'{"seed": 1}'),
                             "command_line": s(b"rsym detect t.off"), "R": 1.0, "r": 0.1,
@@ -166,9 +166,16 @@ def results():
                 d = f.create_group("discrete")
                 d.attrs.update({"epsilon": 0.25, "pairs": np.int64(2)})
                 d["candidate_samples"] = np.array([0, 1], "i4")
-                d["candidates"] = np.array([[0, 1, 0.5, 0.1]], "f8")
-                d["maps"] = np.array([[0, 1, 0, 0, 1, 0]], "f8")
-                d["pairs"] = np.array([[0, 1, 0, 0.01], [1, 0, 0, 0.01]], "f8")
+                columns = {"candidates": {"source_sample": ([0], "i4"), "target_sample": ([1], "i4"),
+                                          "wks_distance": ([0.5], "f8"), "context_distance": ([0.1], "f8")},
+                           "maps": {"source_sample": ([0], "i4"), "target_sample": ([1], "i4"),
+                                    "angle": ([0.0], "f8"), "orientation": ([1], "i4"),
+                                    "region_size": ([1], "i4"), "max_stretch": ([0.0], "f8")},
+                           "pairs": {"sample": ([0, 1], "i4"), "image": ([1, 0], "i4"),
+                                     "map": ([0, 0], "i4"), "stretch": ([0.01, 0.01], "f8")}}
+                for table, named in columns.items():
+                    for name, (values, dtype) in named.items():
+                        d[table + "/" + name] = np.array(values, dtype)
             if embedding:
                 e = f.create_group("sfe")
                 e.attrs["sigma"] = 0.5

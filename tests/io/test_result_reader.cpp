@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/hdf5_file.h"
 #include "io/result_file.h"
 #include "io/result_reader.h"
 #include "kernels/geodesic_table.h"
@@ -186,15 +187,23 @@ TEST_CASE("result reader reads back every group the writer writes", "[io][result
   REQUIRE(file.has_discrete());
   const ResultDiscrete& discrete = file.discrete();
   CHECK(discrete.candidate_samples == std::vector<int>{0, 1});
-  Eigen::MatrixXd candidates(2, 4);
-  candidates << 0, 1, 0.125, 0.5, 1, 0, 0.125, 0.25;
-  CHECK(discrete.candidates == candidates);
-  Eigen::MatrixXd maps(2, 6);
-  maps << 0, 1, 0.5, -1, 3, 0.01, 1, 2, 1.5, 1, 2, 0.02;
-  CHECK(discrete.maps == maps);
-  Eigen::MatrixXd pairs(3, 4);
-  pairs << 0, 1, 0, double(0.01f), 1, 0, 0, double(0.02f), 2, 2, 1, 0;
-  CHECK(discrete.pairs == pairs);
+  const CandidatePairTable& candidates = discrete.candidates;
+  CHECK(candidates.source_sample == std::vector<std::int32_t>{0, 1});
+  CHECK(candidates.target_sample == std::vector<std::int32_t>{1, 0});
+  CHECK(candidates.wks_distance == std::vector<double>{0.125, 0.125});
+  CHECK(candidates.context_distance == std::vector<double>{0.5, 0.25});
+  const GrownMapTable& maps = discrete.maps;
+  CHECK(maps.source_sample == std::vector<std::int32_t>{0, 1});
+  CHECK(maps.target_sample == std::vector<std::int32_t>{1, 2});
+  CHECK(maps.angle == std::vector<double>{0.5, 1.5});
+  CHECK(maps.orientation == std::vector<std::int32_t>{-1, 1});
+  CHECK(maps.region_size == std::vector<std::int32_t>{3, 2});
+  CHECK(maps.max_stretch == std::vector<double>{0.01, 0.02});
+  const SymmetricPairTable& pairs = discrete.pairs;
+  CHECK(pairs.sample == std::vector<std::int32_t>{0, 1, 2});
+  CHECK(pairs.image == std::vector<std::int32_t>{1, 0, 2});
+  CHECK(pairs.map == std::vector<std::int32_t>{0, 0, 1});
+  CHECK(pairs.stretch == std::vector<double>{double(0.01f), double(0.02f), 0});
   CHECK(discrete.epsilon == 0.03);
   CHECK(file.discrete_count("maps") == 2);
   CHECK(file.discrete_count("pairs") == 3);
@@ -234,7 +243,7 @@ TEST_CASE("result reader reads a group without touching the others", "[io][resul
   // The absent groups fail only when asked for, with one line naming the file.
   CHECK(invalid_input_message([&] { file.geodesics(); }) ==
         path + ": object /geodesics not found");
-  CHECK(invalid_input_message([&] { file.discrete(); }) == path + ": dataset /discrete/pairs not found");
+  CHECK(invalid_input_message([&] { file.discrete(); }) == path + ": dataset /discrete/pairs/sample not found");
   CHECK(invalid_input_message([&] { file.embedding(); }) ==
         path + ": no /sfe/embedding (the shape has no symmetric pairs, or the file predates the discrete stages)");
 }
@@ -311,11 +320,13 @@ TEST_CASE("result updater rewrites what it names, in place", "[io][result_reader
     CHECK(s.threshold_rule == "rsym reclassify --threshold");
     CHECK(s.eigenvalues == d.eigenvalues);
     CHECK(s.disk_size == d.disk_size);
-    CHECK(file.discrete().pairs.rows() == 3);
+    CHECK(file.discrete().pairs.size() == 3);
   }
   {
     ResultFileUpdater edit(path);
-    edit.write_discrete_pairs({0, 3, 0, 0});  // image 3: there are only 3 samples
+    SymmetricPairTable outside;
+    outside.push_back(0, 3, 0, 0);  // image 3: there are only 3 samples
+    edit.write_discrete_pairs(outside);
     edit.remove_embedding();
     edit.close();
   }
@@ -323,8 +334,25 @@ TEST_CASE("result updater rewrites what it names, in place", "[io][result_reader
     const ResultFileReader file(path);  // closed before the next edit: HDF5 opens a file once
     CHECK_FALSE(file.has_embedding());
     CHECK(invalid_input_message([&] { file.discrete(); }) ==
-          path + ": /discrete/pairs row 0 has a sample index outside [0, 3)");
+          path + ": /discrete/pairs/image entry 0 is 3, outside [0, 3)");
   }
+  {
+    ResultFileUpdater edit(path);
+    SymmetricPairTable unknown_map;
+    unknown_map.push_back(0, 1, 2, 0);  // the file has maps 0 and 1
+    edit.write_discrete_pairs(unknown_map);
+    edit.close();
+  }
+  CHECK(invalid_input_message([&] { ResultFileReader(path).discrete(); }) ==
+        path + ": /discrete/pairs/map entry 0 is 2, outside [0, 2)");
+  {
+    Hdf5Writer edit(path, Hdf5Writer::Mode::Edit);
+    const std::vector<std::int32_t> two = {1, 1};  // the other pair columns have one entry
+    edit.write_dataset("/discrete/pairs/map", two);
+    edit.close();
+  }
+  CHECK(invalid_input_message([&] { ResultFileReader(path).discrete(); }) ==
+        path + ": /discrete/pairs/map has 2 entries where the other columns of its table have 1");
   {
     ResultFileUpdater edit(path);
     edit.remove_discrete();

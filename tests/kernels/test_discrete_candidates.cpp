@@ -296,7 +296,7 @@ TEST_CASE("discrete candidates: sparse sources find the true images among dense 
   CHECK(mean(dense_errors) < 0.5 * mean(sparse_errors));
 }
 
-TEST_CASE("discrete candidates: deterministic for any thread count", "[discrete_candidates]") {
+TEST_CASE("discrete candidates: deterministic for any thread count, with or without progress", "[discrete_candidates]") {
   const Setup& s = straight_setup();
   DiscreteCandidatesOptions options = default_options(s);
   options.context_radius = 2 * s.r;
@@ -305,10 +305,16 @@ TEST_CASE("discrete candidates: deterministic for any thread count", "[discrete_
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     one = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options);
   }
+  DiscreteCandidatesProgress progress;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options);
+    two = find_discrete_candidates(*s.mesh, s.sample_vertex, s.rows, s.candidates, options, {}, &progress);
   }
+  // The progress counters end at the last step with all of its work done: one alignment job
+  // per kept pair. (Watching them does not change the result: `two` is compared with `one`.)
+  CHECK(progress.step == 3);
+  CHECK(progress.total == static_cast<long long>(two.pairs_after_descriptor.size()));
+  CHECK(progress.done == progress.total);
   REQUIRE(one.seeds.size() == two.seeds.size());
   for (std::size_t k = 0; k < one.seeds.size(); ++k) {
     CHECK(one.seeds[k].source == two.seeds[k].source);

@@ -25,7 +25,8 @@ mv "$work/t2.h5" "$work/two.h5"
 # Every group the writer writes is hashed.
 "${hash[@]}" "$work/one.h5" >"$work/hashes.txt"
 for dataset in /mesh/vertices /samples/vertex /geodesics/neighbor /geodesics/direction \
-               /slippage/eigenvalues /discrete/candidates /discrete/pairs /sfe/embedding; do
+               /slippage/eigenvalues /discrete/candidates/wks_distance /discrete/pairs/sample \
+               /discrete/pairs/image /discrete/maps/angle /sfe/embedding; do
   grep -q " $dataset\$" "$work/hashes.txt" || { echo "test_hash_results: FAIL: $dataset not hashed"; exit 1; }
 done
 

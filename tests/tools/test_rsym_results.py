@@ -67,13 +67,16 @@ with h5py.File(h5, "r") as f:
     input_vertex = f["mesh/input_vertex"][:]
     nearest = f["mesh/nearest_processed_vertex"][:]
     sample_vertex = f["samples/vertex"][:]
-    raw_pairs = f["discrete/pairs"][:]
+    table = f["discrete/pairs"]
+    for name, kind in (("sample", "i"), ("image", "i"), ("map", "i"), ("stretch", "f")):
+        check(table[name].dtype.kind == kind and table[name].ndim == 1, f"/discrete/pairs/{name} is not a 1-D {kind} column")
+    raw_pairs = np.column_stack([table[name][:] for name in ("sample", "image", "map")])
     embedding = f["sfe/embedding"][:]
     scale = f.attrs["area_scale"]
     check(np.array_equal(r.slippability, f["slippage/slippability"][:]), "slippability differs from h5py")
     check(np.array_equal(r.eigenvalues, f["slippage/eigenvalues"][:]), "eigenvalues differ from h5py")
-    check(len(r.maps()) == len(f["discrete/maps"]), "one record per map")
-    check(np.array_equal(r.maps()["region_size"], f["discrete/maps"][:, 4]), "map region sizes differ")
+    check(len(r.maps()) == len(f["discrete/maps/source_sample"]), "one record per map")
+    check(np.array_equal(r.maps()["region_size"], f["discrete/maps/region_size"][:]), "map region sizes differ")
 
 # The cube is not remeshed and nothing is dropped: the input's own ids, in input units.
 check(r.on_input_ids, "the cube's processed mesh is its input's vertices")
@@ -90,7 +93,7 @@ check(len(pairs) > 0, "the cube has pairs")
 check(np.array_equal(pairs, csv), f"pairs() ({len(pairs)} rows) differs from the csv ({len(csv)} rows)")
 check(len(np.unique(pairs, axis=0)) == len(pairs), "pairs() has repeated rows")
 expected = {(int(input_vertex[sample_vertex[int(s)]]), int(input_vertex[sample_vertex[int(t)]]), int(m))
-            for s, t, m, _ in raw_pairs}
+            for s, t, m in raw_pairs}
 check(set(map(tuple, pairs.tolist())) == expected, "pairs() is not the set of /discrete/pairs on input ids")
 check(len(pairs) < len(raw_pairs) or len(expected) == len(raw_pairs), "duplicates dropped")
 

@@ -117,8 +117,8 @@ with h5py.File(results, "r") as f:
     stored_classes = f["/slippage/slippability"][:]
     stored_threshold = float(f["/slippage"].attrs["threshold"])
     embedding = f["/sfe/embedding"][:]
-    pairs = f["/discrete/pairs"][:].astype(np.int64)
-    num_maps = f["/discrete/maps"].shape[0]
+    pairs = np.column_stack([f["/discrete/pairs/" + name][:].astype(np.int64) for name in ("sample", "image", "map")])
+    num_maps = f["/discrete/maps/source_sample"].shape[0]
 
 check(np.isnan(mu).any(), "no NaN eigenvalues: their classification goes untested")
 
