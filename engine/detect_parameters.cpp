@@ -158,6 +158,11 @@ std::vector<Field> make_table() {
               "one more symmetry map from the partial maps' mutually consistent correspondences and this many "
               "geodesic-distance landmarks (0 = none)",
               0, 1000, &P::symmetry_map_landmarks),
+      integer("symmetry_map_compositions", "--symmetry-map-compositions", kSymmetryMaps,
+              "at most this many more symmetry maps as compositions f o g of the kept ones (a shape's symmetries "
+              "form a group: one rotation of the octopus gives the others), kept by the same distortion bound "
+              "(0 = none)",
+              0, 1000, &P::symmetry_map_compositions),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "kernel width sigma, a fraction of the diameter: two samples are similar when one lies within "
            "about sigma diam of the other or of its images, C~ = exp(-(S / (sigma diam))^2)", 1e-6,
            100.0, &P::sfe_sigma),

@@ -78,6 +78,8 @@ struct DetectParameters {
                                    // is at most this many r (0: every map; kernels/symmetry_maps.h)
   int symmetry_map_landmarks = 24;  // landmarks of the consensus map (kernels/landmark_symmetry_map.h);
                                     // 0: no consensus map
+  int symmetry_map_compositions = 0;  // at most this many maps added as compositions f o g of the
+                                      // kept ones (kernels/symmetry_maps.h); 0: none
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
 

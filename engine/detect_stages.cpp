@@ -365,6 +365,14 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   if (std::optional<SymmetryMap> consensus = consensus_symmetry_map(shape, kept, static_cast<int>(extended.size())))
     maps.push_back(std::move(*consensus));
   measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, map_options);
+  if (p.symmetry_map_compositions > 0 && !maps.empty()) {
+    // The kept maps' compositions, measured and bounded as they are, then all least distorted first.
+    std::vector<SymmetryMap> composed = compose_symmetry_maps(shape.table, maps, map_options, p.symmetry_map_compositions);
+    measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, composed, map_options);
+    maps.insert(maps.end(), std::make_move_iterator(composed.begin()), std::make_move_iterator(composed.end()));
+    std::stable_sort(maps.begin(), maps.end(),
+                     [](const SymmetryMap& a, const SymmetryMap& b) { return a.distortion < b.distortion; });
+  }
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;

@@ -29,7 +29,69 @@ bool images_agree(const GeodesicTable& table, int a, int b, double tolerance) {
   return entry >= 0 && row.distance[static_cast<std::size_t>(entry)] <= tolerance;
 }
 
+// True when the dense maps a and b (S images each, -1 outside the domain) are the same map
+// within the options' agreement test (compose_symmetry_maps).
+bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
+                      const SymmetryMapOptions& options) {
+  std::vector<int> shared;
+  for (std::size_t x = 0; x < a.size(); ++x)
+    if (a[x] >= 0 && b[x] >= 0) shared.push_back(static_cast<int>(x));
+  const std::size_t checks = std::min<std::size_t>(shared.size(), static_cast<std::size_t>(std::max(1, options.max_checks)));
+  if (static_cast<int>(checks) < options.min_overlap) return false;
+  std::size_t agreeing = 0;
+  for (std::size_t k = 0; k < checks; ++k) {
+    const std::size_t x = static_cast<std::size_t>(shared[k * shared.size() / checks]);
+    agreeing += images_agree(table, a[x], b[x], options.agreement_distance);
+  }
+  return agreeing >= options.min_agreement * static_cast<double>(checks);
+}
+
 }  // namespace
+
+std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const std::vector<SymmetryMap>& maps,
+                                               const SymmetryMapOptions& options, int max_new) {
+  const std::size_t num_samples = static_cast<std::size_t>(table.num_rows());
+  for (const SymmetryMap& map : maps)
+    if (map.image.size() != num_samples)
+      throw std::invalid_argument("compose_symmetry_maps: a map's image does not have one entry per sample");
+  std::vector<int> identity(num_samples);
+  for (std::size_t x = 0; x < num_samples; ++x) identity[x] = static_cast<int>(x);
+  std::vector<SymmetryMap> listed = maps, added;
+  const double min_domain = options.min_domain_fraction * static_cast<double>(num_samples);
+  std::size_t pairs_done = 0;  // the rows of `listed` whose pairs with every earlier map are composed
+  while (static_cast<int>(added.size()) < max_new) {
+    const std::size_t count = listed.size();
+    bool grew = false;
+    for (std::size_t i = 0; i < count && static_cast<int>(added.size()) < max_new; ++i)
+      for (std::size_t j = 0; j < count && static_cast<int>(added.size()) < max_new; ++j) {
+        if (i < pairs_done && j < pairs_done) continue;  // composed in an earlier round
+        const SymmetryMap& f = listed[i];
+        const SymmetryMap& g = listed[j];
+        SymmetryMap h;
+        h.orientation = f.orientation * g.orientation;
+        h.image.assign(num_samples, -1);
+        for (std::size_t x = 0; x < num_samples; ++x) {
+          const int gx = g.image[x];
+          if (gx < 0) continue;
+          h.image[x] = f.image[static_cast<std::size_t>(gx)];
+          h.domain_size += h.image[x] >= 0;
+        }
+        if (h.domain_size < min_domain || (h.orientation == 1 && dense_maps_agree(table, h.image, identity, options))) continue;
+        bool known = false;
+        for (const SymmetryMap& other : listed)
+          known = known || (other.orientation == h.orientation && dense_maps_agree(table, h.image, other.image, options));
+        if (known) continue;
+        h.members = f.members;
+        h.members.insert(h.members.end(), g.members.begin(), g.members.end());
+        listed.push_back(h);
+        added.push_back(std::move(h));
+        grew = true;
+      }
+    pairs_done = count;
+    if (!grew) break;
+  }
+  return added;
+}
 
 std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, const std::vector<PartialMapView>& maps,
                                                 const SymmetryMapOptions& options) {

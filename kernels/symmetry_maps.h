@@ -90,6 +90,24 @@ std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, cons
 bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, const std::vector<int>& image,
                         const SymmetryMapOptions& options);
 
+// The compositions of symmetry maps. The symmetries of a shape form a group, so f o g of two of
+// them is one too: on a shape with an n-fold rotation, one found rotation and its powers give
+// all n, and a mirror composed with the rotations gives the other mirrors (the octopus' eight
+// tentacles, the arms of a dihedral body). Assembly finds a symmetry only where partial maps
+// cover it; composition fills in the rest of the group from what was found.
+// h = f o g on the samples x with g(x) in f's domain, orientation f's times g's, members f's
+// then g's. A composition is kept when its domain holds at least options.min_domain_fraction of
+// the samples and it is near neither the identity nor any map listed so far (two dense maps are
+// near when, of up to options.max_checks samples of their shared domain spread evenly, at least
+// options.min_overlap are shared and options.min_agreement of those have images within
+// options.agreement_distance of each other). Rounds over every ordered pair of the maps listed
+// so far (the input first) repeat until a round adds none or `max_new` were added. Returns the
+// new maps only, in the order found, distortion unset (-1): deterministic, serial, O(pairs x S)
+// per round. Throws std::invalid_argument when a map's image has other than table.num_rows()
+// entries.
+std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const std::vector<SymmetryMap>& maps,
+                                               const SymmetryMapOptions& options, int max_new);
+
 // Sets every map's distortion (see the file comment) with whole-surface geodesics on `mesh`
 // (sample_vertex: the S sample vertices the maps' sample indices refer to), removes the maps
 // whose distortion exceeds options.max_distortion (when > 0) and orders the rest least

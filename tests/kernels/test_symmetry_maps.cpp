@@ -2,6 +2,7 @@
 // whose symmetries are known exactly: rotations x -> x + k and mirrors x -> k - x (mod N).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -233,4 +234,63 @@ TEST_CASE("measure_symmetry_map_distortion keeps the isometries of an ellipsoid"
   options.distortion_landmarks = 3;
   kept[0].image.pop_back();
   CHECK_THROWS_AS(rsym::measure_symmetry_map_distortion(mesh, sample_vertex, kept, options), std::invalid_argument);
+}
+
+namespace {
+
+// The dense map x -> x + shift (mirror: shift - x) on the whole ring.
+rsym::SymmetryMap ring_map(int shift, bool mirror) {
+  rsym::SymmetryMap map;
+  map.orientation = mirror ? -1 : 1;
+  for (int x = 0; x < kRing; ++x) map.image.push_back(wrap(mirror ? shift - x : x + shift));
+  map.domain_size = kRing;
+  map.members = {{mirror ? 1 : 0, 1}};
+  return map;
+}
+
+}  // namespace
+
+TEST_CASE("compositions of a rotation and a mirror fill in their dihedral group", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  // The rotation by 30 (order 4) and the mirror x -> -x generate D4: the rotations by 30, 60,
+  // 90 and the mirrors x -> k - x for k = 0, 30, 60, 90, seven elements besides the identity.
+  const std::vector<rsym::SymmetryMap> found = {ring_map(30, false), ring_map(0, true)};
+  const std::vector<rsym::SymmetryMap> added = rsym::compose_symmetry_maps(table, found, options(0.5), 100);
+  REQUIRE(added.size() == 5);
+  std::vector<std::pair<int, bool>> elements;  // (shift, mirror) of each new map
+  for (const rsym::SymmetryMap& map : added) {
+    CHECK(map.domain_size == kRing);
+    CHECK(map.distortion == -1);
+    CHECK(map.members.size() >= 2);
+    int matched = 0;
+    for (int shift : {0, 30, 60, 90})
+      for (bool mirror : {false, true})
+        if (agreement(map, shift, mirror) == 1.0) {
+          ++matched;
+          elements.emplace_back(shift, mirror);
+          CHECK(map.orientation == (mirror ? -1 : 1));
+        }
+    CHECK(matched == 1);
+  }
+  std::sort(elements.begin(), elements.end());
+  const std::vector<std::pair<int, bool>> expected = {{30, true}, {60, false}, {60, true}, {90, false}, {90, true}};
+  CHECK(elements == expected);  // neither the identity nor the two inputs again
+
+  // At most max_new are added; the first ones are the compositions of the inputs themselves.
+  CHECK(rsym::compose_symmetry_maps(table, found, options(0.5), 2).size() == 2);
+  // The mirror alone composes only to the identity: nothing new.
+  CHECK(rsym::compose_symmetry_maps(table, {ring_map(0, true)}, options(0.5), 100).empty());
+}
+
+TEST_CASE("a composition over less than min_domain_fraction of the samples is not kept", "[symmetry_maps]") {
+  const GeodesicTable table = ring_table();
+  rsym::SymmetryMap half = ring_map(30, false);  // the rotation by 30 on x < 70 only
+  for (int x = 70; x < kRing; ++x) half.image[x] = -1;
+  half.domain_size = 70;
+  // half o half is defined where x < 70 and x + 30 < 70: 40 samples, a third of the ring.
+  CHECK(rsym::compose_symmetry_maps(table, {half}, options(0.5), 100).empty());
+  CHECK(rsym::compose_symmetry_maps(table, {half}, options(0.3), 100).size() == 1);  // half o (half o half) covers 10
+  rsym::SymmetryMap short_map = half;
+  short_map.image.pop_back();
+  CHECK_THROWS_AS(rsym::compose_symmetry_maps(table, {short_map}, options(0.5), 100), std::invalid_argument);
 }
