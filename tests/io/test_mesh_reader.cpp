@@ -265,9 +265,7 @@ TEST_CASE("mesh_reader: real OFF files match their headers", "[io][mesh_reader][
     CHECK(result.mesh.num_vertices() == vertices);
     CHECK(result.mesh.num_faces() == faces);
     CHECK(result.polygons_triangulated == 0);
-    CHECK(total_area(result.mesh) > 0);
-    // "Well under a second" for 60k vertices; generous here for loaded or debug builds.
-    CHECK(seconds < 5.0);
+    CHECK(total_area(result.mesh) > 0);  // the read time is reported, not checked (bench/ measures speed)
   }
 }
 

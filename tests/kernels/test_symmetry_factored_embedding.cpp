@@ -436,7 +436,9 @@ TEST_CASE("SFE: several components, isolated samples, bad input", "[sfe]") {
                   InvalidInputException);
 }
 
-TEST_CASE("SFE: 20k samples fit (memory and time)", "[sfe][scale]") {
+// The time is printed, not checked (speed is measured in bench/, and a sanitizer build runs this
+// several times slower); what is checked is that C~ stays sparse, far from S x S.
+TEST_CASE("SFE: 20k samples run with a sparse kernel matrix", "[sfe][scale]") {
   const auto start = std::chrono::steady_clock::now();
   const auto p = prepare(bumpy_sphere(1.0, 12, 0.15, 1, 20000));
   const int n = p->mesh->num_vertices();
@@ -457,5 +459,5 @@ TEST_CASE("SFE: 20k samples fit (memory and time)", "[sfe][scale]") {
               e.krylov_dimension, e.iterations, t, e.assembly_seconds, e.solve_seconds);
   CHECK(n >= 18000);
   CHECK(e.coordinates.allFinite());
-  CHECK(t < 20);
+  CHECK(double(e.nonzeros) / n < 2000);
 }
