@@ -22,7 +22,25 @@ void write_embedding_group(Hdf5Writer& file, const Eigen::MatrixXd& coordinates,
   file.write_attribute(schema::sfe::kGroup, schema::sfe::kSigma, sigma);
 }
 
-// Writes `pairs` as the /discrete/pairs columns (whole datasets).
+// Each /discrete table as its columns (whole datasets).
+void write_candidate_table(Hdf5Writer& file, const CandidatePairTable& candidates) {
+  namespace columns = schema::discrete::candidates;
+  file.write_dataset(columns::kSourceSample, candidates.source_sample);
+  file.write_dataset(columns::kTargetSample, candidates.target_sample);
+  file.write_dataset(columns::kWksDistance, candidates.wks_distance);
+  file.write_dataset(columns::kContextDistance, candidates.context_distance);
+}
+
+void write_map_table(Hdf5Writer& file, const GrownMapTable& maps) {
+  namespace columns = schema::discrete::maps;
+  file.write_dataset(columns::kSourceSample, maps.source_sample);
+  file.write_dataset(columns::kTargetSample, maps.target_sample);
+  file.write_dataset(columns::kAngle, maps.angle);
+  file.write_dataset(columns::kOrientation, maps.orientation);
+  file.write_dataset(columns::kRegionSize, maps.region_size);
+  file.write_dataset(columns::kMaxStretch, maps.max_stretch);
+}
+
 void write_pair_table(Hdf5Writer& file, const SymmetricPairTable& pairs) {
   file.write_dataset(schema::discrete::pairs::kSample, pairs.sample);
   file.write_dataset(schema::discrete::pairs::kImage, pairs.image);
@@ -173,11 +191,7 @@ void ResultFileWriter::begin_discrete(const DiscreteRecord& record) {
     candidates.wks_distance.push_back(pair.descriptor_distance);
     candidates.context_distance.push_back(pair.context_distance);
   }
-  namespace columns = schema::discrete::candidates;
-  file_->write_dataset(columns::kSourceSample, candidates.source_sample);
-  file_->write_dataset(columns::kTargetSample, candidates.target_sample);
-  file_->write_dataset(columns::kWksDistance, candidates.wks_distance);
-  file_->write_dataset(columns::kContextDistance, candidates.context_distance);
+  write_candidate_table(*file_, candidates);
   std::vector<std::int32_t> candidate_samples(c.candidate_samples.begin(), c.candidate_samples.end());
   file_->write_dataset(schema::discrete::kCandidateSamples, candidate_samples);
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kEpsilon, record.epsilon);
@@ -196,7 +210,7 @@ void ResultFileWriter::append_grown_map(const RegionGrowingSeed& seed, int regio
   d.map_region_size.append(&size, 1);
   d.map_max_stretch.append(&max_stretch, 1);
   SymmetricPairTable& buffer = d.buffer;
-  buffer = SymmetricPairTable();
+  buffer.clear();  // keeps its capacity from map to map
   for (const SymmetricSamplePair& pair : pairs)
     buffer.push_back(pair.sample, pair.image, static_cast<std::int32_t>(maps_written_), pair.stretch);
   d.pair_sample.append(buffer.sample);
@@ -282,15 +296,7 @@ void ResultFileUpdater::write_discrete_threshold(double threshold) {
   file_->write_attribute(schema::discrete::kGroup, schema::discrete::kSlippageThreshold, threshold);
 }
 
-void ResultFileUpdater::write_discrete_maps(const GrownMapTable& maps) {
-  namespace columns = schema::discrete::maps;
-  file_->write_dataset(columns::kSourceSample, maps.source_sample);
-  file_->write_dataset(columns::kTargetSample, maps.target_sample);
-  file_->write_dataset(columns::kAngle, maps.angle);
-  file_->write_dataset(columns::kOrientation, maps.orientation);
-  file_->write_dataset(columns::kRegionSize, maps.region_size);
-  file_->write_dataset(columns::kMaxStretch, maps.max_stretch);
-}
+void ResultFileUpdater::write_discrete_maps(const GrownMapTable& maps) { write_map_table(*file_, maps); }
 
 void ResultFileUpdater::write_discrete_pairs(const SymmetricPairTable& pairs) {
   write_pair_table(*file_, pairs);

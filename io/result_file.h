@@ -85,6 +85,12 @@ struct SymmetricPairTable {
   std::vector<std::int32_t> map;            // the map id (entry of GrownMapTable)
   std::vector<double> stretch;              // the largest stretch over s's disk
   std::size_t size() const { return sample.size(); }
+  void clear() {
+    sample.clear();
+    image.clear();
+    map.clear();
+    stretch.clear();
+  }
   void push_back(std::int32_t s, std::int32_t f, std::int32_t m, double e) {
     sample.push_back(s);
     image.push_back(f);
