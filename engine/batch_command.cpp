@@ -48,10 +48,18 @@ std::string stale_reason(const std::string& output, const std::string& input, co
   std::error_code error;
   if (!fs::exists(output, error)) return "no results file";
   try {
-    const ResultHeader header = ResultFileReader(output).header();
-    if (header.rsym_version != RSYM_VERSION) return "written by rsym " + header.rsym_version;
-    if (!same_parameters(header.parameters_json, parameters)) return "parameters changed";
-    if (header.input_sha256 != sha256_file_hex(input)) return "input changed";
+    const std::vector<double> scales = parameters.scales();
+    const ResultFileReader root(output);
+    if (root.scale_count() != static_cast<int>(scales.size()))
+      return "has " + std::to_string(root.scale_count()) + " scale(s), the run " + std::to_string(scales.size());
+    for (int scale = 0; scale < root.scale_count(); ++scale) {
+      const ResultHeader header = ResultFileReader(output, scale).header();
+      if (header.rsym_version != RSYM_VERSION) return "written by rsym " + header.rsym_version;
+      DetectParameters at_scale = parameters;  // each scale stores its own radius fraction
+      at_scale.radius_fraction = scales[static_cast<std::size_t>(scale)];
+      if (!same_parameters(header.parameters_json, at_scale)) return "parameters changed";
+    }
+    if (root.header().input_sha256 != sha256_file_hex(input)) return "input changed";
   } catch (const InvalidInputException& e) {
     return e.what();
   }
@@ -308,6 +316,8 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
   options.interrupted = &interrupted;
   options.print_warnings = false;  // printed below, between progress updates
   options.release_closed_shapes = true;
+  std::map<const ShapeState*, std::vector<std::string>> scale_counts;  // of the scales written so far
+  options.on_scale_written = [&](const ShapeState& shape) { scale_counts[&shape].push_back(scale_counts_json(shape)); };
   options.on_shape_closed = [&](const ShapeState& shape) {
     const std::size_t index = index_of.at(&shape);
     const PlannedShape& planned = *planned_of_shape[index];
@@ -318,8 +328,11 @@ int run_batch_command(BatchCommand& batch, const std::string& command_line) {
       std::error_code error;
       fs::remove(planned.job.output_path, error);
     }
+    std::vector<std::string> counts;
+    if (const auto it = scale_counts.find(&shape); it != scale_counts.end()) counts = std::move(it->second);
+    scale_counts.erase(&shape);
     try {
-      appender->append(summary_record_json(shape, planned.context));
+      appender->append(summary_record_json(shape, planned.context, counts));
     } catch (const OutputException& e) {
       if (append_error.empty()) append_error = e.what();
     }

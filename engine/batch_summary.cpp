@@ -115,23 +115,32 @@ const char* status_name(ShapeStatus status) {
   return "running";
 }
 
-std::string summary_record_json(const ShapeState& shape, const SummaryContext& context) {
-  const ShapeStatus status = shape.status();
-  JsonObject record = record_head(context, status_name(status), utc_timestamp());
-  record.raw("output", status == ShapeStatus::kDone ? json_string(context.output) : "null");
-  record.string_or_null("error", shape.error());
-  record.string_or_null("input_sha256", shape.input_sha256);
-  record.raw("parameters", shape.job.parameters.to_json());
+namespace {
 
-  JsonObject seconds;
-  double total = 0;
-  for (int s = 0; s < kNumStages; ++s) {
-    seconds.number(stage_name(s), shape.stage_seconds[s]);
-    total += shape.stage_seconds[s];
+// "counts" of a record: scale 0's, and with several scales "scales": every scale's radius
+// fraction and counts (docs/BATCH.md).
+void add_scale_counts(JsonObject& record, const std::vector<double>& fractions, const std::vector<std::string>& counts) {
+  record.raw("counts", counts.front());
+  if (counts.size() < 2) return;
+  std::string scales = "[";
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    JsonObject scale;
+    scale.number("radius_fraction", k < fractions.size() ? fractions[k] : NAN).raw("counts", counts[k]);
+    scales += (k ? ", " : "") + scale.str();
   }
-  seconds.number("total", total);
-  record.raw("seconds", seconds.str());
+  record.raw("scales", scales + "]");
+}
 
+// The run's parameters as scale 0 has them (a several-scale run's job moves on to each scale's).
+std::string first_scale_parameters_json(const DetectParameters& parameters) {
+  DetectParameters first = parameters;
+  first.radius_fraction = parameters.scales().front();
+  return first.to_json();
+}
+
+}  // namespace
+
+std::string scale_counts_json(const ShapeState& shape) {
   std::array<long long, 4> classes{};
   for (std::uint8_t t : shape.slippability) ++classes[std::min<int>(t, 3)];
   JsonObject counts;
@@ -144,7 +153,29 @@ std::string summary_record_json(const ShapeState& shape, const SummaryContext& c
   JsonObject discrete;
   for (const auto& [name, value] : discrete_counts(shape)) discrete.integer(name, value);
   counts.raw("discrete", discrete.str());
-  record.raw("counts", counts.str());
+  return counts.str();
+}
+
+std::string summary_record_json(const ShapeState& shape, const SummaryContext& context,
+                                const std::vector<std::string>& scale_counts) {
+  const ShapeStatus status = shape.status();
+  JsonObject record = record_head(context, status_name(status), utc_timestamp());
+  record.raw("output", status == ShapeStatus::kDone ? json_string(context.output) : "null");
+  record.string_or_null("error", shape.error());
+  record.string_or_null("input_sha256", shape.input_sha256);
+  record.raw("parameters", first_scale_parameters_json(shape.job.parameters));
+
+  JsonObject seconds;
+  double total = 0;
+  for (int s = 0; s < kNumStages; ++s) {
+    seconds.number(stage_name(s), shape.stage_seconds[s]);
+    total += shape.stage_seconds[s];
+  }
+  seconds.number("total", total);
+  record.raw("seconds", seconds.str());
+
+  add_scale_counts(record, shape.job.parameters.scales(),
+                   scale_counts.empty() ? std::vector<std::string>{scale_counts_json(shape)} : scale_counts);
 
   std::string warnings = "[";
   for (std::size_t i = 0; i < shape.warnings.size(); ++i)
@@ -155,8 +186,8 @@ std::string summary_record_json(const ShapeState& shape, const SummaryContext& c
 }
 
 std::string summary_record_from_file(const std::string& results_file, const SummaryContext& context) {
-  const ResultFileReader file(results_file);
-  const ResultHeader& header = file.header();
+  const ResultFileReader root(results_file);
+  const ResultHeader& header = root.header();
   JsonObject record = record_head(context, kStatusSkippedResume, header.created_utc);
   record.string("output", context.output);
   record.raw("error", "null");
@@ -164,21 +195,28 @@ std::string summary_record_from_file(const std::string& results_file, const Summ
   record.raw("parameters", header.parameters_json);
   record.raw("seconds", "null");
 
-  const ResultSizes sizes = file.sizes();
-  std::array<long long, 4> classes{};
-  for (std::uint8_t t : file.slippage().slippability) ++classes[std::min<int>(t, 3)];
-  JsonObject counts;
-  counts.integer("input_vertices", sizes.input_vertices)
-      .integer("vertices", sizes.vertices)
-      .integer("faces", sizes.faces)
-      .integer("samples", sizes.samples)
-      .integer("table_entries", sizes.table_entries)
-      .raw("slippability", class_counts_json(classes));
-  JsonObject discrete;
-  for (const auto& [name, value] : discrete_counts(ShapeState(ShapeJob{})))
-    if (const std::optional<std::int64_t> stored = file.discrete_count(name)) discrete.integer(name, *stored);
-  counts.raw("discrete", discrete.str());
-  record.raw("counts", counts.str());
+  std::vector<double> fractions;
+  std::vector<std::string> scale_counts;
+  for (int scale = 0; scale < root.scale_count(); ++scale) {
+    const ResultFileReader file(results_file, scale);
+    fractions.push_back(parameters_from_json(file.header().parameters_json).radius_fraction);
+    const ResultSizes sizes = file.sizes();
+    std::array<long long, 4> classes{};
+    for (std::uint8_t t : file.slippage().slippability) ++classes[std::min<int>(t, 3)];
+    JsonObject counts;
+    counts.integer("input_vertices", sizes.input_vertices)
+        .integer("vertices", sizes.vertices)
+        .integer("faces", sizes.faces)
+        .integer("samples", sizes.samples)
+        .integer("table_entries", sizes.table_entries)
+        .raw("slippability", class_counts_json(classes));
+    JsonObject discrete;
+    for (const auto& [name, value] : discrete_counts(ShapeState(ShapeJob{})))
+      if (const std::optional<std::int64_t> stored = file.discrete_count(name)) discrete.integer(name, *stored);
+    counts.raw("discrete", discrete.str());
+    scale_counts.push_back(counts.str());
+  }
+  add_scale_counts(record, fractions, scale_counts);
   record.raw("warnings", "[]");
   record.raw("peak_rss_mb", "null");
   return record.str();

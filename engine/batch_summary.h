@@ -27,7 +27,14 @@ constexpr const char* kStatusSkippedResume = "skipped_resume";
 // none), input_sha256, parameters (object), seconds per stage and total, counts
 // (input_vertices, vertices, faces, samples, table_entries, slippability [4 class counts]),
 // warnings, peak_rss_mb (of the whole process so far). No trailing newline.
-std::string summary_record_json(const ShapeState& shape, const SummaryContext& context);
+// With several scales (DetectParameters::radius_fractions): parameters and counts are scale 0's,
+// and "scales" lists every scale's radius_fraction and counts; `scale_counts` holds
+// scale_counts_json of each scale written (empty: the shape's counts as they are now).
+std::string summary_record_json(const ShapeState& shape, const SummaryContext& context,
+                                const std::vector<std::string>& scale_counts = {});
+
+// The "counts" object of the shape's scale in progress (call once the scale is written).
+std::string scale_counts_json(const ShapeState& shape);
 
 // The record of a shape whose results file already exists (resume, merge): status
 // skipped_resume, counts, input_sha256 and parameters read from the file, finished_utc its

@@ -21,44 +21,61 @@
 namespace rsym {
 namespace {
 
-void print_summary(const ShapeState& shape) {
+// printf into a string.
+template <class... Args>
+void append(std::string& out, const char* format, Args... args) {
+  char line[1024];
+  std::snprintf(line, sizeof line, format, args...);
+  out += line;
+}
+
+// The summary of the shape's scale in progress (detect prints one per scale after the run).
+std::string scale_summary(const ShapeState& shape) {
+  std::string out;
   const DetectParameters& p = shape.job.parameters;
   const auto& mesh = shape.prepared.mesh;
   const std::size_t samples = shape.samples.sample_vertex.size();
-  std::printf("rsym detect: %s -> %s\n", shape.job.input.c_str(), shape.job.output_path.c_str());
-  std::printf("  mesh       %d vertices, %d faces, %d component(s), area scale %.6g%s\n",
+  if (shape.scale == 0) append(out, "rsym detect: %s -> %s\n", shape.job.input.c_str(), shape.job.output_path.c_str());
+  const int scale = shape.scale;
+  if (p.scales().size() > 1) {
+    const std::string where = scale == 0 ? std::string(" at the file's root") : " in the group /scales/" + std::to_string(scale);
+    append(out, "scale %d of %zu (radius fraction %g)%s\n", scale + 1, p.scales().size(), p.radius_fraction, where.c_str());
+  }
+  append(out, "  mesh       %d vertices, %d faces, %d component(s), area scale %.6g%s\n",
               mesh.num_vertices(), mesh.num_faces(), shape.prepared.num_components,
               shape.prepared.area_scale,
               shape.prepared.remesh_edge_length_used > 0 ? " (remeshed)" : "");
-  std::printf("  scales     R = %.4f, r = %.4f, s = %.4f, R_t = %.4f (area %.0f)\n",
+  append(out, "  scales     R = %.4f, r = %.4f, s = %.4f, R_t = %.4f (area %.0f)\n",
               p.intrinsic_radius(), p.radius(), p.spacing(), p.table_radius(), p.target_area);
   if (static_cast<int>(samples) < shape.samples_at_spacing)
-    std::printf("  samples    %zu kept of %d, %.4f apart (--max-samples %d; the slippage disks use all %d)\n",
+    append(out, "  samples    %zu kept of %d, %.4f apart (--max-samples %d; the slippage disks use all %d)\n",
                 samples, shape.samples_at_spacing, shape.samples.spacing, p.max_samples, shape.samples_at_spacing);
   else
-    std::printf("  samples    %zu%s\n", samples,
+    append(out, "  samples    %zu%s\n", samples,
                 shape.samples.every_vertex_is_sample ? " (every vertex: mesh coarser than s)" : "");
-  std::printf("  geodesics  %lld table entries, %.1f per sample\n", shape.table_entries,
+  append(out, "  geodesics  %lld table entries, %.1f per sample\n", shape.table_entries,
               samples ? double(shape.table_entries) / samples : 0.0);
   std::array<long, 4> classes{};
   for (std::uint8_t t : shape.slippability) ++classes[std::min<int>(t, 3)];
-  std::printf("  slippage   threshold %.3g: %ld / %ld / %ld / %ld samples 0- / 1- / 2- / 3-slippable\n",
+  append(out, "  slippage   threshold %.3g: %ld / %ld / %ld / %ld samples 0- / 1- / 2- / 3-slippable\n",
               shape.slippage_threshold, classes[0], classes[1], classes[2], classes[3]);
   const DiscreteCandidates& c = shape.candidates;
-  std::printf("  candidates %d non-slippable, %zu entered, matched against %d; pairs: %lld farther than 2r, "
+  append(out, "  candidates %d non-slippable, %zu entered, matched against %d; pairs: %lld farther than 2r, "
               "%lld within tau, %lld k-best, %zu kept; %zu seeds\n",
               shape.non_slippable_samples, c.candidate_samples.size(), c.target_samples, c.pairs_considered,
               c.pairs_within_tau, c.pairs_best_k, c.pairs_after_descriptor.size(), c.seeds.size());
-  std::printf("  growing    %lld seeds grown, %lld explained by earlier maps, %lld maps with pairs, "
+  append(out, "  growing    %lld seeds grown, %lld explained by earlier maps, %lld maps with pairs, "
               "%lld (epsilon, r)-symmetric pairs (epsilon %.4g)\n",
               shape.seeds_grown, shape.seeds_explained, shape.maps_found, shape.pairs_found, shape.epsilon);
-  std::printf("  time       ");
+  append(out, "  time       ");
   double total = 0;
   for (int s = 0; s < kNumStages; ++s) {
-    std::printf("%s%s %.3f s", s ? ", " : "", stage_name(s), shape.stage_seconds[s]);
-    total += shape.stage_seconds[s];
+    const double seconds = shape.stage_seconds[s] - shape.scale_started_seconds[s];
+    append(out, "%s%s %.3f s", s ? ", " : "", stage_name(s), seconds);
+    total += seconds;
   }
-  std::printf(" (total %.3f s)\n", total);
+  append(out, " (total %.3f s)\n", total);
+  return out;
 }
 
 }  // namespace
@@ -101,6 +118,8 @@ void add_detect_command(CLI::App& app, DetectCommand& detect) {
                     {{"rsym detect builtin:cube -o cube.h5", "a generated shape (see rsym shapes)"},
                      {"rsym detect cat0.off -o cat0.h5", "the defaults: r = 0.1 R, parts like fingers"},
                      {"rsym detect cat0.off -o cat0-r3.h5 --radius-fraction 0.3", "larger parts (limbs)"},
+                     {"rsym detect cat0.off -o cat0-3r.h5 --radius-fraction 0.1,0.2,0.3",
+                      "three scales into one file (read one with --scale 1)"},
                      {"rsym detect scan.ply -o scan.h5 --max-samples 5000", "a large mesh, in less time"}},
                     "Most runs set only -o and --radius-fraction; the defaults follow the paper (Section 5).\n"
                     "Then: rsym render, rsym export, rsym view on the output (README, Quick start).");
@@ -138,6 +157,8 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
   options.max_shapes_in_flight = 1;
   options.progress = &progress.line();
   options.interrupted = &interrupted;
+  std::string summary;
+  options.on_scale_written = [&](const ShapeState& shape) { summary += scale_summary(shape); };
   progress.start();
   run_detect_graph(std::vector<ShapePtr>{running}, options);
   progress.stop();
@@ -150,7 +171,7 @@ int run_detect_command(DetectCommand& detect, const std::string& command_line) {
     std::fprintf(stderr, "rsym: error: %s\n", shape.error().c_str());
     return exit_code_for(shape.status());
   }
-  if (!detect.quiet) print_summary(shape);
+  if (!detect.quiet) std::fputs(summary.c_str(), stdout);
   return kExitSuccess;
 }
 

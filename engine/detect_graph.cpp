@@ -7,8 +7,13 @@
 //   on them, and the table restricted to the kept samples is written with the first later message)
 //     -> find_candidates -> plan_seed_wave --(seeds of one wave)--> grow_regions
 //          grow_regions --(wave grown)--> plan_seed_wave --(the wave's new maps)--> write_results
-//     -> assemble_symmetry_maps -> embed_symmetries -> finish_shape --(shape finished)--> write_results (after the last wave)
+//     -> assemble_symmetry_maps -> embed_symmetries -> finish_shape --(scale finished)--> write_results (after the last wave)
 //   write_results --(shape closed)--> shape_limiter.decrementer()
+//   write_results --(scale closed, more to run)--> begin_next_scale -> sample_vertices
+// Several scales in one run (--radius-fraction 0.1,0.2,0.3) take the shape round this loop once
+// per scale: each scale is sampled and run as a run at that r alone would be, into its own group
+// of the one file; the writer sends the shape on only once the scale is written, so no stage of
+// the next scale overwrites what the writer still reads.
 // A splitter whose shape has nothing to compute (it failed, or has no samples) hands the shape
 // straight to the next splitter or to finish_shape.
 //
@@ -94,7 +99,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   using SeedWavePlanner = flow::multifunction_node<ShapePtr, std::tuple<SeedJob, WriterMessage, ShapePtr>>;
   using SeedStage = flow::multifunction_node<SeedJob, std::tuple<ShapePtr>>;
   using FinishStage = flow::function_node<ShapePtr, WriterMessage>;
-  using ResultWriter = flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg>>;
+  using ResultWriter = flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg, ShapePtr>>;
 
   flow::graph graph;
 
@@ -274,7 +279,13 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
 
   ResultWriter write_results(
       graph, flow::serial, [&](const WriterMessage& message, ResultWriter::output_ports_type& out) {
-        if (!result_streams.write(message)) return;
+        const ResultStreams::Written written = result_streams.write(message);
+        if (written == ResultStreams::Written::kNothingClosed) return;
+        if (options.on_scale_written && !message.shape->failed()) options.on_scale_written(*message.shape);
+        if (written == ResultStreams::Written::kScaleClosed) {
+          std::get<1>(out).try_put(message.shape);
+          return;
+        }
         ShapeState& shape = *message.shape;
         shape.table = GeodesicTable();  // everything is in the file now
         shape.mark_done();
@@ -282,6 +293,12 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         if (options.release_closed_shapes) shape.release_arrays();
         std::get<0>(out).try_put(flow::continue_msg());
       });
+
+  // The next scale of a several-scale shape, once its previous one is in the file.
+  ShapeStage begin_next_scale(graph, flow::unlimited, [](ShapePtr shape) {
+    shape->begin_next_scale();
+    return shape;
+  });
 
   // ---- edges, in data-flow order ----
   flow::make_edge(job_source, shape_limiter);
@@ -305,6 +322,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   flow::make_edge(embed_symmetries, finish_shape);
   flow::make_edge(finish_shape, write_results);
   flow::make_edge(flow::output_port<0>(write_results), shape_limiter.decrementer());
+  flow::make_edge(flow::output_port<1>(write_results), begin_next_scale);  // the scale loop
+  flow::make_edge(begin_next_scale, sample_vertices);
 
   job_source.activate();
   graph.wait_for_all();

@@ -20,6 +20,10 @@ struct DetectGraphOptions {
   // kDone) or abandoned (any failure), in the order shapes close. A batch appends its summary
   // record here, so a finished shape is on record before the next one closes. Must not throw.
   std::function<void(const ShapeState&)> on_shape_closed;
+  // Called from the writer node once per scale written (every scale of a shape that has not
+  // failed, the last one just before on_shape_closed), while the scale's arrays and counts are
+  // still the shape's. Must not throw.
+  std::function<void(const ShapeState&)> on_scale_written;
   // After on_shape_closed, free the shape's arrays (ShapeState::release_arrays), so memory
   // stays bounded by the shapes in flight however long the job list (rsym batch).
   bool release_closed_shapes = false;

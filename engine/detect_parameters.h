@@ -82,6 +82,15 @@ struct DetectParameters {
                                       // kept ones (kernels/symmetry_maps.h); 0: none
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
+  // Several scales in one run (`--radius-fraction 0.1,0.2,0.3`): every radius_fraction, in the
+  // order given, radius_fraction being the first; empty for one scale. Not a table entry: each
+  // scale's parameters (to_json) hold its own radius_fraction and no list.
+  std::vector<double> radius_fractions;
+
+  // The radius fraction of every scale of the run (radius_fractions, or radius_fraction alone).
+  std::vector<double> scales() const {
+    return radius_fractions.empty() ? std::vector<double>{radius_fraction} : radius_fractions;
+  }
 
   double intrinsic_radius() const { return std::sqrt(target_area / 3.14159265358979323846); }
   double radius() const { return radius_fraction * intrinsic_radius(); }

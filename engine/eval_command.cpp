@@ -16,6 +16,7 @@
 #include "engine/cli_help.h"
 #include "engine/command_errors.h"
 #include "engine/dataset_manifest.h"
+#include "engine/detect_parameters.h"
 #include "engine/eval_report.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
@@ -47,8 +48,8 @@ struct LoadedResults {
   std::vector<std::optional<double>> stage_seconds;
 };
 
-LoadedResults load_results(const std::string& path) {
-  const ResultFileReader file(path);
+LoadedResults load_results(const std::string& path, int scale) {
+  const ResultFileReader file(path, scale);
   LoadedResults loaded;
   ResultsMesh results = read_results_mesh(file);
   loaded.mesh = std::move(results.mesh);
@@ -82,13 +83,14 @@ std::map<std::string, std::string> batch_statuses(const std::string& results_dir
   return statuses;
 }
 
-ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& results_path, const std::string& data_root,
-                               const EvalCommand& eval, const SymmetryEvaluationOptions& options) {
+ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& results_path, int scale,
+                               const std::string& data_root, const EvalCommand& eval,
+                               const SymmetryEvaluationOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   ShapeEvaluation shape;
   shape.set = entry.set;
   shape.shape = entry.shape;
-  const LoadedResults loaded = load_results(results_path);
+  const LoadedResults loaded = load_results(results_path, scale);
   std::vector<std::string> truth_files;
   for (const std::string& file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, file));
   const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, truth_files,
@@ -222,6 +224,10 @@ void add_eval_command(CLI::App& app, EvalCommand& eval) {
   eval.command->add_option("--threads", eval.threads, "worker threads (0 = all cores); the report does not depend on it")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
+  eval.command->add_option("--scale", eval.scale,
+                           "results files of several scales: evaluate only scale K (0 the first radius fraction), "
+                           "into the report directory itself; without it every scale, each into r<fraction>/")
+      ->check(CLI::Range(0, 999));
   eval.command->add_flag("-q,--quiet", eval.quiet, "no per-shape lines");
   set_help_examples(*eval.command,
                     {{"rsym eval RES datasets.txt --data-root ../shared/datasets", "RES/eval/report.md and report.csv"},
@@ -264,34 +270,67 @@ int run_eval_command(const EvalCommand& eval) {
                                     std::to_string(entry.truth_files.size()));
     }
 
-    std::vector<ShapeEvaluation> shapes;
-    for (const ManifestEntry* entry_pointer : selected) {
-      const ManifestEntry& entry = *entry_pointer;
-      const std::string results_path = (fs::path(eval.results_dir) / shape_output_relative(entry.set, entry.shape)).string();
-      ShapeEvaluation shape;
-      if (entry.truth_format.empty()) {
-        shape.status = "no ground truth";
-      } else if (!fs::exists(results_path)) {
-        shape.status = "missing";
-        const auto it = statuses.find(entry.key());
-        shape.note = it == statuses.end() ? "no results file, no batch record"
-                                          : "no results file, batch status " + it->second;
-      } else {
-        shape = evaluate_shape(entry, results_path, data_root, eval, context.options);
+    std::vector<std::string> results_paths;
+    for (const ManifestEntry* entry : selected)
+      results_paths.push_back((fs::path(eval.results_dir) / shape_output_relative(entry->set, entry->shape)).string());
+    // The scales: those of the first results file there is (every file of a batch has the same).
+    int scale_count = 1;
+    std::vector<std::string> scale_names{""};
+    for (const std::string& path : results_paths) {
+      if (!fs::exists(path)) continue;
+      const ResultFileReader file(path);
+      scale_count = file.scale_count();
+      scale_names.clear();
+      for (int k = 0; k < scale_count; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "r%g",
+                      parameters_from_json(ResultFileReader(path, k).header().parameters_json).radius_fraction);
+        scale_names.push_back(name);
       }
-      shape.set = entry.set;
-      shape.shape = entry.shape;
-      if (!eval.quiet) {
-        if (shape.evaluated())
-          std::printf("%s: %s\n", entry.key().c_str(), shape_console_summary(shape).c_str());
-        else
-          std::printf("%s: %s\n", entry.key().c_str(), shape.status.c_str());
-        std::fflush(stdout);
-      }
-      shapes.push_back(std::move(shape));
+      break;
     }
-    write_eval_report(report_dir, shapes, context);
-    if (!eval.quiet) std::printf("rsym eval: report in %s (report.md, report.csv, *.png)\n", report_dir.c_str());
+    if (eval.scale >= scale_count)
+      throw InvalidInputException(eval.results_dir + ": its results have " + std::to_string(scale_count) +
+                                  " scale(s), not scale " + std::to_string(eval.scale));
+    std::vector<int> scales;
+    for (int k = 0; k < scale_count; ++k)
+      if (eval.scale < 0 || eval.scale == k) scales.push_back(k);
+
+    for (const int scale : scales) {
+      const bool own_directory = eval.scale < 0 && scale_count > 1;
+      const std::string scale_report_dir =
+          own_directory ? (fs::path(report_dir) / scale_names[static_cast<std::size_t>(scale)]).string() : report_dir;
+      const std::string prefix = scale_count > 1 ? scale_names[static_cast<std::size_t>(scale)] + " " : "";
+      std::vector<ShapeEvaluation> shapes;
+      for (std::size_t i = 0; i < selected.size(); ++i) {
+        const ManifestEntry& entry = *selected[i];
+        const std::string& results_path = results_paths[i];
+        ShapeEvaluation shape;
+        if (entry.truth_format.empty()) {
+          shape.status = "no ground truth";
+        } else if (!fs::exists(results_path)) {
+          shape.status = "missing";
+          const auto it = statuses.find(entry.key());
+          shape.note = it == statuses.end() ? "no results file, no batch record"
+                                            : "no results file, batch status " + it->second;
+        } else {
+          shape = evaluate_shape(entry, results_path, scale, data_root, eval, context.options);
+        }
+        shape.set = entry.set;
+        shape.shape = entry.shape;
+        if (!eval.quiet) {
+          if (shape.evaluated())
+            std::printf("%s%s: %s\n", prefix.c_str(), entry.key().c_str(), shape_console_summary(shape).c_str());
+          else
+            std::printf("%s%s: %s\n", prefix.c_str(), entry.key().c_str(), shape.status.c_str());
+          std::fflush(stdout);
+        }
+        shapes.push_back(std::move(shape));
+      }
+      write_eval_report(scale_report_dir, shapes, context);
+      if (!eval.quiet)
+        std::printf("rsym eval: %sreport in %s (report.md, report.csv, *.png)\n", prefix.c_str(), scale_report_dir.c_str());
+    }
     return static_cast<int>(kExitSuccess);
   });
 }

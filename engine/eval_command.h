@@ -30,6 +30,9 @@ struct EvalCommand {
   // times the file's radius r are left out (counted as near pairs): within the r-disk the
   // pair is barely a symmetry. 0 keeps every pair.
   double min_pair_distance_factor = 2;
+  // Results files of several scales (rsym batch --radius-fraction 0.1,0.2,0.3): -1 evaluates
+  // every scale, each into REPORT_DIR/r<fraction>/; K >= 0 only scale K, into REPORT_DIR.
+  int scale = -1;
   int threads = 0;            // worker threads for the geodesics (0 = all cores)
   bool quiet = false;         // no per-shape lines (errors still printed)
   CLI::App* command = nullptr;

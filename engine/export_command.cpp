@@ -150,6 +150,7 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
                       "--field map: which symmetry map (row of /discrete/symmetry_maps, 0 = the largest domain)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  add_scale_option(*command, export_command.scale);
   add_from_vertex_options(*command, export_command.from,
                           "the processed-mesh vertex (row of /mesh/vertices) SFE distances are measured from "
                           "(the ply's sfe_distance and --field sfe)");
@@ -176,7 +177,7 @@ int run_export_command(const ExportCommand& export_command) {
   install_exit_on_interrupt(export_command.output_path);
   return run_reporting_errors([&] {
     check_output_is_not_input(export_command.output_path, {results_path});
-    const ResultFileReader file(results_path);
+    const ResultFileReader file(results_path, export_command.scale);
     if (export_command.field == "map") return export_map(file, export_command);
     if (export_command.field != "slippability" && export_command.field != "sfe")
       throw InvalidInputException(results_path + ": unknown field '" + export_command.field +

@@ -35,6 +35,7 @@ struct ExportCommand {
   std::string format = "ply";           // ply | csv | json
   std::string field = "slippability";   // ply colours: slippability | sfe; map: the map file
   int map = 0;                          // --field map: row of /discrete/symmetry_maps
+  int scale = 0;                        // --scale: the scale read from a file of several
   FromVertexOption from;                // sfe: the point distances are measured from
   std::string output_path;              // output file
   CLI::App* command = nullptr;

@@ -33,10 +33,15 @@ ShapeProgress shape_progress(const ShapeState& shape) {
   p.regrowths_done = c.regrowths_done;
   p.regrown_samples = c.regrown_samples;
   p.assembling = c.assembling;
+  p.scale = shape.scale;
+  p.scale_count = static_cast<int>(shape.job.parameters.scales().size());
+  p.radius_fraction = p.scale_count > 1 ? shape.job.parameters.scales()[static_cast<std::size_t>(p.scale)] : 0.0;
   return p;
 }
 
-std::string stage_progress_text(const ShapeProgress& p) {
+namespace {
+
+std::string stage_text(const ShapeProgress& p) {
   const auto n = [](long long value) { return std::to_string(value); };
   switch (p.stage) {
     case kStageRead: return "reading the mesh";
@@ -71,6 +76,15 @@ std::string stage_progress_text(const ShapeProgress& p) {
     case kStageWrite: return "writing";
     default: return "waiting";
   }
+}
+
+}  // namespace
+
+std::string stage_progress_text(const ShapeProgress& p) {
+  if (p.scale_count <= 1) return stage_text(p);
+  char scale[64];
+  std::snprintf(scale, sizeof scale, "scale %d/%d (r = %g R): ", p.scale + 1, p.scale_count, p.radius_fraction);
+  return scale + stage_text(p);
 }
 
 std::string format_duration(double seconds) {

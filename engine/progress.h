@@ -41,6 +41,16 @@ struct ShapeProgressCounters {
   std::atomic<long long> regrown_samples{0};  // the regrown maps' sizes so far
   std::atomic<bool> assembling{false};        // regrowth over: merging, measuring distortion
   std::atomic<long long> pairs{0};            // the pairs the embedding factors
+
+  // Every count back to 0 (the next scale of a several-scale run).
+  void reset() {
+    for (std::atomic<long long>* count : {&samples, &disks_done, &non_slippable, &seeds, &seeds_grown, &seeds_explained,
+                                          &samples_grown, &maps_kept, &regrowth_limit, &regrowths_done,
+                                          &regrown_samples, &pairs, &candidates.done, &candidates.total})
+      *count = 0;
+    candidates.step = 0;
+    assembling = false;
+  }
 };
 
 // A snapshot of one shape's progress: what the progress line shows.
@@ -52,6 +62,8 @@ struct ShapeProgress {
   long long candidate_done = 0, candidate_total = 0;
   long long regrowth_limit = 0, regrowths_done = 0, regrown_samples = 0;
   bool assembling = false;
+  int scale = 0, scale_count = 1;  // the scale in progress, of a several-scale run
+  double radius_fraction = 0;      // its r / R
 };
 
 // The snapshot of `shape` (safe while the graph runs: reads only atomics and the job).

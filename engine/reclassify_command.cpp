@@ -14,6 +14,7 @@
 #include "engine/command_errors.h"
 #include "engine/exit_codes.h"
 #include "engine/interrupt.h"
+#include "engine/vertex_fields.h"
 #include "io/output_file.h"
 #include "io/result_file.h"
 #include "io/result_reader.h"
@@ -46,6 +47,7 @@ void add_reclassify_command(CLI::App& app, ReclassifyCommand& reclassify) {
   command->add_option("results", reclassify.results_path, "rsym results file (.h5)")->required();
   command->add_option("--threshold", reclassify.threshold, "threshold on the normalized eigenvalues")
       ->required()->check(finite_range(0.0, 1e6));
+  add_scale_option(*command, reclassify.scale);
   CLI::Option* output = command->add_option("-o,--output", reclassify.output_path,
                                             "relabelled copy (written as OUT.tmp.<pid>.<random>, then renamed)");
   CLI::Option* in_place = command->add_flag(
@@ -71,7 +73,7 @@ int run_reclassify_command(const ReclassifyCommand& reclassify) {
     std::vector<std::uint8_t> classes;
     std::optional<double> discrete_at;
     {
-      const ResultFileReader file(input);
+      const ResultFileReader file(input, reclassify.scale);
       file.validate();  // the copy carries every group on
       classes = classify_slippability(file.slippage().eigenvalues, reclassify.threshold);
       if (file.has_discrete()) discrete_at = discrete_threshold(file);
@@ -81,7 +83,7 @@ int run_reclassify_command(const ReclassifyCommand& reclassify) {
     std::filesystem::copy_file(input, copy.path(), std::filesystem::copy_options::overwrite_existing, error);
     if (error) throw OutputException(output + ": cannot copy " + input + " to " + copy.path() + " (" + error.message() + ")");
     {
-      ResultFileUpdater edit(copy.path());
+      ResultFileUpdater edit(copy.path(), reclassify.scale);
       edit.write_slippability(classes, reclassify.threshold, "rsym reclassify --threshold");
       if (discrete_at) edit.write_discrete_threshold(*discrete_at);
       edit.close();

@@ -21,6 +21,7 @@ struct ReclassifyCommand {
   std::string output_path;   // -o: the relabelled copy ("" with --in-place)
   bool in_place = false;     // --in-place: the copy replaces results_path
   double threshold = 0;      // on the normalized eigenvalues
+  int scale = 0;             // --scale: the scale relabelled in a file of several
   CLI::App* command = nullptr;
 };
 

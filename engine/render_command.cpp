@@ -223,7 +223,7 @@ int run_render(const std::string& results_path, const RenderOptions& options, co
   install_exit_on_interrupt(png_path);
   return run_reporting_errors([&] {
     check_output_is_not_input(png_path, {results_path});
-    const ResultFileReader file(results_path);
+    const ResultFileReader file(results_path, options.scale);
     const RasterImage figure = render_results(file, options);
     write_png(png_path, figure);
     std::printf("wrote %s: %d x %d, field %s\n", png_path.c_str(), figure.width(), figure.height(),
@@ -238,6 +238,7 @@ CLI::App* add_render_subcommand(CLI::App& app, RenderCommandLine& line) {
   render->add_option("--field", line.options.field, "slippability, sfe (needs --from) or pairs")
       ->check(CLI::IsMember({"slippability", "sfe", "pairs"}))
       ->capture_default_str();
+  add_scale_option(*render, line.options.scale);
   add_from_vertex_options(*render, line.options.from,
                           "processed-mesh vertex (row of /mesh/vertices) the sfe distance is measured from; "
                           "for pairs, whose images are marked");

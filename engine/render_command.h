@@ -38,6 +38,7 @@ struct RenderOptions {
                                         // largest (vertex_fields.h says why the median)
   MeshViewOptions view;                 // picture size (whole figure), camera, background
   bool legend = true;                   // false: the mesh fills the whole picture, no text
+  int scale = 0;                        // the scale read from a results file of several
 };
 
 // The figure for `file` (whole picture, view.width x view.height). Throws

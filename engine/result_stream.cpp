@@ -23,9 +23,8 @@ std::vector<double> tangent_frames(const HalfedgeMesh& mesh, const std::vector<i
   return frames;
 }
 
-std::unique_ptr<ResultFileWriter> open_results(const ShapeState& shape) {
+ResultHeader result_header(const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  auto file = std::make_unique<ResultFileWriter>(shape.job.output_path);
   ResultHeader header;
   header.rsym_version = RSYM_VERSION;
   header.command_line = shape.job.command_line;
@@ -37,13 +36,28 @@ std::unique_ptr<ResultFileWriter> open_results(const ShapeState& shape) {
   header.intrinsic_radius = p.intrinsic_radius();
   header.radius = p.radius();
   header.sample_spacing = shape.samples.spacing;  // s, or more where max_samples binds
-  file->write_header(header);
-  file->write_mesh(shape.prepared.mesh, shape.prepared.input_vertex,
-                        shape.prepared.nearest_processed_vertex);
-  file->write_samples(shape.samples.sample_vertex,
-                           tangent_frames(*shape.halfedge, shape.samples.sample_vertex));
-  file->begin_geodesics(p.table_radius());
-  return file;
+  header.scale_count = static_cast<int>(p.scales().size());
+  return header;
+}
+
+// Opens the results of the shape's current scale: the file with its header and mesh for scale
+// 0, the scale's group for the others; then the samples and the geodesic streams.
+// The file is handed to `file` only once its start is written: a failure before that removes
+// the temporary as it unwinds.
+void open_scale(std::unique_ptr<ResultFileWriter>& file, const ShapeState& shape) {
+  const ResultHeader header = result_header(shape);
+  std::unique_ptr<ResultFileWriter> opened;
+  if (shape.scale == 0) {
+    opened = std::make_unique<ResultFileWriter>(shape.job.output_path);
+    opened->write_header(header);
+    opened->write_mesh(shape.prepared.mesh, shape.prepared.input_vertex, shape.prepared.nearest_processed_vertex);
+  } else {
+    opened = std::move(file);
+    opened->begin_scale(shape.scale, header);
+  }
+  opened->write_samples(shape.samples.sample_vertex, tangent_frames(*shape.halfedge, shape.samples.sample_vertex));
+  opened->begin_geodesics(shape.job.parameters.table_radius());
+  file = std::move(opened);
 }
 
 void write_slippage(ResultFileWriter& file, const ShapeState& shape) {
@@ -84,27 +98,31 @@ void write_embedding(ResultFileWriter& file, const ShapeState& shape) {
                          shape.job.parameters.sfe_sigma);
 }
 
-// Stage wall times so far; the write stage includes this message's work up to now.
+// The scale's stage wall times so far (read and prepare are scale 0's); the write stage includes
+// this message's work up to now.
 void write_timing(ResultFileWriter& file, const ShapeState& shape, double current_write_seconds) {
   std::vector<std::pair<std::string, double>> seconds;
   for (int stage = 0; stage < kNumStages; ++stage)
-    seconds.emplace_back(stage_name(stage), shape.stage_seconds[stage] +
+    seconds.emplace_back(stage_name(stage), shape.stage_seconds[stage] - shape.scale_started_seconds[stage] +
                                                 (stage == kStageWrite ? current_write_seconds : 0.0));
   file.write_timing(seconds);
 }
 
 }  // namespace
 
-bool ResultStreams::write(const WriterMessage& message) {
+ResultStreams::Written ResultStreams::write(const WriterMessage& message) {
   ShapeState& shape = *message.shape;
-  if (closed_.count(&shape)) return false;  // a late block of a closed shape
+  if (closed_.count(&shape)) return Written::kNothingClosed;  // a late block of a closed shape
   OpenFile& slot = open_[&shape];
   const auto start = DetectClock::now();
   const bool finishing = message.kind == WriterMessage::kShapeFinished;
   if (finishing) shape.current_stage = kStageWrite;
   if (!shape.failed()) {
     try {
-      if (!slot.file) slot.file = open_results(shape);
+      if (slot.open_scale != shape.scale) {
+        open_scale(slot.file, shape);
+        slot.open_scale = shape.scale;
+      }
       ResultFileWriter& file = *slot.file;
       if (message.kind == WriterMessage::kGeodesicRows) slot.rows.ready.insert(message.block);
       if (message.kind == WriterMessage::kGrownMaps) slot.pending_maps[message.block] = message.maps;
@@ -133,7 +151,7 @@ bool ResultStreams::write(const WriterMessage& message) {
       if (finishing) {
         write_embedding(file, shape);
         write_timing(file, shape, seconds_since(start));
-        file.commit();
+        if (shape.last_scale()) file.commit();
       }
     } catch (const OutputException& e) {
       shape.fail(ShapeStatus::kOutputFailed, e.what());
@@ -142,11 +160,18 @@ bool ResultStreams::write(const WriterMessage& message) {
     }
   }
   shape.stage_seconds[kStageWrite] += seconds_since(start);
-  if (!finishing) return false;
+  if (!finishing) return Written::kNothingClosed;
+  if (!shape.failed() && !shape.last_scale()) {  // the file stays open for the next scale
+    slot.rows = BlockOrder();
+    slot.pending_maps.clear();
+    slot.next_wave = 0;
+    slot.discrete_started = false;
+    return Written::kScaleClosed;
+  }
   if (slot.file && shape.failed()) slot.file->abandon();
   open_.erase(&shape);
   closed_.insert(&shape);
-  return true;
+  return Written::kShapeClosed;
 }
 
 }  // namespace rsym

@@ -26,11 +26,14 @@ struct WriterMessage {
 
 class ResultStreams {
  public:
-  // Writes what the message makes writable; with kShapeFinished also the rest of the shape,
-  // then commits its file, or abandons it (removes the temporary) when the shape has failed.
-  // A write failure marks the shape failed. Returns true when the message closed the shape;
-  // messages for a closed shape are ignored. Not thread-safe: one serial node calls it.
-  bool write(const WriterMessage& message);
+  // What a message closed: nothing yet, the scale in progress of a several-scale shape (the
+  // file stays open for the next one), or the shape (its file committed or abandoned).
+  enum class Written { kNothingClosed, kScaleClosed, kShapeClosed };
+  // Writes what the message makes writable; with kShapeFinished also the rest of the shape's
+  // scale in progress, then, after its last scale, commits its file, or abandons it (removes the
+  // temporary) when the shape has failed. A write failure marks the shape failed. Messages for
+  // a closed shape are ignored. Not thread-safe: one serial node calls it.
+  Written write(const WriterMessage& message);
 
  private:
   // Blocks of one stream (geodesic rows, grown maps) reach the file in block order.
@@ -44,6 +47,7 @@ class ResultStreams {
     std::map<int, std::shared_ptr<const std::vector<GrownMap>>> pending_maps;  // by wave
     int next_wave = 0;
     bool discrete_started = false;
+    int open_scale = -1;  // the scale whose group the file is writing (-1: no file yet)
   };
   std::map<const ShapeState*, OpenFile> open_;
   std::set<const ShapeState*> closed_;

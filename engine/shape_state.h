@@ -122,7 +122,13 @@ struct ShapeState {
   // embed_symmetries (Section 4.2)
   SymmetryFactoredEmbedding embedding;
 
-  std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape
+  // Several scales in one run (DetectParameters::radius_fractions): the scale in progress. Each
+  // scale runs every stage from sampling on, as a run at that r alone would, and the writer
+  // starts the next one once the scale is in the file (begin_next_scale).
+  std::atomic<int> scale{0};
+  std::array<double, kNumStages> scale_started_seconds{};  // stage_seconds when the scale began
+
+  std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape (every scale)
   std::atomic<int> current_stage{-1};  // the stage last entered (-1: not started), for progress
   ShapeProgressCounters progress;      // the other live counts the progress line shows
   std::vector<std::string> warnings;
@@ -149,6 +155,54 @@ struct ShapeState {
   std::string error() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return error_;
+  }
+
+  // Whether the scale in progress is the run's last.
+  bool last_scale() const { return scale + 1 >= static_cast<int>(job.parameters.scales().size()); }
+
+  // Moves on to the next scale: job.parameters take its radius_fraction, and everything from the
+  // samples on (arrays, counts, progress) is cleared; the prepared mesh, the stage times, the
+  // status and the warnings stay.
+  void begin_next_scale() {
+    const std::vector<double> fractions = job.parameters.scales();
+    job.parameters.radius_fraction = fractions.at(static_cast<std::size_t>(scale + 1));
+    samples = PoissonSamplingResult();
+    samples_at_spacing = 0;
+    table = GeodesicTable();
+    solvers.reset();
+    geodesics_started = {};
+    num_blocks = 0;
+    blocks_remaining = 0;
+    rows_done = 0;
+    table_entries = 0;
+    blocks_written = 0;
+    slippage = SlippageResult();
+    slippability = std::vector<std::uint8_t>();
+    slippage_solvers.reset();
+    slippage_started = {};
+    num_slippage_blocks = 0;
+    slippage_blocks_remaining = 0;
+    non_slippable_samples = 0;
+    candidates = DiscreteCandidates();
+    epsilon = sample_spacing = slippage_threshold = 0;
+    growers.reset();
+    coverage.reset();
+    seed_order = std::vector<int>();
+    next_seed = 0;
+    wave = std::vector<WaveSlot>();
+    wave_jobs_remaining = 0;
+    waves_done = 0;
+    seeds_grown = seeds_explained = seeds_over_cap = maps_redundant = 0;
+    samples_grown = samples_grown_failed = symmetry_maps_regrown = 0;
+    symmetric_pairs = std::vector<SymmetricPair>();
+    kept_maps.clear();
+    growing_started = {};
+    maps_found = pairs_found = 0;
+    symmetry_maps = std::vector<SymmetryMapRecord>();
+    embedding = SymmetryFactoredEmbedding();
+    progress.reset();
+    scale_started_seconds = stage_seconds;
+    ++scale;
   }
 
   // Frees the per-shape arrays (meshes, samples, tables, slippage) once the shape is closed and

@@ -75,6 +75,14 @@ int checked_from_vertex(const ResultFileReader& file, const ResultsMesh& results
   return sample;
 }
 
+void add_scale_option(CLI::App& command, int& scale) {
+  command.add_option("--scale", scale,
+                     "the scale to read from a file of several (rsym detect --radius-fraction 0.1,0.2,0.3): 0 is the "
+                     "first radius fraction given, 1 the second, ...")
+      ->check(CLI::Range(0, 999))
+      ->capture_default_str();
+}
+
 void add_from_vertex_options(CLI::App& command, FromVertexOption& from, const std::string& from_help) {
   CLI::Option* processed = command.add_option("--from", from.processed_vertex, from_help)->check(CLI::NonNegativeNumber);
   command

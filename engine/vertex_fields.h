@@ -64,6 +64,10 @@ struct FromVertexOption {
 // index; excludes --from) to `command`, bound to `from`, which must outlive parsing.
 void add_from_vertex_options(CLI::App& command, FromVertexOption& from, const std::string& from_help);
 
+// Adds --scale (which scale of a results file of several to read, 0 first; io/result_schema.h) to
+// `command`, bound to `scale`, which must outlive parsing.
+void add_scale_option(CLI::App& command, int& scale);
+
 // The processed vertex `from` names: --from as given, --from-input through
 // /mesh/nearest_processed_vertex, -1 when neither is given. Throws InvalidInputException
 // naming the file when the input vertex is out of range.

@@ -166,6 +166,7 @@ void add_view_command(CLI::App& app, ViewCommand& view) {
   CLI::App* command = app.add_subcommand(
       "view", "Write a self-contained HTML page to explore a results file in a browser (WebGL, offline)");
   command->add_option("results", view.results_path, "rsym results file (.h5)")->required();
+  add_scale_option(*command, view.scale);
   command->add_option("-o,--output", view.output_path, "output HTML page (written as OUT.tmp.<pid>.<random>, then renamed)")
       ->required();
   set_help_examples(*command, {{"rsym view cat0.h5 -o cat0.html", "then open cat0.html in a browser"}});
@@ -176,7 +177,7 @@ int run_view_command(const ViewCommand& view) {
   install_exit_on_interrupt(view.output_path);
   return run_reporting_errors([&] {
     check_output_is_not_input(view.output_path, {view.results_path});
-    const ResultFileReader file(view.results_path);
+    const ResultFileReader file(view.results_path, view.scale);
     const std::string page = view_page(file);
     write_text_file_atomic(view.output_path, page);
     const TriangleMesh& mesh = file.mesh().mesh;

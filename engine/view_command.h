@@ -23,6 +23,7 @@ class ResultFileReader;
 struct ViewCommand {
   std::string results_path;  // rsym results file (.h5)
   std::string output_path;   // the HTML page (written to a unique temporary, then renamed)
+  int scale = 0;             // --scale: the scale read from a file of several
   CLI::App* command = nullptr;
 };
 

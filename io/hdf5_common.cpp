@@ -71,6 +71,12 @@ std::string normalize(const std::string& path) {
   return s;
 }
 
+std::string resolve_in_base(const std::string& base, const std::string& path) {
+  const std::string p = normalize(path);
+  if (base.empty()) return p;
+  return p == "/" ? base : base + p;
+}
+
 // True if every component of the absolute path `p` exists (H5Lexists needs the parents).
 bool link_exists(hid_t file, const std::string& p) {
   if (p == "/") return true;

@@ -21,7 +21,9 @@
 // every AppendableDataset made from it; no other node may call into this layer while it runs.
 //
 // Paths: objects are named by absolute HDF5 paths ("/mesh/vertices"); a missing leading '/'
-// is added. "/" is the root group. Groups are created as needed.
+// is added. "/" is the root group. Groups are created as needed. set_base_group(G) makes every
+// later path relative to the group G instead ("/" is G itself, "/slippage" is G/slippage), so
+// one layout can be read or written at the root or inside a group (a results file's scales).
 #pragma once
 
 #include <cstddef>
@@ -185,6 +187,12 @@ class Hdf5Writer {
   // followed (see io/index_file.h for the rule rsym relies on). The target need not exist yet.
   void write_external_link(const std::string& link_path, const std::string& target_file,
                            const std::string& target_object = "/");
+  // A soft link at link_path to target_path, an absolute path in this file (not under the
+  // base group); replaces an existing link.
+  void write_soft_link(const std::string& link_path, const std::string& target_path);
+
+  // Later paths are inside `group` ("" or "/": the root again); see Paths above.
+  void set_base_group(const std::string& group);
 
  private:
   void write_dataset_raw(const std::string& path, hdf5_detail::ElementType type, const void* data,
@@ -195,10 +203,15 @@ class Hdf5Writer {
   void close_quietly() noexcept;
   void check_values(const std::string& path, std::size_t n_values, std::size_t cols) const;
 
+  std::string resolve(const std::string& path) const;
+  // The resolved link_path, checked (open, not the root) and free (an existing link removed).
+  std::string prepare_link(const std::string& link_path);
+
   std::string path_;  // final path (used in messages)
   std::string tmp_path_;  // the file actually written (== path_ in Mode::Edit)
   Mode mode_ = Mode::Create;
   std::shared_ptr<hdf5_detail::FileState> state_;
+  std::string base_;  // set_base_group's group, "" for the root
 };
 
 // Reads an HDF5 file (opened read-only). Every failure throws InvalidInputException.
@@ -233,13 +246,18 @@ class Hdf5Reader {
   // An integer scalar attribute (a floating-point one is rejected).
   std::int64_t read_int_attribute(const std::string& object, const std::string& name) const;
 
+  // Later paths are inside `group` ("" or "/": the root again); see Paths above.
+  void set_base_group(const std::string& group);
+
  private:
+  std::string resolve(const std::string& path) const;
   std::size_t element_count(const std::string& path) const;
   void read_raw(const std::string& path, hdf5_detail::ElementType type, void* out,
                 std::size_t count) const;
 
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
+  std::string base_;  // set_base_group's group, "" for the root
 };
 
 // ---- template definitions ------------------------------------------------------------------

@@ -76,6 +76,10 @@ class Handle {
 // An absolute HDF5 path: a leading '/' added if missing, trailing '/' removed ("/" stays).
 std::string normalize(const std::string& path);
 
+// `path` (normalized) inside the group `base` ("" or a normalized group path): "/" is the
+// group itself.
+std::string resolve_in_base(const std::string& base, const std::string& path);
+
 // True if every component of the absolute path `p` exists (H5Lexists needs the parents).
 bool link_exists(hid_t file, const std::string& p);
 

@@ -36,13 +36,15 @@ Hdf5Reader::~Hdf5Reader() {
   if (file_ >= 0) H5Fclose(file_);
 }
 
-Hdf5Reader::Hdf5Reader(Hdf5Reader&& o) noexcept : path_(std::move(o.path_)), file_(std::exchange(o.file_, -1)) {}
+Hdf5Reader::Hdf5Reader(Hdf5Reader&& o) noexcept
+    : path_(std::move(o.path_)), file_(std::exchange(o.file_, -1)), base_(std::move(o.base_)) {}
 
 Hdf5Reader& Hdf5Reader::operator=(Hdf5Reader&& o) noexcept {
   if (this != &o) {
     if (file_ >= 0) H5Fclose(file_);
     path_ = std::move(o.path_);
     file_ = std::exchange(o.file_, -1);
+    base_ = std::move(o.base_);
   }
   return *this;
 }
@@ -90,17 +92,17 @@ H5T_class_t attribute_class(const Handle& attr) {
 
 }  // namespace
 
-bool Hdf5Reader::has(const std::string& path) const { return file_ >= 0 && link_exists(file_, normalize(path)); }
+bool Hdf5Reader::has(const std::string& path) const { return file_ >= 0 && link_exists(file_, resolve(path)); }
 
 bool Hdf5Reader::has_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
+  const std::string o = resolve(object);
   if (file_ < 0 || !link_exists(file_, o)) return false;
   Handle obj(H5Oopen(file_, o.c_str(), H5P_DEFAULT), H5Oclose);
   return obj.valid() && H5Aexists(obj.get(), name.c_str()) > 0;
 }
 
 std::vector<std::size_t> Hdf5Reader::shape(const std::string& path) const {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   Handle d = open_dataset(file_, path_, p);
   Handle space(H5Dget_space(d.get()), H5Sclose);
   const std::vector<hsize_t> dims = dataspace_dims(space, path_, p);
@@ -108,7 +110,7 @@ std::vector<std::size_t> Hdf5Reader::shape(const std::string& path) const {
 }
 
 std::size_t Hdf5Reader::element_count(const std::string& path) const {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   Handle d = open_dataset(file_, path_, p);
   Handle space(H5Dget_space(d.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
@@ -152,7 +154,7 @@ std::size_t Hdf5Reader::element_count(const std::string& path) const {
 }
 
 void Hdf5Reader::read_raw(const std::string& path, ElementType type, void* out, std::size_t count) const {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   Handle d = open_dataset(file_, path_, p);
   Handle stored(H5Dget_type(d.get()), H5Tclose);
   const H5T_class_t cls = H5Tget_class(stored.get());
@@ -167,7 +169,7 @@ void Hdf5Reader::read_raw(const std::string& path, ElementType type, void* out, 
 }
 
 std::string Hdf5Reader::read_string_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
+  const std::string o = resolve(object);
   Handle attr = open_attribute(file_, path_, o, name);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING)
@@ -193,7 +195,7 @@ std::string Hdf5Reader::read_string_attribute(const std::string& object, const s
 }
 
 double Hdf5Reader::read_double_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
+  const std::string o = resolve(object);
   Handle attr = open_attribute(file_, path_, o, name);
   const H5T_class_t cls = attribute_class(attr);
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
@@ -205,7 +207,7 @@ double Hdf5Reader::read_double_attribute(const std::string& object, const std::s
 }
 
 std::int64_t Hdf5Reader::read_int_attribute(const std::string& object, const std::string& name) const {
-  const std::string o = normalize(object);
+  const std::string o = resolve(object);
   Handle attr = open_attribute(file_, path_, o, name);
   if (attribute_class(attr) != H5T_INTEGER)
     throw InvalidInputException(path_ + ": " + attribute_name(o, name) + " is not an integer");
@@ -214,5 +216,9 @@ std::int64_t Hdf5Reader::read_int_attribute(const std::string& object, const std
     throw InvalidInputException(path_ + ": cannot read " + attribute_name(o, name) + hdf5_reason());
   return v;
 }
+
+void Hdf5Reader::set_base_group(const std::string& group) { base_ = normalize(group) == "/" ? "" : normalize(group); }
+
+std::string Hdf5Reader::resolve(const std::string& path) const { return resolve_in_base(base_, path); }
 
 }  // namespace rsym

@@ -224,7 +224,11 @@ Hdf5Writer::Hdf5Writer(const std::string& path, Mode mode) : path_(path), mode_(
 Hdf5Writer::~Hdf5Writer() { close_quietly(); }
 
 Hdf5Writer::Hdf5Writer(Hdf5Writer&& o) noexcept
-    : path_(std::move(o.path_)), tmp_path_(std::move(o.tmp_path_)), mode_(o.mode_), state_(std::move(o.state_)) {}
+    : path_(std::move(o.path_)),
+      tmp_path_(std::move(o.tmp_path_)),
+      mode_(o.mode_),
+      state_(std::move(o.state_)),
+      base_(std::move(o.base_)) {}
 
 Hdf5Writer& Hdf5Writer::operator=(Hdf5Writer&& o) noexcept {
   if (this != &o) {
@@ -233,6 +237,7 @@ Hdf5Writer& Hdf5Writer::operator=(Hdf5Writer&& o) noexcept {
     tmp_path_ = std::move(o.tmp_path_);
     mode_ = o.mode_;
     state_ = std::move(o.state_);
+    base_ = std::move(o.base_);
   }
   return *this;
 }
@@ -283,7 +288,7 @@ void Hdf5Writer::close() {
 
 void Hdf5Writer::check_values(const std::string& path, std::size_t n_values, std::size_t cols) const {
   if (cols == 0 || n_values % cols != 0)
-    throw OutputException(path_ + ": dataset " + normalize(path) + ": " + std::to_string(n_values) +
+    throw OutputException(path_ + ": dataset " + resolve(path) + ": " + std::to_string(n_values) +
                           " values is not a multiple of " + std::to_string(cols) + " columns");
 }
 
@@ -325,7 +330,7 @@ Handle create_dataset(hid_t file, const std::string& where, const std::string& p
 
 void Hdf5Writer::write_dataset_raw(const std::string& path, ElementType type, const void* data, std::size_t rows,
                                    std::size_t cols) {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   require_open(state_, p, "dataset " + p);
   const std::string where = path_ + ": dataset " + p;
   if (cols == 0) throw OutputException(where + ": cols must be at least 1");
@@ -350,7 +355,7 @@ void Hdf5Writer::write_dataset_raw(const std::string& path, ElementType type, co
 
 hdf5_detail::AppendableBase Hdf5Writer::create_appendable_raw(const std::string& path, ElementType type,
                                                               std::size_t cols, std::size_t chunk_rows) {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   require_open(state_, p, "dataset " + p);
   const std::string where = path_ + ": dataset " + p;
   if (cols == 0) throw OutputException(where + ": cols must be at least 1");
@@ -422,26 +427,26 @@ void Hdf5Writer::write_attribute(const std::string& object, const std::string& n
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   if (!type.valid() || H5Tset_size(type.get(), value.size() + 1) < 0 ||
       H5Tset_strpad(type.get(), H5T_STR_NULLTERM) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
-    throw OutputException(path_ + ": cannot write " + attribute_name(normalize(object), name) + hdf5_reason());
-  write_scalar_attribute(state_->file, path_, object, name, type.get(), type.get(), value.c_str());
+    throw OutputException(path_ + ": cannot write " + attribute_name(resolve(object), name) + hdf5_reason());
+  write_scalar_attribute(state_->file, path_, resolve(object), name, type.get(), type.get(), value.c_str());
 }
 
 void Hdf5Writer::write_attribute(const std::string& object, const std::string& name, double value) {
   require_open(state_, object, "attribute " + name);
-  write_scalar_attribute(state_->file, path_, object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+  write_scalar_attribute(state_->file, path_, resolve(object), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 void Hdf5Writer::write_attribute(const std::string& object, const std::string& name, std::int64_t value) {
   require_open(state_, object, "attribute " + name);
-  write_scalar_attribute(state_->file, path_, object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+  write_scalar_attribute(state_->file, path_, resolve(object), name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
 }
 
 bool Hdf5Writer::has(const std::string& path) const {
-  return state_ && state_->file >= 0 && link_exists(state_->file, normalize(path));
+  return state_ && state_->file >= 0 && link_exists(state_->file, resolve(path));
 }
 
 void Hdf5Writer::remove(const std::string& path) {
-  const std::string p = normalize(path);
+  const std::string p = resolve(path);
   require_open(state_, p, "removal of " + p);
   if (p == "/") throw OutputException(path_ + ": the root group cannot be removed");
   if (!link_exists(state_->file, p)) return;
@@ -449,17 +454,33 @@ void Hdf5Writer::remove(const std::string& path) {
     throw OutputException(path_ + ": cannot remove " + p + hdf5_reason());
 }
 
-void Hdf5Writer::write_external_link(const std::string& link_path, const std::string& target_file,
-                                     const std::string& target_object) {
-  const std::string p = normalize(link_path);
+std::string Hdf5Writer::prepare_link(const std::string& link_path) {
+  const std::string p = resolve(link_path);
   require_open(state_, p, "link " + p);
   if (p == "/") throw OutputException(path_ + ": the root group cannot be a link");
   if (link_exists(state_->file, p) && H5Ldelete(state_->file, p.c_str(), H5P_DEFAULT) < 0)
     throw OutputException(path_ + ": cannot replace link " + p + hdf5_reason());
+  return p;
+}
+
+void Hdf5Writer::write_external_link(const std::string& link_path, const std::string& target_file,
+                                     const std::string& target_object) {
+  const std::string p = prepare_link(link_path);
   Handle lcpl = link_create_plist();
   if (H5Lcreate_external(target_file.c_str(), normalize(target_object).c_str(), state_->file, p.c_str(),
                          lcpl.get(), H5P_DEFAULT) < 0)
     throw OutputException(path_ + ": cannot create link " + p + " -> " + target_file + hdf5_reason());
+}
+
+void Hdf5Writer::set_base_group(const std::string& group) { base_ = normalize(group) == "/" ? "" : normalize(group); }
+
+std::string Hdf5Writer::resolve(const std::string& path) const { return resolve_in_base(base_, path); }
+
+void Hdf5Writer::write_soft_link(const std::string& link_path, const std::string& target_path) {
+  const std::string p = prepare_link(link_path);
+  Handle lcpl = link_create_plist();
+  if (H5Lcreate_soft(normalize(target_path).c_str(), state_->file, p.c_str(), lcpl.get(), H5P_DEFAULT) < 0)
+    throw OutputException(path_ + ": cannot create link " + p + " -> " + normalize(target_path) + hdf5_reason());
 }
 
 }  // namespace rsym

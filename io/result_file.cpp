@@ -111,6 +111,22 @@ void ResultFileWriter::write_header(const ResultHeader& header) {
   f.write_attribute(kRoot, schema::root::kIntrinsicRadius, header.intrinsic_radius);
   f.write_attribute(kRoot, schema::root::kRadius, header.radius);
   f.write_attribute(kRoot, schema::root::kSampleSpacing, header.sample_spacing);
+  if (header.scale_count > 1)
+    f.write_attribute(kRoot, schema::root::kScaleCount, static_cast<std::int64_t>(header.scale_count));
+}
+
+void ResultFileWriter::begin_scale(int scale, const ResultHeader& header) {
+  if (scale < 1) throw std::invalid_argument("ResultFileWriter::begin_scale: scale 0 is the root");
+  discrete_.reset();
+  streams_.reset();
+  offsets_.assign(1, 0);
+  boundary_distance_.clear();
+  maps_written_ = pairs_written_ = 0;
+  file_->set_base_group(schema::scales::group(scale));
+  ResultHeader scale_header = header;
+  scale_header.scale_count = 1;  // the count is the file's, at the root only
+  write_header(scale_header);
+  file_->write_soft_link(schema::mesh::kGroup, schema::mesh::kGroup);
 }
 
 void ResultFileWriter::write_mesh(const TriangleMesh& mesh, const std::vector<int>& input_vertex,
@@ -280,8 +296,10 @@ void ResultFileWriter::abandon() {
   finished_ = true;
 }
 
-ResultFileUpdater::ResultFileUpdater(const std::string& path)
-    : file_(std::make_unique<Hdf5Writer>(path, Hdf5Writer::Mode::Edit)) {}
+ResultFileUpdater::ResultFileUpdater(const std::string& path, int scale)
+    : file_(std::make_unique<Hdf5Writer>(path, Hdf5Writer::Mode::Edit)) {
+  file_->set_base_group(schema::scales::group(scale));
+}
 
 ResultFileUpdater::~ResultFileUpdater() = default;
 

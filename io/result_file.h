@@ -31,6 +31,7 @@ struct ResultHeader {
   double intrinsic_radius = 0; // R = sqrt(100 / pi)
   double radius = 0;           // r
   double sample_spacing = 0;   // s
+  int scale_count = 1;         // K scales in the file (stored at the root by scale 0's header)
 };
 
 class Hdf5Writer;
@@ -131,6 +132,10 @@ class ResultFileWriter {
   ~ResultFileWriter();  // abandons (removes the temporary) unless committed
 
   void write_header(const ResultHeader& header);
+  // Scale `scale` >= 1 of a file of several: later writes go to /scales/<scale> (io/result_schema.h),
+  // which gets the header's attributes and a soft link to /mesh; the samples, geodesics, discrete
+  // and embedding of the previous scale must be complete. Scale 0 is the root (write_header).
+  void begin_scale(int scale, const ResultHeader& header);
   // mesh: V x 3 / F x 3; input_vertex: V; nearest_processed_vertex: V_input.
   void write_mesh(const TriangleMesh& mesh, const std::vector<int>& input_vertex,
                   const std::vector<int>& nearest_processed_vertex);
@@ -195,7 +200,8 @@ class ResultFileWriter {
 // OutputException. Changes are on disk after close() (or the destructor, quietly).
 class ResultFileUpdater {
  public:
-  explicit ResultFileUpdater(const std::string& path);
+  // Edits scale `scale` of the file (io/result_schema.h: 0 the root, k the group /scales/<k>).
+  explicit ResultFileUpdater(const std::string& path, int scale = 0);
   ~ResultFileUpdater();
 
   // Replaces /slippage/slippability (S classes) and the threshold and threshold_rule attributes

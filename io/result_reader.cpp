@@ -97,18 +97,35 @@ void require_in_range(const std::string& file, const char* dataset, const std::v
 
 }  // namespace
 
-ResultFileReader::ResultFileReader(const std::string& path)
+ResultFileReader::ResultFileReader(const std::string& path, int scale)
     : path_(path), file_(std::make_unique<Hdf5Reader>(path)) {
   if (!file_->has_attribute(schema::root::kGroup, schema::root::kFormatVersion))
     throw InvalidInputException(path_ + ": no format_version attribute (not an rsym results file)");
   const std::int64_t version = format_version();
   std::string readable;
+  bool known_version = false;
   for (int known : kReadableResultFormatVersions) {
-    if (version == known) return;
+    known_version = known_version || version == known;
     readable += (readable.empty() ? "" : ", ") + std::to_string(known);
   }
-  throw InvalidInputException(path_ + ": format_version " + std::to_string(version) +
-                              " is not one this rsym reads (" + readable + ")");
+  if (!known_version)
+    throw InvalidInputException(path_ + ": format_version " + std::to_string(version) +
+                                " is not one this rsym reads (" + readable + ")");
+  scale_count_ = file_->has_attribute(schema::root::kGroup, schema::root::kScaleCount)
+                     ? file_->read_int_attribute(schema::root::kGroup, schema::root::kScaleCount)
+                     : 1;
+  if (scale_count_ < 1 || scale_count_ > 1000)
+    throw InvalidInputException(path_ + ": scale_count " + std::to_string(scale_count_) + " is not in [1, 1000]");
+  if (scale < 0 || scale >= scale_count_)
+    throw InvalidInputException(path_ + ": has " + std::to_string(scale_count_) + " scale" +
+                                (scale_count_ > 1 ? "s (0 to " + std::to_string(scale_count_ - 1) + ")" : " (0)") +
+                                ", not scale " + std::to_string(scale));
+  if (scale > 0) {
+    const std::string group = schema::scales::group(scale);
+    if (!file_->has(group)) throw InvalidInputException(path_ + ": no group " + group + " (scale " + std::to_string(scale) + ")");
+    file_->set_base_group(group);
+  }
+  scale_ = scale;
 }
 ResultFileReader::~ResultFileReader() = default;
 ResultFileReader::ResultFileReader(ResultFileReader&&) noexcept = default;

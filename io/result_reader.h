@@ -99,8 +99,10 @@ struct ResultSizes {
 
 class ResultFileReader {
  public:
-  // Opens `path` read-only; throws InvalidInputException when it is missing or not HDF5.
-  explicit ResultFileReader(const std::string& path);
+  // Opens scale `scale` of `path` read-only (io/result_schema.h: 0 is the root, k the group
+  // /scales/<k>; every accessor below reads that scale); throws InvalidInputException when the
+  // file is missing, not HDF5, or has no such scale.
+  explicit ResultFileReader(const std::string& path, int scale = 0);
   ~ResultFileReader();
   ResultFileReader(ResultFileReader&&) noexcept;
   ResultFileReader& operator=(ResultFileReader&&) noexcept;
@@ -108,6 +110,9 @@ class ResultFileReader {
   const std::string& path() const { return path_; }
 
   std::int64_t format_version() const;
+  // The scales in the file (root attribute scale_count; 1 when absent) and the one read.
+  int scale_count() const { return static_cast<int>(scale_count_); }
+  int scale() const { return scale_; }
   // The root attributes; rsym_version, created_utc, input_sha256 and parameters are required.
   const ResultHeader& header() const;
   ResultSizes sizes() const;
@@ -142,6 +147,8 @@ class ResultFileReader {
 
   std::string path_;
   std::unique_ptr<Hdf5Reader> file_;
+  std::int64_t scale_count_ = 1;
+  int scale_ = 0;
   mutable std::optional<ResultHeader> header_;
   mutable std::optional<ResultMesh> mesh_;
   mutable std::optional<ResultSamples> samples_;

@@ -3,13 +3,16 @@
 // Dataset constants are absolute HDF5 paths; attribute constants are names on their group.
 #pragma once
 
+#include <string>
+
 namespace rsym {
 
 // The version the writer stamps in format_version.
-constexpr int kResultFormatVersion = 2;
+constexpr int kResultFormatVersion = 3;
 // Every format_version the reader (io/result_reader.h) accepts; other files are refused.
-// Version 1 stored the candidate, map and pair tables as float64 matrices without column names.
-constexpr int kReadableResultFormatVersions[] = {2};
+// Version 1 stored the candidate, map and pair tables as float64 matrices without column names;
+// version 2 is version 3 with one scale (no scale_count, no /scales).
+constexpr int kReadableResultFormatVersions[] = {2, 3};
 
 // The normalization of /slippage/eigenvalues, stored as an attribute (see kernels/slippage_analysis.h).
 constexpr const char* kSlippageNormalization =
@@ -32,7 +35,16 @@ constexpr const char* kAreaScale = "area_scale";
 constexpr const char* kIntrinsicRadius = "R";
 constexpr const char* kRadius = "r";
 constexpr const char* kSampleSpacing = "sample_spacing";
+constexpr const char* kScaleCount = "scale_count";  // int64, K >= 1; absent: 1
 }  // namespace root
+
+// A file of K scales holds scale 0 at the root and scale k = 1 .. K-1 in the group
+// /scales/<k>, laid out as the root is (its own copy of the root attributes, and /mesh as a
+// soft link to the root's): every path below is read inside that group for scale k.
+namespace scales {
+constexpr const char* kGroup = "/scales";
+inline std::string group(int scale) { return scale == 0 ? std::string("/") : std::string(kGroup) + "/" + std::to_string(scale); }
+}  // namespace scales
 
 namespace mesh {
 constexpr const char* kGroup = "/mesh";

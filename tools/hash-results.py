@@ -6,6 +6,10 @@
   tools/hash-results.py --compare A.h5 B.h5    exit 0 when every dataset of A and B is bitwise
                                                identical (same paths, dtypes, shapes, bytes);
                                                exit 1 naming each dataset that differs
+  tools/hash-results.py --scale K ...          the same for scale K of a file of several
+                                               (docs/FORMAT.md): its group's datasets as paths
+                                               from that group, /mesh included, so scale K of a
+                                               three-scale file compares with a one-scale file
 
 A dataset's hash covers its dtype, its shape and its raw bytes in C order. Attributes are not
 compared: they hold the run's wall times, its command line and its creation time, which differ
@@ -18,11 +22,15 @@ import h5py
 import numpy as np
 
 
-def dataset_hashes(path):
-    """{dataset path: (sha256 hex, dtype string, shape)} for every dataset of the file."""
+def dataset_hashes(path, scale=None):
+    """{dataset path: (sha256 hex, dtype string, shape)} for every dataset of the file, or of
+    scale `scale` only (paths from its group, the linked /mesh included)."""
     hashes = {}
 
-    def visit(name, obj):
+    def visit(name, obj, prefix=""):
+        name = prefix + name
+        if scale is not None and (name == "scales" or name.startswith("scales/")):
+            return
         if isinstance(obj, h5py.Dataset):
             data = np.ascontiguousarray(obj[()])
             digest = hashlib.sha256()
@@ -32,7 +40,10 @@ def dataset_hashes(path):
             hashes["/" + name] = (digest.hexdigest(), str(data.dtype), data.shape)
 
     with h5py.File(path, "r") as f:
-        f.visititems(visit)
+        group = f if not scale else f[f"scales/{scale}"]
+        group.visititems(visit)
+        if scale:  # the group's mesh is a soft link to /mesh, which visititems does not follow
+            f["mesh"].visititems(lambda name, obj: visit(name, obj, "mesh/"))
     return hashes
 
 
@@ -51,8 +62,11 @@ def attribute_lines(path):
 
 
 def main(argv):
+    scale = None
+    if len(argv) >= 2 and argv[0] == "--scale" and argv[1].isdigit():
+        scale, argv = int(argv[1]), argv[2:]
     if len(argv) == 3 and argv[0] == "--compare":
-        a, b = dataset_hashes(argv[1]), dataset_hashes(argv[2])
+        a, b = dataset_hashes(argv[1], scale), dataset_hashes(argv[2], 0 if scale is not None else None)
         differ = sorted(p for p in set(a) | set(b) if a.get(p) != b.get(p))
         for p in differ:
             where = "only in " + argv[1] if p not in b else "only in " + argv[2] if p not in a else "differs"
@@ -65,7 +79,7 @@ def main(argv):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     for path in paths:
-        for name, (digest, dtype, shape) in sorted(dataset_hashes(path).items()):
+        for name, (digest, dtype, shape) in sorted(dataset_hashes(path, scale).items()):
             print(f"{digest}  {dtype:10s} {str(shape):16s} {name}")
         if attributes:
             print("\n".join(attribute_lines(path)))

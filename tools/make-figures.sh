@@ -88,16 +88,20 @@ render octopus slippability octopus-121-slippability.png --view 35,60
 detect cat0 "$DATASETS/tosca_isometric/vtx_5k/cat0.off"
 render cat0 slippability cat0-slippability.png --view -60,20
 
-# Fig. 2: octopus 121 at r = 0.1, 0.2, 0.3 R (slippage only: no discrete stages).
+# Fig. 2: octopus 121 at r = 0.1, 0.2, 0.3 R, one run of three scales (slippage only: no
+# discrete stages); scale k of the file is the run at that r alone.
+detect octopus-scales "$DATASETS/watertight/Meshes/121.off" --radius-fraction 0.1,0.2,0.3 --max-candidates 0
+scale=0
 for f in 0.1 0.2 0.3; do
-  detect "octopus-r$f" "$DATASETS/watertight/Meshes/121.off" --radius-fraction "$f" --max-candidates 0
-  render "octopus-r$f" slippability "octopus-121-slippability-r$f.png" --view 35,60
+  render octopus-scales slippability "octopus-121-slippability-r$f.png" --view 35,60 --scale "$scale"
+  scale=$((scale + 1))
 done
 
-# Fig. 3: octopus 121 at the default tolerance T, at T / 10 and at T / 100 (reclassified copies).
-T=$(threshold_of "$SCRATCH/octopus-r0.1.h5")
+# Fig. 3: octopus 121 at the default tolerance T, at T / 10 and at T / 100 (reclassified copies
+# of the first scale, r = 0.1 R).
+T=$(threshold_of "$SCRATCH/octopus-scales.h5")
 for divisor in 10 100; do
-  "$RSYM" reclassify "$SCRATCH/octopus-r0.1.h5" -o "$SCRATCH/octopus-t$divisor.h5" \
+  "$RSYM" reclassify "$SCRATCH/octopus-scales.h5" -o "$SCRATCH/octopus-t$divisor.h5" \
     --threshold "$(/usr/bin/python3 -c "print(repr($T / $divisor))")" >/dev/null
   render "octopus-t$divisor" slippability "octopus-121-slippability-t$divisor.png" --view 35,60
 done

@@ -22,10 +22,12 @@ import heapq
 import h5py
 import numpy as np
 
-__all__ = ["open", "Results", "PAIR_COLUMNS", "MAP_FIELDS"]
+__all__ = ["open", "scale_count", "Results", "PAIR_COLUMNS", "MAP_FIELDS"]
 
-# The format_version of the files this module reads (docs/FORMAT.md).
-FORMAT_VERSION = 2
+# The format_version this module is written for, and every one it reads (docs/FORMAT.md; 2 is
+# 3 with a single scale).
+FORMAT_VERSION = 3
+READABLE_FORMAT_VERSIONS = (2, 3)
 # The columns of Results.pairs() and of `rsym export --format csv`.
 PAIR_COLUMNS = ("input_vertex", "image_input_vertex", "map")
 # The fields of Results.maps(): the columns of /discrete/maps, then the seed's input vertices.
@@ -34,9 +36,17 @@ MAP_FIELDS = ("source_sample", "target_sample", "angle", "orientation", "region_
               "source_input_vertex", "target_input_vertex")
 
 
-def open(path):
-    """Open the rsym results file at ``path`` read-only; returns a Results (a context manager)."""
-    return Results(path)
+def open(path, scale=0):
+    """Open scale ``scale`` of the rsym results file at ``path`` read-only (0 is the first
+    radius fraction of ``rsym detect --radius-fraction 0.1,0.2,0.3``, 1 the second, ...; a file
+    of one scale has only 0); returns a Results (a context manager)."""
+    return Results(path, scale)
+
+
+def scale_count(path):
+    """The number of scales in the rsym results file at ``path``."""
+    with h5py.File(path, "r") as f:
+        return int(f.attrs.get("scale_count", 1))
 
 
 class Results:
@@ -55,12 +65,19 @@ class Results:
     - ``area_scale``: the factor preparation applied to the input coordinates.
     """
 
-    def __init__(self, path):
+    def __init__(self, path, scale=0):
         self.path = path
         self.file = h5py.File(path, "r")
-        f = self.file
-        if int(f.attrs["format_version"]) != FORMAT_VERSION:
-            raise ValueError(f"{path}: format version {f.attrs['format_version']}, this reader knows {FORMAT_VERSION}")
+        if int(self.file.attrs["format_version"]) not in READABLE_FORMAT_VERSIONS:
+            raise ValueError(f"{path}: format version {self.file.attrs['format_version']}, this reader knows "
+                             f"{', '.join(map(str, READABLE_FORMAT_VERSIONS))}")
+        count = int(self.file.attrs.get("scale_count", 1))
+        if not 0 <= scale < count:
+            raise ValueError(f"{path}: has {count} scale(s), not scale {scale}")
+        self.scale = scale
+        # Scale k > 0 is the group /scales/<k>, laid out as the root (its mesh a soft link).
+        self.group = self.file if scale == 0 else self.file[f"scales/{scale}"]
+        f = self.group
         self.area_scale = float(f.attrs["area_scale"])
         processed_vertices = f["mesh/vertices"][:]
         processed_faces = f["mesh/faces"][:].astype(np.int64)
@@ -98,9 +115,9 @@ class Results:
 
     def _raw_pairs(self):
         """(sample, image, map) of /discrete/pairs as a P x 3 int64 array."""
-        if "discrete/pairs" not in self.file:
+        if "discrete/pairs" not in self.group:
             return np.zeros((0, 3), dtype=np.int64)
-        g = self.file["discrete/pairs"]
+        g = self.group["discrete/pairs"]
         return np.column_stack([g[name][:].astype(np.int64) for name in ("sample", "image", "map")])
 
     def pairs(self):
@@ -128,9 +145,9 @@ class Results:
         """The kept maps (/discrete/maps), one record per map id, as a numpy structured array
         with the fields MAP_FIELDS (the seed's samples also on input vertex ids)."""
         dtype = [(name, np.float64 if name in ("angle", "max_stretch") else np.int64) for name in MAP_FIELDS]
-        if "discrete/maps" not in self.file:
+        if "discrete/maps" not in self.group:
             return np.zeros(0, dtype=dtype)
-        table = self.file["discrete/maps"]
+        table = self.group["discrete/maps"]
         out = np.zeros(len(table["source_sample"]), dtype=dtype)
         for name in _MAP_COLUMNS:
             out[name] = table[name][:]
@@ -143,22 +160,22 @@ class Results:
         G x V_input, row g the image input vertex of each input vertex under map g (-1 outside
         its domain), least distorted first (row 0, the dense map, is ``rsym export --field map``).
         G = 0 when the file has no maps (no /discrete, or written before the maps existed)."""
-        if "discrete/symmetry_maps" not in self.file:
-            return np.zeros((0, len(self.file["mesh/nearest_processed_vertex"])), dtype=np.int32)
-        return self.file["discrete/symmetry_maps"][:]
+        if "discrete/symmetry_maps" not in self.group:
+            return np.zeros((0, len(self.group["mesh/nearest_processed_vertex"])), dtype=np.int32)
+        return self.group["discrete/symmetry_maps"][:]
 
     def symmetry_map_distortion(self):
         """Per symmetry map, the median whole-surface distortion |d(l, y) - d(f(l), f(y))| in the
         file's mesh units (/discrete/symmetry_map_distortion; compare it with the root attribute
         ``r``). NaN for files written before it existed."""
         g = self.symmetry_maps().shape[0]
-        if "discrete/symmetry_map_distortion" not in self.file:
+        if "discrete/symmetry_map_distortion" not in self.group:
             return np.full(g, np.nan)
-        return self.file["discrete/symmetry_map_distortion"][:].reshape(-1)
+        return self.group["discrete/symmetry_map_distortion"][:].reshape(-1)
 
     def has_sfe(self):
         """True when the file has the symmetry-factored embedding (/sfe, only when pairs were found)."""
-        return "sfe/embedding" in self.file
+        return "sfe/embedding" in self.group
 
     def vertex_sample(self):
         """Per row of ``vertices``, the sample whose values it shows (the sample nearest along
@@ -190,7 +207,7 @@ class Results:
         the file has no /sfe (no pairs were found)."""
         if not self.has_sfe():
             raise LookupError(f"{self.path}: no /sfe/embedding (no symmetric pairs were found)")
-        embedding = self.file["sfe/embedding"][:]
+        embedding = self.group["sfe/embedding"][:]
         s = self.sample_of_input_vertex(from_input_vertex)
         return np.linalg.norm(embedding - embedding[s], axis=1)
 

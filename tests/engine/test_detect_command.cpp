@@ -9,6 +9,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <thread>
@@ -49,6 +50,21 @@ void require_detect_fails(const fs::path& dir, const std::string& input, int cod
   CHECK(message.find(words) != std::string::npos);
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+// Two results files (or scales) hold the same samples, geodesic table and slippage spectra,
+// bitwise (NaN for small disks compares equal to itself here).
+void check_same_samples_and_slippage(const ResultFileReader& one, const ResultFileReader& two) {
+  CHECK(one.samples().vertex == two.samples().vertex);
+  CHECK(one.geodesics().offsets == two.geodesics().offsets);
+  CHECK(one.geodesics().neighbor == two.geodesics().neighbor);
+  CHECK(one.geodesics().distance == two.geodesics().distance);
+  CHECK(one.geodesics().direction == two.geodesics().direction);
+  const Eigen::MatrixXd &a = one.slippage().eigenvalues, &b = two.slippage().eigenvalues;
+  REQUIRE(a.rows() == b.rows());
+  REQUIRE(a.cols() == b.cols());
+  CHECK(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
+  CHECK(one.slippage().slippability == two.slippage().slippability);
 }
 
 }  // namespace
@@ -152,18 +168,7 @@ TEST_CASE("detect gives identical datasets for 1 and 2 threads", "[engine][deter
                                         dir / "run");
     REQUIRE(r.exit_code == 0);
   }
-  const ResultFileReader one((dir / "t1.h5").string()), two((dir / "t2.h5").string());
-  CHECK(one.samples().vertex == two.samples().vertex);
-  CHECK(one.geodesics().offsets == two.geodesics().offsets);
-  CHECK(one.geodesics().neighbor == two.geodesics().neighbor);
-  CHECK(one.geodesics().distance == two.geodesics().distance);
-  CHECK(one.geodesics().direction == two.geodesics().direction);
-  const Eigen::MatrixXd &eigenvalues_one = one.slippage().eigenvalues, &eigenvalues_two = two.slippage().eigenvalues;
-  REQUIRE(eigenvalues_one.rows() == eigenvalues_two.rows());
-  REQUIRE(eigenvalues_one.cols() == eigenvalues_two.cols());
-  // Bitwise (NaN for small disks compares equal to itself here).
-  CHECK(std::memcmp(eigenvalues_one.data(), eigenvalues_two.data(), sizeof(double) * eigenvalues_one.size()) == 0);
-  CHECK(one.slippage().slippability == two.slippage().slippability);
+  check_same_samples_and_slippage(ResultFileReader((dir / "t1.h5").string()), ResultFileReader((dir / "t2.h5").string()));
 }
 
 TEST_CASE("bad input: one-line error naming the file, exit code, no output", "[engine][errors]") {
@@ -240,6 +245,66 @@ TEST_CASE("an interrupted run leaves nothing that looks finished", "[engine][err
   CHECK(r.exit_code == kExitInterrupted);
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+TEST_CASE("several scales in one run: each scale is the run at that r alone, in its own group", "[engine][scales]") {
+  const fs::path dir = fresh_directory("scales");
+  // Few candidates and seeds keep it short; every stage still runs at both scales.
+  const std::string options = " --max-candidates 60 --max-seeds-grown 6 --symmetry-map-extensions 1";
+  const auto detect = [&](const std::string& name, const std::string& fractions) {
+    const fs::path out = dir / (name + ".h5");
+    const CommandResult r = run_command(
+        rsym_binary() + " detect builtin:arms --radius-fraction " + fractions + options + " -o " + out.string(), dir / name);
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    return std::make_pair(out.string(), r.out);
+  };
+  // The scales in the order given (not sorted): 0.4 at the root, 0.3 in /scales/1.
+  const auto [multi_path, multi_out] = detect("multi", "0.4,0.3");
+  CHECK(multi_out.find("scale 2 of 2 (radius fraction 0.3) in the group /scales/1") != std::string::npos);
+  const std::string singles[] = {detect("r4", "0.4").first, detect("r3", "0.3").first};
+  for (int scale = 0; scale < 2; ++scale) {
+    INFO("scale " << scale);
+    const ResultFileReader multi(multi_path, scale), single(singles[scale]);
+    CHECK(multi.scale_count() == 2);
+    CHECK(single.scale_count() == 1);
+    CHECK(multi.scale() == scale);
+    CHECK(multi.header().parameters_json == single.header().parameters_json);
+    CHECK(multi.header().radius == single.header().radius);
+    CHECK(multi.mesh().mesh.vertices == single.mesh().mesh.vertices);  // scale 1's /mesh is a link to the root's
+    check_same_samples_and_slippage(multi, single);
+    CHECK(multi.slippage().threshold == single.slippage().threshold);
+    REQUIRE(multi.has_discrete());
+    const ResultDiscrete &m = multi.discrete(), &d = single.discrete();
+    CHECK(m.candidates == d.candidates);
+    CHECK(m.maps == d.maps);
+    CHECK(m.pairs == d.pairs);
+    CHECK(m.pairs.size() > 0);
+    REQUIRE(m.symmetry_maps.size() == d.symmetry_maps.size());
+    for (std::size_t g = 0; g < m.symmetry_maps.size(); ++g) CHECK(m.symmetry_maps[g].image == d.symmetry_maps[g].image);
+    REQUIRE(multi.has_embedding() == single.has_embedding());
+    if (multi.has_embedding()) CHECK(multi.embedding().coordinates == single.embedding().coordinates);
+  }
+  // The two scales differ (r sets the spacing, so the samples).
+  CHECK(ResultFileReader(multi_path, 0).samples().vertex != ResultFileReader(multi_path, 1).samples().vertex);
+  CHECK_THROWS_WITH(ResultFileReader(multi_path, 2), Catch::Contains("has 2 scales (0 to 1), not scale 2"));
+  // The commands read a scale with --scale: the pairs of scale 1 are those of the 0.3 run.
+  const auto pairs_csv = [&](const std::string& file, const std::string& scale, const std::string& name) {
+    const fs::path out = dir / (name + ".csv");
+    const CommandResult r = run_command(rsym_binary() + " export " + file + scale + " --format csv -o " + out.string(),
+                                        dir / ("export-" + name));
+    INFO(r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    std::ifstream in(out);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  CHECK(pairs_csv(multi_path, " --scale 1", "multi-1") == pairs_csv(singles[1], "", "single-3"));
+  CHECK(pairs_csv(multi_path, " --scale 1", "multi-1") != pairs_csv(multi_path, "", "multi-0"));
+  const CommandResult missing =
+      run_command(rsym_binary() + " export " + multi_path + " --scale 5 -o " + (dir / "x.ply").string(), dir / "missing");
+  CHECK(missing.exit_code == kExitInvalidInput);
+  CHECK(missing.err.find("not scale 5") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "x.ply"));
 }
 
 TEST_CASE("--max-samples keeps a subset of the samples, with the slippage of the full density", "[engine][sampling]") {

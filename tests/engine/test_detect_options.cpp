@@ -47,6 +47,36 @@ TEST_CASE("detect options refuse NaN, infinities and out-of-range values", "[eng
   CHECK_FALSE(parses({"--spacing-fraction", "-0.5"}, q));
 }
 
+TEST_CASE("--radius-fraction takes one r or a list of distinct scales", "[engine][options][scales]") {
+  DetectParameters p;
+  REQUIRE(parses({"--radius-fraction", "0.1,0.3,0.2"}, p));
+  CHECK(p.radius_fraction == 0.1);
+  CHECK(p.radius_fractions == std::vector<double>{0.1, 0.3, 0.2});  // in the order given
+  CHECK(p.scales() == p.radius_fractions);
+  DetectParameters one;
+  REQUIRE(parses({"--radius-fraction", "0.2"}, one));
+  CHECK(one.radius_fractions.empty());
+  CHECK(one.scales() == std::vector<double>{0.2});
+  // Each scale's parameters JSON holds its own radius_fraction and no list.
+  CHECK(p.to_json().find("\"radius_fraction\": 0.1,") != std::string::npos);
+  CHECK(p.to_json().find("0.3") == std::string::npos);
+  for (const char* bad : {"0.1,", ",0.1", "0.1,,0.2", "0.1,0.1", "0.1,nan", "0.1,2", "0.1;0.2", "0.1 0.2"}) {
+    DetectParameters q;
+    INFO(bad);
+    CHECK_FALSE(parses({"--radius-fraction", bad}, q));
+  }
+  // A manifest override sets the list, or one scale in place of it.
+  DetectParameters m = p;
+  apply_parameter_override(m, "radius_fraction", "0.3");
+  CHECK(m.scales() == std::vector<double>{0.3});
+  apply_parameter_override(m, "radius_fraction", "0.2,0.4");
+  CHECK(m.scales() == std::vector<double>{0.2, 0.4});
+  CHECK_THROWS_WITH(apply_parameter_override(m, "radius_fraction", "0.2,0.2"),
+                    Catch::Contains("radius_fraction=0.2,0.2: '0.2' listed twice"));
+  CHECK_THROWS_WITH(apply_parameter_override(m, "radius_fraction", "7"),
+                    Catch::Contains("radius_fraction=7: out of range"));
+}
+
 TEST_CASE("unsigned detect options refuse a sign instead of wrapping", "[engine][options]") {
   DetectParameters p;
   CHECK(parses({"--seed", "18446744073709551615"}, p));

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -513,6 +514,61 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
 
 // The real benchmark truth (when the data is on this machine; skipped otherwise): every shape
 // of datasets.txt has truth files that parse against its mesh and give pairs.
+TEST_CASE("a batch of several scales: one file per shape, its summary and eval by scale, resume by scales",
+          "[engine][eval][scales]") {
+  const EvalFixture& f = eval_fixture();
+  const fs::path results = f.dir / "SCALES";
+  fs::remove_all(results);
+  const std::string common = " " + (f.dir / "datasets.txt").string() + " --data-root " + f.data.string() +
+                             " --only 'mirror/*'";
+  const std::string batch = rsym_binary() + " batch" + common + " -o " + results.string() + " --max-seeds-grown 4";
+  const CommandResult first = run_command(batch + " --radius-fraction 0.3,0.2", f.dir / "batch");
+  INFO(first.out << first.err);
+  REQUIRE(first.exit_code == kExitSuccess);
+  const fs::path file = results / "mirror" / "egg.h5";
+  REQUIRE(ResultFileReader(file.string()).scale_count() == 2);
+  CHECK(ResultFileReader(file.string(), 1).header().radius < ResultFileReader(file.string(), 0).header().radius);
+  std::ifstream summary_in(results / "summary.ndjson");
+  const std::string record((std::istreambuf_iterator<char>(summary_in)), std::istreambuf_iterator<char>());
+  CHECK(record.find("\"scales\": [{\"radius_fraction\": 0.3, \"counts\": {") != std::string::npos);
+  CHECK(record.find("{\"radius_fraction\": 0.2, \"counts\": {") != std::string::npos);
+  CHECK(record.find("\"parameters\": {\"target_area\": 100, \"radius_fraction\": 0.3,") != std::string::npos);
+
+  // --resume keeps a file of the same scales and redoes one whose scales changed.
+  const CommandResult same = run_command(batch + " --radius-fraction 0.3,0.2 --resume", f.dir / "batch");
+  CHECK(same.exit_code == kExitSuccess);
+  CHECK(same.out.find("1 up to date, 0 to run") != std::string::npos);
+  const CommandResult other = run_command(batch + " --radius-fraction 0.3 --resume --max-candidates 0", f.dir / "batch");
+  CHECK(other.exit_code == kExitSuccess);
+  CHECK(other.out.find("has 2 scale(s), the run 1") != std::string::npos);
+  CHECK(ResultFileReader(file.string()).scale_count() == 1);
+  const CommandResult again = run_command(batch + " --radius-fraction 0.3,0.2", f.dir / "batch");
+  REQUIRE(again.exit_code == kExitSuccess);
+
+  // eval: one report per scale, named by its radius fraction; --scale K one of them.
+  const std::string eval = rsym_binary() + " eval " + results.string() + common;
+  const CommandResult both = run_command(eval, f.dir / "eval");
+  INFO(both.out << both.err);
+  REQUIRE(both.exit_code == kExitSuccess);
+  CHECK(both.out.find("r0.3 mirror/egg: ") != std::string::npos);
+  CHECK(both.out.find("r0.2 mirror/egg: ") != std::string::npos);
+  const auto row = [](const fs::path& csv) { return read_csv(csv).at(0); };
+  const auto coarse = row(results / "eval" / "r0.3" / "report.csv"), fine = row(results / "eval" / "r0.2" / "report.csv");
+  CHECK(coarse.at("status") == "ok");
+  CHECK(fine.at("status") == "ok");
+  CHECK(std::stol(fine.at("samples")) > std::stol(coarse.at("samples")));
+  const CommandResult one = run_command(eval + " --scale 1 -o " + (f.dir / "scale1").string(), f.dir / "eval");
+  REQUIRE(one.exit_code == kExitSuccess);
+  auto alone = row(f.dir / "scale1" / "report.csv");
+  for (const auto& [column, value] : fine) {
+    INFO(column);
+    if (column.find("seconds") == std::string::npos) CHECK(alone.at(column) == value);  // times differ
+  }
+  const CommandResult missing = run_command(eval + " --scale 2", f.dir / "eval");
+  CHECK(missing.exit_code == kExitInvalidInput);
+  CHECK(missing.err.find("not scale 2") != std::string::npos);
+}
+
 TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine][eval][datasets]") {
   const std::string manifest_path = std::string(rsym_test::source_dir()) + "/datasets.txt";
   const DatasetManifest manifest = read_dataset_manifest(manifest_path);

@@ -178,7 +178,7 @@ bad-sample|v = f["samples/vertex"]; a = v[...]; a[0] = -7; v[...] = a|/samples/v
 huge|del f["mesh/vertices"]; f.create_dataset("mesh/vertices", shape=(1 << 36, 3), dtype="f8", chunks=(65536, 3))|dataset /mesh/vertices stores 0 of its 1048576 chunks
 short-pair-column|a = f["discrete/pairs/image"][:-1]; del f["discrete/pairs/image"]; f["discrete/pairs/image"] = a|/discrete/pairs/image has
 float-pair-map|n = len(f["discrete/pairs/map"]); del f["discrete/pairs/map"]; f["discrete/pairs/map"] = np.full(n, 1e9)|/discrete/pairs/map entry 0 is
-version-1|f.attrs["format_version"] = np.int64(1)|format_version 1 is not one this rsym reads (2)
+version-1|f.attrs["format_version"] = np.int64(1)|format_version 1 is not one this rsym reads (2, 3)
 CASES
   ;;
 *) fail "unknown part $part" ;;

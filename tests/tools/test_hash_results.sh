@@ -43,4 +43,34 @@ if "${hash[@]}" --compare "$work/one.h5" "$work/changed.h5" >"$work/compare.txt"
 fi
 grep -q "/slippage/eigenvalues: differs" "$work/compare.txt" ||
   { echo "test_hash_results: FAIL: the difference was not named"; cat "$work/compare.txt"; exit 1; }
-echo "test_hash_results: 1 and 2 threads identical on $shape; a changed value is found"
+
+# --scale K: scale 1 of a two-scale file (one run with its mesh a link to the root's) against
+# the run at that r alone, and the Python reader's view of the same scale.
+"$rsym" detect "$shape" -o "$work/scales.h5" --radius-fraction 0.3,0.2 --max-candidates 0 >"$work/log" 2>&1 ||
+  { echo "test_hash_results: FAIL: rsym detect at two scales"; cat "$work/log"; exit 1; }
+"$rsym" detect "$shape" -o "$work/r2.h5" --radius-fraction 0.2 --max-candidates 0 >"$work/log" 2>&1 ||
+  { echo "test_hash_results: FAIL: rsym detect at 0.2"; cat "$work/log"; exit 1; }
+"${hash[@]}" --scale 1 --compare "$work/scales.h5" "$work/r2.h5" >"$work/compare.txt" ||
+  { echo "test_hash_results: FAIL: scale 1 differs from the run at 0.2"; cat "$work/compare.txt"; exit 1; }
+grep -q " 0 differ" "$work/compare.txt" || { echo "test_hash_results: FAIL: $(cat "$work/compare.txt")"; exit 1; }
+"${hash[@]}" --scale 1 "$work/scales.h5" | grep -q " /mesh/vertices$" ||
+  { echo "test_hash_results: FAIL: scale 1 does not hash the linked /mesh"; exit 1; }
+if "${hash[@]}" --scale 0 --compare "$work/scales.h5" "$work/r2.h5" >/dev/null; then
+  echo "test_hash_results: FAIL: scale 0 (r = 0.3 R) compared equal to the run at 0.2"; exit 1
+fi
+/usr/bin/python3 - "$repo/tools" "$work/scales.h5" "$work/r2.h5" <<'PY' || exit 1
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import rsym_results
+assert rsym_results.scale_count(sys.argv[2]) == 2 and rsym_results.scale_count(sys.argv[3]) == 1
+with rsym_results.open(sys.argv[2], 1) as a, rsym_results.open(sys.argv[3]) as b:
+    assert np.array_equal(a.slippability, b.slippability) and np.array_equal(a.vertices, b.vertices)
+    assert np.array_equal(a.samples_input_vertex, b.samples_input_vertex)
+try:
+    rsym_results.open(sys.argv[2], 2)
+    sys.exit("test_hash_results: FAIL: rsym_results opened a scale the file does not have")
+except ValueError as e:
+    assert "not scale 2" in str(e), e
+PY
+echo "test_hash_results: 1 and 2 threads identical on $shape; a changed value is found; scale 1 of a two-scale file is the run at its r"
