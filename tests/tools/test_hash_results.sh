@@ -53,7 +53,8 @@ grep -q "/slippage/eigenvalues: differs" "$work/compare.txt" ||
 "${hash[@]}" --scale 1 --compare "$work/scales.h5" "$work/r2.h5" >"$work/compare.txt" ||
   { echo "test_hash_results: FAIL: scale 1 differs from the run at 0.2"; cat "$work/compare.txt"; exit 1; }
 grep -q " 0 differ" "$work/compare.txt" || { echo "test_hash_results: FAIL: $(cat "$work/compare.txt")"; exit 1; }
-"${hash[@]}" --scale 1 "$work/scales.h5" | grep -q " /mesh/vertices$" ||
+"${hash[@]}" --scale 1 "$work/scales.h5" >"$work/scale1.txt"
+grep -q " /mesh/vertices$" "$work/scale1.txt" ||
   { echo "test_hash_results: FAIL: scale 1 does not hash the linked /mesh"; exit 1; }
 if "${hash[@]}" --scale 0 --compare "$work/scales.h5" "$work/r2.h5" >/dev/null; then
   echo "test_hash_results: FAIL: scale 0 (r = 0.3 R) compared equal to the run at 0.2"; exit 1
