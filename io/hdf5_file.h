@@ -12,8 +12,9 @@
 //     when the file is missing, is not HDF5, or lacks the requested dataset or attribute.
 // Every message is one line naming the file and the object, e.g.
 //   "out.h5: dataset /geodesics/distance not found".
-// HDF5's own error-stack printing is switched off (process-wide) the first time any of these
-// classes is constructed; the reason HDF5 reports is appended in parentheses when useful.
+// HDF5's own error-stack printing is switched off in every thread that calls into this layer
+// (a per-thread setting of the thread-safe library); the reason HDF5 reports is appended in
+// parentheses when useful.
 //
 // Threading: NOT thread-safe. The Debian HDF5 library is the serial build without the
 // thread-safety lock, so at most one thread may be inside HDF5 at any time, in the whole

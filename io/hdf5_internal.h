@@ -27,7 +27,8 @@ constexpr unsigned kDeflateLevel = 1;
 
 using hdf5_detail::ElementType;
 
-// Opens the library and switches off HDF5's own error-stack printing (process-wide); runs once.
+// Opens the library once, and switches off HDF5's own error-stack printing once per calling
+// thread; every entry point of the layer calls it (cheap after the first time).
 void init_hdf5();
 
 // Innermost error on HDF5's default error stack, as " (HDF5: ...)", or "" if none. Clears it.

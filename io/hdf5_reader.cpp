@@ -219,6 +219,11 @@ std::int64_t Hdf5Reader::read_int_attribute(const std::string& object, const std
 
 void Hdf5Reader::set_base_group(const std::string& group) { base_ = normalize(group) == "/" ? "" : normalize(group); }
 
-std::string Hdf5Reader::resolve(const std::string& path) const { return resolve_in_base(base_, path); }
+// Every read names its object through here, so this is also where a thread's first read
+// switches HDF5's error printing off (init_hdf5).
+std::string Hdf5Reader::resolve(const std::string& path) const {
+  init_hdf5();
+  return resolve_in_base(base_, path);
+}
 
 }  // namespace rsym

@@ -56,6 +56,7 @@ struct AppendState {
   // Extends the dataset by `rows` and writes them.
   void write_rows(const void* data, std::size_t rows) {
     if (rows == 0) return;
+    init_hdf5();
     const int rank = cols == 1 ? 1 : 2;
     const hsize_t new_dims[2] = {static_cast<hsize_t>(written_rows + rows), static_cast<hsize_t>(cols)};
     if (H5Dset_extent(dset, new_dims) < 0) throw OutputException(where() + ": cannot extend" + hdf5_reason());
@@ -107,6 +108,7 @@ struct AppendState {
   // Flushes and closes the dataset; throws OutputException.
   void close() {
     if (dset < 0) return;
+    init_hdf5();
     std::string err;
     try {
       flush();
@@ -123,6 +125,7 @@ struct AppendState {
 
   // Closes without flushing (the file is being discarded).
   void discard() noexcept {
+    init_hdf5();
     if (dset >= 0) H5Dclose(dset);
     dset = -1;
     buffered_rows = 0;
@@ -246,6 +249,7 @@ bool Hdf5Writer::is_open() const { return state_ && state_->file >= 0; }
 
 void Hdf5Writer::close_quietly() noexcept {
   if (!state_ || state_->file < 0) return;
+  init_hdf5();
   for (auto& weak : state_->appendables) {
     if (auto a = weak.lock()) {
       if (mode_ == Mode::Edit)
@@ -263,6 +267,7 @@ void Hdf5Writer::close_quietly() noexcept {
 
 void Hdf5Writer::close() {
   if (!state_ || state_->file < 0) return;
+  init_hdf5();
   std::string err;
   for (auto& weak : state_->appendables) {
     if (auto a = weak.lock()) {
@@ -296,6 +301,7 @@ namespace {
 
 void require_open(const std::shared_ptr<hdf5_detail::FileState>& state, const std::string& path,
                   const std::string& what) {
+  init_hdf5();
   if (!state || state->file < 0)
     throw OutputException((state ? state->display : std::string("HDF5 file")) + ": " + what +
                           " written after the file was closed");

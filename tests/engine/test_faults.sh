@@ -56,6 +56,16 @@ disk-full)
   [ "$(wc -l <"$work/err" | tr -d ' ')" -le 2 ] || fail "more than the error line: $(cat "$work/err")"
   no_temporaries "$work/full"
   [ ! -e "$work/full/out.h5" ] || fail "out.h5 written"
+  # Full in the middle of the geodesic rows, which the writer streams from whichever worker
+  # thread is free: still one error line, no HDF5 diagnostics.
+  mkdir -p "$work/full2"
+  mount -t tmpfs -o size=2m tmpfs "$work/full2" 2>/dev/null || skip "cannot mount a second tmpfs"
+  run "$rsym" detect -q builtin:cube --max-candidates 0 -o "$work/full2/out.h5"
+  umount "$work/full2"
+  [ "$rc" = 4 ] || fail "detect filling the disk during the rows: exit $rc (want 4): $(cat "$work/err")"
+  grep -q "rsym: error: $work/full2/out.h5: dataset /geodesics/.*No space left on device" "$work/err" ||
+    fail "message: $(cat "$work/err")"
+  [ "$(wc -l <"$work/err" | tr -d ' ')" -le 2 ] || fail "more than the error line: $(head -c 600 "$work/err")"
   # Full from the start: even creating the file fails.
   dd if=/dev/zero of="$work/full/fill" bs=1k count=64 2>/dev/null
   run "$rsym" detect -q builtin:cube --max-candidates 0 -o "$work/full/out.h5"

@@ -138,10 +138,10 @@ TEST_CASE("smaller tolerances and larger r make fewer samples slippable", "[.ben
     INFO(mesh);
     std::array<double, 3> zero_at_scale{};
     const std::array<const char*, 3> scales = {"0.1", "0.2", "0.3"};
+    // One run of the three scales (each is the run at that r alone).
+    const fs::path results = detect_slippage(mesh, dir, "scales", "--radius-fraction 0.1,0.2,0.3");
     for (int k = 0; k < 3; ++k) {
-      const fs::path results =
-          detect_slippage(mesh, dir, "scale" + std::to_string(k), std::string("--radius-fraction ") + scales[k]);
-      const ResultFileReader file(results.string());
+      const ResultFileReader file(results.string(), k);
       const ResultSlippage& slippage = file.slippage();
       zero_at_scale[k] = fraction_of_class(slippage.slippability, 0);
       if (k == 0) {
