@@ -17,8 +17,8 @@ void init_hdf5() {
   }();
   (void)done;
   // We build our own one-line messages. The automatic printing of HDF5's error stack is a
-  // per-thread setting in Debian's (thread-safe) build, and the serial writer node runs on
-  // whichever worker thread is free, so each thread switches it off on its first call.
+  // per-thread setting in a thread-safe build (Debian's is one), and the serial writer node
+  // runs on whichever worker thread is free, so each thread switches it off on its first call.
   thread_local const bool quiet = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;

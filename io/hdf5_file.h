@@ -16,10 +16,11 @@
 // (a per-thread setting of the thread-safe library); the reason HDF5 reports is appended in
 // parentheses when useful.
 //
-// Threading: NOT thread-safe. The Debian HDF5 library is the serial build without the
-// thread-safety lock, so at most one thread may be inside HDF5 at any time, in the whole
-// process. In the flow graph, a single serial node (concurrency 1) owns the Hdf5Writer and
-// every AppendableDataset made from it; no other node may call into this layer while it runs.
+// Threading: NOT thread-safe. Debian's serial libhdf5 is built thread-safe (libhdf5.settings:
+// "Threadsafety: yes": one global lock, error stacks per thread), but these classes keep state
+// of their own without a lock, and the global lock would serialise concurrent I/O anyway. In
+// the flow graph, a single serial node (concurrency 1) owns the Hdf5Writer and every
+// AppendableDataset made from it; no other node may call into this layer while it runs.
 //
 // Paths: objects are named by absolute HDF5 paths ("/mesh/vertices"); a missing leading '/'
 // is added. "/" is the root group. Groups are created as needed. set_base_group(G) makes every
