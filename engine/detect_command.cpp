@@ -35,8 +35,8 @@ std::string scale_summary(const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
   const auto& mesh = shape.prepared.mesh;
   const std::size_t samples = shape.samples.sample_vertex.size();
-  if (shape.scale == 0) append(out, "rsym detect: %s -> %s\n", shape.job.input.c_str(), shape.job.output_path.c_str());
   const int scale = shape.scale;
+  if (scale == 0) append(out, "rsym detect: %s -> %s\n", shape.job.input.c_str(), shape.job.output_path.c_str());
   if (p.scales().size() > 1) {
     const std::string where = scale == 0 ? std::string(" at the file's root") : " in the group /scales/" + std::to_string(scale);
     append(out, "scale %d of %zu (radius fraction %g)%s\n", scale + 1, p.scales().size(), p.radius_fraction, where.c_str());

@@ -54,9 +54,7 @@ void add_radius_option(CLI::App& command, DetectParameters& parameters, const Fi
   CLI::Option* option = command.add_option_function<std::string>(
       field.flag,
       [&parameters, field](const std::string& text) {
-        const std::vector<double> values = parse_number_list(text, field.min, field.max);
-        parameters.radius_fraction = values.front();
-        parameters.radius_fractions = values.size() > 1 ? values : std::vector<double>{};
+        parameters.set_scales(parse_number_list(text, field.min, field.max));
       },
       std::string(field.help) + "; a comma-separated list (0.1,0.2,0.3) runs every scale into one file");
   option->check(CLI::Validator(
@@ -108,14 +106,11 @@ void apply_parameter_override(DetectParameters& parameters, const std::string& k
     if (!field.settable() || key != field.key) continue;
     const std::string assignment = key + "=" + value;
     if (field.real == &DetectParameters::radius_fraction) {  // one r, or a list of scales
-      std::vector<double> values;
       try {
-        values = parse_number_list(value, field.min, field.max);
+        parameters.set_scales(parse_number_list(value, field.min, field.max));
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(assignment + ": " + e.what());
       }
-      parameters.radius_fraction = values.front();
-      parameters.radius_fractions = values.size() > 1 ? values : std::vector<double>{};
       return;
     }
     const char* begin = value.c_str();

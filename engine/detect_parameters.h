@@ -91,6 +91,12 @@ struct DetectParameters {
   std::vector<double> scales() const {
     return radius_fractions.empty() ? std::vector<double>{radius_fraction} : radius_fractions;
   }
+  // Sets the scales (at least one): radius_fraction the first, radius_fractions all of them
+  // when there are several.
+  void set_scales(const std::vector<double>& fractions) {
+    radius_fraction = fractions.front();
+    radius_fractions = fractions.size() > 1 ? fractions : std::vector<double>{};
+  }
 
   double intrinsic_radius() const { return std::sqrt(target_area / 3.14159265358979323846); }
   double radius() const { return radius_fraction * intrinsic_radius(); }

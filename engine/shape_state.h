@@ -166,40 +166,26 @@ struct ShapeState {
   void begin_next_scale() {
     const std::vector<double> fractions = job.parameters.scales();
     job.parameters.radius_fraction = fractions.at(static_cast<std::size_t>(scale + 1));
-    samples = PoissonSamplingResult();
+    release_scale_arrays();
     samples_at_spacing = 0;
-    table = GeodesicTable();
-    solvers.reset();
     geodesics_started = {};
     num_blocks = 0;
     blocks_remaining = 0;
     rows_done = 0;
     table_entries = 0;
     blocks_written = 0;
-    slippage = SlippageResult();
-    slippability = std::vector<std::uint8_t>();
-    slippage_solvers.reset();
     slippage_started = {};
     num_slippage_blocks = 0;
     slippage_blocks_remaining = 0;
     non_slippable_samples = 0;
-    candidates = DiscreteCandidates();
     epsilon = sample_spacing = slippage_threshold = 0;
-    growers.reset();
-    coverage.reset();
-    seed_order = std::vector<int>();
     next_seed = 0;
-    wave = std::vector<WaveSlot>();
     wave_jobs_remaining = 0;
     waves_done = 0;
     seeds_grown = seeds_explained = seeds_over_cap = maps_redundant = 0;
     samples_grown = samples_grown_failed = symmetry_maps_regrown = 0;
-    symmetric_pairs = std::vector<SymmetricPair>();
-    kept_maps.clear();
     growing_started = {};
     maps_found = pairs_found = 0;
-    symmetry_maps = std::vector<SymmetryMapRecord>();
-    embedding = SymmetryFactoredEmbedding();
     progress.reset();
     scale_started_seconds = stage_seconds;
     ++scale;
@@ -212,6 +198,13 @@ struct ShapeState {
     input_mesh = TriangleMesh();
     prepared = PreparedMesh();
     halfedge.reset();
+    release_scale_arrays();
+  }
+
+
+ private:
+  // Frees the arrays of the scale in progress, from the samples to the embedding.
+  void release_scale_arrays() {
     samples = PoissonSamplingResult();
     table = GeodesicTable();
     solvers.reset();
@@ -229,7 +222,6 @@ struct ShapeState {
     embedding = SymmetryFactoredEmbedding();
   }
 
- private:
   mutable std::mutex mutex_;
   ShapeStatus status_ = ShapeStatus::kRunning;
   std::string error_;
