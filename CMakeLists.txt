@@ -48,6 +48,7 @@ find_package(CGAL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 if(RSYM_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
 endif()
@@ -61,11 +62,11 @@ add_library(rsym_kernels STATIC ${RSYM_KERNEL_SOURCES})
 target_include_directories(rsym_kernels PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rsym_kernels PUBLIC Eigen3::Eigen TBB::tbb Spectra::Spectra)
 
-# io/: mesh readers and writers, mesh preparation (the only CGAL translation units), HDF5,
-# PNG images (libpng).
+# io/: mesh readers and writers, mesh preparation (the only CGAL translation units), HDF5
+# (its chunks filtered with zlib in parallel), PNG images (libpng).
 file(GLOB RSYM_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.cpp)
 add_library(rsym_io STATIC ${RSYM_IO_SOURCES})
-target_link_libraries(rsym_io PUBLIC rsym_kernels PRIVATE CGAL::CGAL hdf5::hdf5 PNG::PNG)
+target_link_libraries(rsym_io PUBLIC rsym_kernels PRIVATE CGAL::CGAL hdf5::hdf5 PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(rsym_io PRIVATE CGAL_EIGEN3_ENABLED)
 
 # engine/: the flow graph, the command line and run orchestration.

@@ -12,7 +12,7 @@ FROM debian:bookworm AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build ccache pkg-config \
-      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev catch2 libpng-dev \
+      libeigen3-dev libspectra-dev libtbb-dev libcgal-dev libhdf5-dev libcli11-dev catch2 libpng-dev zlib1g-dev \
       hdf5-tools python3 python3-h5py python3-numpy \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -52,7 +52,7 @@ FROM debian:bookworm-slim AS runtime
 # plus tini as PID 1 so that Ctrl-C and `docker stop` reach rsym (exit code 130, no partial files).
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libtbb12 libhdf5-103-1 libgmp10 libpng16-16 tini \
+      libtbb12 libhdf5-103-1 libgmp10 libpng16-16 zlib1g tini \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 1000 rsym
 COPY --from=build /src/build/rsym /usr/local/bin/rsym

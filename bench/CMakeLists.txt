@@ -1,12 +1,12 @@
 # Benchmarks: plain executables that print a report (not CTest tests); run them from a
 # Release build on an otherwise idle machine.
 
-# bench_geodesic_tables: rsym's local geodesic table against CGAL's Heat method (speed) and
-# CGAL's exact geodesics (accuracy). The CGAL code lives in rsym_cgal_reference, which
+# bench_geodesic_tables: rsym's local geodesic table, and rsym detect's geodesic stage, against
+# CGAL's Heat method (speed) and CGAL's exact geodesics (accuracy). The CGAL code lives in rsym_cgal_reference, which
 # tests/CMakeLists.txt defines, so the bench exists only when the tests are configured.
 if(TARGET rsym_cgal_reference)
   add_executable(bench_geodesic_tables bench_geodesic_tables.cpp)
-  target_link_libraries(bench_geodesic_tables PRIVATE rsym_io rsym_cgal_reference TBB::tbb)
+  target_link_libraries(bench_geodesic_tables PRIVATE rsym_engine rsym_cgal_reference TBB::tbb)
   target_compile_definitions(bench_geodesic_tables PRIVATE
     RSYM_BENCH_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/../shared/datasets/watertight/Meshes/123.off")
 else()

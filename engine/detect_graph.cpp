@@ -2,9 +2,11 @@
 //
 //   job_source -> shape_limiter -> read_mesh -> prepare_mesh -> sample_vertices
 //     -> split_into_row_blocks --(row blocks)--> compute_geodesic_rows --(blocks)--> write_results
-//     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage       (after the last row block)
+//   write_results --(every row block in the file)--> split_into_disk_blocks
+//     -> split_into_disk_blocks --(disk blocks)--> analyse_slippage
 //   (under --max-samples the rows of every sample are computed, the kept samples' disks measured
-//   on them, and the table restricted to the kept samples is written with the first later message)
+//   on them, and the table restricted to the kept samples is written with the first later
+//   message: compute_geodesic_rows then hands the shape to split_into_disk_blocks itself)
 //     -> find_candidates -> plan_seed_wave --(seeds of one wave)--> grow_regions
 //          grow_regions --(wave grown)--> plan_seed_wave --(the wave's new maps)--> write_results
 //     -> assemble_symmetry_maps -> embed_symmetries -> finish_shape --(scale finished)--> write_results (after the last wave)
@@ -24,7 +26,9 @@
 //
 // I/O nodes (read_mesh, write_results) are serial: HDF5 is not thread-safe and parallel
 // reads only thrash the disk. Compute nodes are unlimited: the per-sample geodesic rows of
-// every shape in flight share the cores. Every body catches its shape's failure and marks
+// every shape in flight share the cores. The geodesic stage ends when its rows are in the file,
+// so it contains the writer's compression of them at every thread count (rows written while
+// other rows are computed). Every body catches its shape's failure and marks
 // the shape, so one bad mesh never cancels the graph (an escaping exception would).
 #include "engine/detect_graph.h"
 
@@ -99,7 +103,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   using SeedWavePlanner = flow::multifunction_node<ShapePtr, std::tuple<SeedJob, WriterMessage, ShapePtr>>;
   using SeedStage = flow::multifunction_node<SeedJob, std::tuple<ShapePtr>>;
   using FinishStage = flow::function_node<ShapePtr, WriterMessage>;
-  using ResultWriter = flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg, ShapePtr>>;
+  using ResultWriter =
+      flow::multifunction_node<WriterMessage, std::tuple<flow::continue_msg, ShapePtr, ShapePtr>>;  // closed, next scale, table written
 
   flow::graph graph;
 
@@ -142,6 +147,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         });
         shape->geodesics_started = Clock::now();
         shape->progress.samples = num_rows;
+        shape->block_seconds.assign(static_cast<std::size_t>(shape->table.num_blocks()), 0.0);
         emit_sample_blocks(shape, num_rows, shape->job.parameters.rows_per_block, shape->num_blocks,
                            shape->blocks_remaining, out);
       });
@@ -149,20 +155,31 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   RowBlockStage compute_geodesic_rows(
       graph, flow::unlimited, [&](const SampleBlock& job, RowBlockStage::output_ports_type& out) {
         ShapeState& shape = *job.shape;
+        const auto job_started = Clock::now();
         run_job(shape, kStageGeodesics, interrupted, [&] {
           compute_geodesic_block(shape.solvers->local(), shape.samples.sample_vertex,
                                  shape.samples.sample_of_vertex, job.block, shape.table);
           shape.rows_done += job.end - job.begin;
         });
+        shape.block_seconds[static_cast<std::size_t>(job.block)] = seconds_since(job_started);
         // Rows stream to the file as they are done, unless a sample cap keeps a subset: the file
         // then gets the restricted table, written whole with the first later message.
         if (shape.samples.kept.empty())
           std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicRows, job.block, nullptr});
         if (--shape.blocks_remaining == 0) {  // the shape's last block: tables complete
+          shape.profile[kStageGeodesics].add_wave(shape.block_seconds);
+          const auto link_started = Clock::now();
           run_job(shape, kStageGeodesics, interrupted, [&] { shape.table.link_reverse_directions(); });
-          shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
+          // A parallel loop over the blocks: recorded as a wave of equal jobs.
+          shape.profile[kStageGeodesics].add_wave(
+              std::vector<double>(shape.block_seconds.size(), seconds_since(link_started) / std::max<std::size_t>(1, shape.block_seconds.size())));
           shape.solvers.reset();
-          std::get<1>(out).try_put(job.shape);
+          if (shape.samples.kept.empty()) {
+            std::get<0>(out).try_put(WriterMessage{job.shape, WriterMessage::kGeodesicsComputed, -1, nullptr});
+          } else {
+            shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
+            std::get<1>(out).try_put(job.shape);
+          }
         }
       });
 
@@ -180,6 +197,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
               std::make_unique<tbb::enumerable_thread_specific<SlippageSolver>>(slippage);
         });
         shape->slippage_started = Clock::now();
+        shape->block_seconds.assign(static_cast<std::size_t>(
+            (num_samples + std::max(1, shape->job.parameters.rows_per_block) - 1) / std::max(1, shape->job.parameters.rows_per_block)), 0.0);
         emit_sample_blocks(shape, num_samples, shape->job.parameters.rows_per_block,
                            shape->num_slippage_blocks, shape->slippage_blocks_remaining, out);
       });
@@ -188,6 +207,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   DiskBlockStage analyse_slippage(
       graph, flow::unlimited, [&](const SampleBlock& job, DiskBlockStage::output_ports_type& out) {
         ShapeState& shape = *job.shape;
+        const auto job_started = Clock::now();
         run_job(shape, kStageSlippage, interrupted, [&] {
           if (shape.samples.kept.empty())
             analyse_slippage_samples(shape.slippage_solvers->local(), shape.table, job.begin, job.end,
@@ -197,9 +217,13 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
                                      job.end, shape.slippage);
           shape.progress.disks_done += job.end - job.begin;
         });
+        shape.block_seconds[static_cast<std::size_t>(job.block)] = seconds_since(job_started);
         if (--shape.slippage_blocks_remaining == 0) {  // the shape's last disk block
+          shape.profile[kStageSlippage].add_wave(shape.block_seconds);
           if (!shape.failed()) {
+            const auto classify_started = Clock::now();
             run_stage(shape, kStageSlippage, interrupted, [&] { classify_slippage_stage(shape); });
+            shape.profile[kStageSlippage].serial_seconds += seconds_since(classify_started);
           }
           shape.slippage_solvers.reset();
           shape.stage_seconds[kStageSlippage] += seconds_since(shape.slippage_started);
@@ -219,11 +243,15 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   SeedWavePlanner plan_seed_wave(
       graph, flow::unlimited, [&](ShapePtr shape, SeedWavePlanner::output_ports_type& out) {
         ShapeState& state = *shape;
+        const auto planning_started = Clock::now();
         if (state.growing_started == Clock::time_point()) {
           state.growing_started = Clock::now();
           if (!state.failed()) state.current_stage = kStageRegionGrowing;
         }
         if (!state.wave.empty()) {
+          std::vector<double> seconds;
+          for (const ShapeState::WaveSlot& slot : state.wave) seconds.push_back(slot.seconds);
+          state.profile[kStageRegionGrowing].add_wave(seconds);
           run_job(state, kStageRegionGrowing, nullptr, [&] {
             auto kept = keep_new_maps(state);
             state.progress.maps_kept += static_cast<long long>(kept->size());
@@ -234,6 +262,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
           if (state.coverage) choose_next_wave(state);
           state.progress.seeds_explained = state.seeds_explained;
         });
+        state.profile[kStageRegionGrowing].serial_seconds += seconds_since(planning_started);
         if (state.failed() || state.wave.empty()) {
           state.progress.pairs = static_cast<long long>(state.symmetric_pairs.size());
           state.wave.clear();
@@ -250,6 +279,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   // Each seed is an independent job: grow its region (Eq. 2) and list its (epsilon, r)-pairs.
   SeedStage grow_regions(graph, flow::unlimited, [&](const SeedJob& job, SeedStage::output_ports_type& out) {
     ShapeState& shape = *job.shape;
+    const auto job_started = Clock::now();
     run_job(shape, kStageRegionGrowing, interrupted, [&] {
       RegionGrowingSolver& solver = shape.growers->local();
       ShapeState::WaveSlot& slot = shape.wave[job.slot];
@@ -258,6 +288,7 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
       ++shape.progress.seeds_grown;
       shape.progress.samples_grown += static_cast<long long>(slot.grown.region.size());
     });
+    shape.wave[job.slot].seconds = seconds_since(job_started);
     if (--shape.wave_jobs_remaining == 0) std::get<0>(out).try_put(job.shape);  // the wave is grown
   });
 
@@ -281,6 +312,12 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
       graph, flow::serial, [&](const WriterMessage& message, ResultWriter::output_ports_type& out) {
         const ResultStreams::Written written = result_streams.write(message);
         if (written == ResultStreams::Written::kNothingClosed) return;
+        if (written == ResultStreams::Written::kTableClosed) {
+          ShapeState& shape = *message.shape;
+          shape.stage_seconds[kStageGeodesics] += seconds_since(shape.geodesics_started);
+          std::get<2>(out).try_put(message.shape);
+          return;
+        }
         if (options.on_scale_written && !message.shape->failed()) options.on_scale_written(*message.shape);
         if (written == ResultStreams::Written::kScaleClosed) {
           std::get<1>(out).try_put(message.shape);
@@ -309,7 +346,8 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
   flow::make_edge(flow::output_port<0>(split_into_row_blocks), compute_geodesic_rows);
   flow::make_edge(flow::output_port<1>(split_into_row_blocks), split_into_disk_blocks);
   flow::make_edge(flow::output_port<0>(compute_geodesic_rows), write_results);
-  flow::make_edge(flow::output_port<1>(compute_geodesic_rows), split_into_disk_blocks);
+  flow::make_edge(flow::output_port<1>(compute_geodesic_rows), split_into_disk_blocks);  // under --max-samples
+  flow::make_edge(flow::output_port<2>(write_results), split_into_disk_blocks);
   flow::make_edge(flow::output_port<0>(split_into_disk_blocks), analyse_slippage);
   flow::make_edge(flow::output_port<1>(split_into_disk_blocks), find_candidates);
   flow::make_edge(flow::output_port<0>(analyse_slippage), find_candidates);

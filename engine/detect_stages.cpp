@@ -338,11 +338,15 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
       if (!explained(*kept[static_cast<std::size_t>(m)])) wave.push_back(m);
     }
     std::vector<GrownRegion> grown(wave.size());
+    std::vector<double> seconds(wave.size(), 0.0);
     tbb::parallel_for(std::size_t(0), wave.size(), [&](std::size_t k) {
+      const auto started = DetectClock::now();
       grown[k] = solvers.local().grow(kept[static_cast<std::size_t>(wave[k])]->seed);
       ++shape.progress.regrowths_done;
       shape.progress.regrown_samples += static_cast<long long>(grown[k].region.size());
+      seconds[k] = seconds_since(started);
     });
+    shape.profile[kStageSymmetryMaps].add_wave(seconds);
     for (std::size_t k = 0; k < wave.size(); ++k) {
       std::vector<int> image(static_cast<std::size_t>(shape.table.num_rows()), -1);
       for (std::size_t i = 0; i < grown[k].region.size(); ++i)

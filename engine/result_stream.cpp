@@ -105,7 +105,19 @@ void write_timing(ResultFileWriter& file, const ShapeState& shape, double curren
   for (int stage = 0; stage < kNumStages; ++stage)
     seconds.emplace_back(stage_name(stage), shape.stage_seconds[stage] - shape.scale_started_seconds[stage] +
                                                 (stage == kStageWrite ? current_write_seconds : 0.0));
-  file.write_timing(seconds);
+  std::vector<std::pair<std::string, std::int64_t>> counts;
+  for (int stage = 0; stage < kNumStages; ++stage) {
+    const StageProfile& profile = shape.profile[stage];
+    if (profile.waves == 0) continue;
+    const std::string name = stage_name(stage);
+    seconds.emplace_back(name + "_task", profile.task_seconds);
+    seconds.emplace_back(name + "_critical", profile.critical_seconds);
+    seconds.emplace_back(name + "_serial", profile.serial_seconds);
+    seconds.emplace_back(name + "_beside", profile.beside_seconds);
+    counts.emplace_back(name + "_waves", profile.waves);
+    counts.emplace_back(name + "_tasks", profile.tasks);
+  }
+  file.write_timing(seconds, counts);
 }
 
 }  // namespace
@@ -116,6 +128,10 @@ ResultStreams::Written ResultStreams::write(const WriterMessage& message) {
   OpenFile& slot = open_[&shape];
   const auto start = DetectClock::now();
   const bool finishing = message.kind == WriterMessage::kShapeFinished;
+  // Rows are written inside the geodesic stage, which ends once they are in the file; the
+  // write stage is the writer's time for everything after the table.
+  const bool table_message =
+      message.kind == WriterMessage::kGeodesicRows || message.kind == WriterMessage::kGeodesicsComputed;
   if (finishing) shape.current_stage = kStageWrite;
   if (!shape.failed()) {
     try {
@@ -135,7 +151,7 @@ ResultStreams::Written ResultStreams::write(const WriterMessage& message) {
         shape.blocks_written.store(slot.rows.next, std::memory_order_release);
       }
       shape.table_entries = file.geodesic_entries();
-      if (message.kind != WriterMessage::kGeodesicRows && !slot.discrete_started) {
+      if (!table_message && !slot.discrete_started) {
         file.end_geodesics();
         write_slippage(file, shape);
         write_candidates(file, shape);
@@ -159,7 +175,11 @@ ResultStreams::Written ResultStreams::write(const WriterMessage& message) {
       shape.fail(ShapeStatus::kOutputFailed, shape.job.output_path + ": " + e.what());
     }
   }
-  shape.stage_seconds[kStageWrite] += seconds_since(start);
+  if (table_message)
+    shape.profile[kStageGeodesics].beside_seconds += seconds_since(start);
+  else
+    shape.stage_seconds[kStageWrite] += seconds_since(start);
+  if (message.kind == WriterMessage::kGeodesicsComputed) return Written::kTableClosed;
   if (!finishing) return Written::kNothingClosed;
   if (!shape.failed() && !shape.last_scale()) {  // the file stays open for the next scale
     slot.rows = BlockOrder();

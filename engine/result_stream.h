@@ -14,10 +14,11 @@
 
 namespace rsym {
 
-// To the writer: a block of geodesic rows or the new maps of a wave are ready, or the shape
-// is finished.
+// To the writer: a block of geodesic rows is ready, every block is (the writer then writes the
+// rest and hands the shape on to the slippage stage), the new maps of a wave are ready, or the
+// shape is finished.
 struct WriterMessage {
-  enum Kind { kGeodesicRows, kGrownMaps, kShapeFinished };
+  enum Kind { kGeodesicRows, kGeodesicsComputed, kGrownMaps, kShapeFinished };
   ShapePtr shape;
   Kind kind = kShapeFinished;
   int block = -1;  // row block, or wave
@@ -26,9 +27,10 @@ struct WriterMessage {
 
 class ResultStreams {
  public:
-  // What a message closed: nothing yet, the scale in progress of a several-scale shape (the
-  // file stays open for the next one), or the shape (its file committed or abandoned).
-  enum class Written { kNothingClosed, kScaleClosed, kShapeClosed };
+  // What a message closed: nothing yet, the geodesic table (every row block is in the file, or
+  // the shape has failed: either way it goes on), the scale in progress of a several-scale
+  // shape (the file stays open for the next one), or the shape (its file committed or abandoned).
+  enum class Written { kNothingClosed, kTableClosed, kScaleClosed, kShapeClosed };
   // Writes what the message makes writable; with kShapeFinished also the rest of the shape's
   // scale in progress, then, after its last scale, commits its file, or abandons it (removes the
   // temporary) when the shape has failed. A write failure marks the shape failed. Messages for

@@ -4,6 +4,7 @@
 // concurrently (the row blocks of the geodesic stage fill disjoint blocks of the table).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -48,6 +49,30 @@ inline const char* stage_name(int stage) {
                                 "candidates", "region_growing", "symmetry_maps", "embedding", "write"};
   return names[stage];
 }
+
+// The parallel structure of one stage of one shape, for the scaling model (docs/SCALING.md):
+// its jobs ran in `waves` (jobs of a wave run in parallel, a wave starts when the last finished);
+// task_seconds sums the jobs' times, critical_seconds the longest job of each wave, and
+// serial_seconds is the stage's time on one thread between waves (planning, merging), and
+// beside_seconds serial work that runs beside the waves (the writer compressing the geodesic
+// rows). With p threads the stage takes at least
+// max(serial + max(critical, task / p), beside).
+struct StageProfile {
+  long long waves = 0, tasks = 0;
+  double task_seconds = 0, critical_seconds = 0, serial_seconds = 0, beside_seconds = 0;
+  // One wave whose jobs took `seconds` each.
+  void add_wave(const std::vector<double>& seconds) {
+    if (seconds.empty()) return;
+    ++waves;
+    tasks += static_cast<long long>(seconds.size());
+    double longest = 0;
+    for (double t : seconds) {
+      task_seconds += t;
+      longest = std::max(longest, t);
+    }
+    critical_seconds += longest;
+  }
+};
 
 // A grown map that found (epsilon, r)-symmetric pairs (a row of /discrete/maps).
 struct GrownMap {
@@ -105,6 +130,7 @@ struct ShapeState {
   struct WaveSlot {
     GrownRegion grown;  // grown.seed is set when the wave is planned, the rest by grow_regions
     std::vector<SymmetricSamplePair> pairs;
+    double seconds = 0;  // the job's time
   };
   std::vector<WaveSlot> wave;  // the wave in flight; slot i is written only by its job
   std::atomic<int> wave_jobs_remaining{0};
@@ -129,6 +155,11 @@ struct ShapeState {
   std::array<double, kNumStages> scale_started_seconds{};  // stage_seconds when the scale began
 
   std::array<double, kNumStages> stage_seconds{};  // wall time of each stage for this shape (every scale)
+  // The scale in progress: the parallel structure of the stages that run in waves of jobs
+  // (geodesics, slippage, region growing, the symmetry maps' regrowth), and the job times of
+  // the block stages (slot b written only by block b's job).
+  std::array<StageProfile, kNumStages> profile{};
+  std::vector<double> block_seconds;
   std::atomic<int> current_stage{-1};  // the stage last entered (-1: not started), for progress
   ShapeProgressCounters progress;      // the other live counts the progress line shows
   std::vector<std::string> warnings;
@@ -187,6 +218,8 @@ struct ShapeState {
     growing_started = {};
     maps_found = pairs_found = 0;
     progress.reset();
+    profile = {};
+    block_seconds.clear();
     scale_started_seconds = stage_seconds;
     ++scale;
   }

@@ -175,11 +175,15 @@ class Hdf5Writer {
   template <class T>
   void write_dataset(const std::string& path, const std::vector<T>& data, std::size_t cols = 1);
 
+  // Whether a dataset's chunks go through shuffle + deflate (level 1), or are stored as they are
+  // (for data that deflate hardly shrinks, such as unit vectors in float).
+  enum class Compression { Deflate, None };
   // A growable dataset of 0 x cols values (1-D if cols == 1), maximum rows unlimited, chunks of
-  // chunk_rows rows (at least 1), shuffle + deflate level 1.
+  // chunk_rows rows (at least 1).
   template <class T>
   AppendableDataset<T> create_appendable(const std::string& path, std::size_t cols = 1,
-                                         std::size_t chunk_rows = 65536);
+                                         std::size_t chunk_rows = 65536,
+                                         Compression compression = Compression::Deflate);
 
   bool has(const std::string& path) const;  // a group or dataset exists at path
   void remove(const std::string& path);     // unlinks a group or dataset; no-op if absent
@@ -201,7 +205,8 @@ class Hdf5Writer {
                          std::size_t rows, std::size_t cols);
   hdf5_detail::AppendableBase create_appendable_raw(const std::string& path,
                                                     hdf5_detail::ElementType type,
-                                                    std::size_t cols, std::size_t chunk_rows);
+                                                    std::size_t cols, std::size_t chunk_rows,
+                                                    Compression compression);
   void close_quietly() noexcept;
   void check_values(const std::string& path, std::size_t n_values, std::size_t cols) const;
 
@@ -272,9 +277,9 @@ void Hdf5Writer::write_dataset(const std::string& path, const std::vector<T>& da
 
 template <class T>
 AppendableDataset<T> Hdf5Writer::create_appendable(const std::string& path, std::size_t cols,
-                                                   std::size_t chunk_rows) {
+                                                   std::size_t chunk_rows, Compression compression) {
   return AppendableDataset<T>(
-      create_appendable_raw(path, hdf5_detail::ElementTypeOf<T>::value, cols, chunk_rows));
+      create_appendable_raw(path, hdf5_detail::ElementTypeOf<T>::value, cols, chunk_rows, compression));
 }
 
 }  // namespace rsym

@@ -13,6 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
 #include "io/hdf5_internal.h"
 #include "io/input_file.h"
 #include "io/output_file.h"
@@ -25,6 +28,33 @@ using namespace hdf5_internal;
 // ---- FileState, AppendState, AppendableBase -------------------------------------------------
 
 namespace hdf5_detail {
+
+// One chunk through the dataset's filter pipeline (shuffle, then deflate at kDeflateLevel; see
+// dataset_create_plist), as H5Dwrite_chunk takes it. `filter_mask` marks deflate as skipped
+// when it does not shrink the chunk, as HDF5 does for an optional filter.
+struct FilteredChunk {
+  std::vector<unsigned char> bytes;
+  std::uint32_t filter_mask = 0;
+};
+
+FilteredChunk filter_chunk(const unsigned char* data, std::size_t nbytes, std::size_t element_bytes) {
+  std::vector<unsigned char> shuffled(nbytes);
+  const std::size_t n = nbytes / element_bytes;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < element_bytes; ++j) shuffled[j * n + i] = data[i * element_bytes + j];
+  std::copy(data + n * element_bytes, data + nbytes, shuffled.begin() + static_cast<std::ptrdiff_t>(n * element_bytes));
+  FilteredChunk chunk;
+  uLongf size = compressBound(static_cast<uLong>(nbytes));
+  chunk.bytes.resize(size);
+  if (compress2(chunk.bytes.data(), &size, shuffled.data(), static_cast<uLong>(nbytes), static_cast<int>(kDeflateLevel)) == Z_OK &&
+      size < nbytes) {
+    chunk.bytes.resize(size);
+  } else {
+    chunk.bytes = std::move(shuffled);
+    chunk.filter_mask = 1u << 1;  // the second filter, deflate, not applied
+  }
+  return chunk;
+}
 
 struct FileState {
   hid_t file = -1;
@@ -43,6 +73,7 @@ struct AppendState {
   std::size_t written_rows = 0;
   std::size_t buffered_rows = 0;
   std::vector<unsigned char> buffer;
+  bool filtered = true;  // shuffle + deflate (dataset_create_plist), or chunks stored as they are
 
   std::size_t row_bytes() const { return cols * element_size(type); }
   std::string where() const { return (file ? file->display : std::string()) + ": dataset " + path; }
@@ -53,13 +84,36 @@ struct AppendState {
     if (dset < 0) throw OutputException(where() + ": written after the dataset was closed");
   }
 
-  // Extends the dataset by `rows` and writes them.
+  // Extends the dataset by `rows` and writes them. Whole chunks (rows starting on a chunk
+  // boundary) of a filtered dataset are filtered in parallel, then written one after another with
+  // H5Dwrite_chunk; only the HDF5 calls are serial. The rest (a partial last chunk, an unfiltered
+  // dataset) goes through H5Dwrite.
   void write_rows(const void* data, std::size_t rows) {
     if (rows == 0) return;
     init_hdf5();
     const int rank = cols == 1 ? 1 : 2;
     const hsize_t new_dims[2] = {static_cast<hsize_t>(written_rows + rows), static_cast<hsize_t>(cols)};
     if (H5Dset_extent(dset, new_dims) < 0) throw OutputException(where() + ": cannot extend" + hdf5_reason());
+    const std::size_t whole_chunks = filtered && written_rows % chunk_rows == 0 ? rows / chunk_rows : 0;
+    if (whole_chunks > 0) {
+      const auto* bytes = static_cast<const unsigned char*>(data);
+      const std::size_t chunk_bytes = chunk_rows * row_bytes();
+      std::vector<FilteredChunk> filtered(whole_chunks);
+      tbb::parallel_for(std::size_t(0), whole_chunks, [&](std::size_t c) {
+        filtered[c] = filter_chunk(bytes + c * chunk_bytes, chunk_bytes, element_size(type));
+      });
+      for (std::size_t c = 0; c < whole_chunks; ++c) {
+        const hsize_t offset[2] = {static_cast<hsize_t>(written_rows), 0};
+        if (H5Dwrite_chunk(dset, H5P_DEFAULT, filtered[c].filter_mask, offset, filtered[c].bytes.size(),
+                           filtered[c].bytes.data()) < 0)
+          throw OutputException(where() + ": cannot write rows " + std::to_string(written_rows) + ".." +
+                                std::to_string(written_rows + chunk_rows - 1) + hdf5_reason());
+        written_rows += chunk_rows;
+      }
+      data = bytes + whole_chunks * chunk_bytes;
+      rows -= whole_chunks * chunk_rows;
+      if (rows == 0) return;
+    }
     Handle fspace(H5Dget_space(dset), H5Sclose);
     const hsize_t start[2] = {static_cast<hsize_t>(written_rows), 0};
     const hsize_t count[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
@@ -318,11 +372,12 @@ void prepare_replace(hid_t file, const std::string& display, const std::string& 
 }
 
 // Creates dataset p of `type` (rank 1 or 2; dims, maxdims and chunk hold `rank` values),
-// chunked with shuffle + deflate. `where` names the dataset in messages.
+// chunked, with shuffle + deflate unless `filtered` is false. `where` names the dataset in messages.
 Handle create_dataset(hid_t file, const std::string& where, const std::string& p, ElementType type, int rank,
-                      const hsize_t* dims, const hsize_t* maxdims, const hsize_t* chunk) {
+                      const hsize_t* dims, const hsize_t* maxdims, const hsize_t* chunk, bool filtered = true) {
   Handle space(H5Screate_simple(rank, dims, maxdims), H5Sclose);
-  Handle dcpl = dataset_create_plist(rank, chunk);
+  Handle dcpl = filtered ? dataset_create_plist(rank, chunk) : Handle(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!filtered && dcpl.valid() && H5Pset_chunk(dcpl.get(), rank, chunk) < 0) dcpl = Handle();
   Handle lcpl = link_create_plist();
   if (!space.valid() || !dcpl.valid() || !lcpl.valid())
     throw OutputException(where + ": cannot set up the dataset" + hdf5_reason());
@@ -360,7 +415,8 @@ void Hdf5Writer::write_dataset_raw(const std::string& path, ElementType type, co
 }
 
 hdf5_detail::AppendableBase Hdf5Writer::create_appendable_raw(const std::string& path, ElementType type,
-                                                              std::size_t cols, std::size_t chunk_rows) {
+                                                              std::size_t cols, std::size_t chunk_rows,
+                                                              Compression compression) {
   const std::string p = resolve(path);
   require_open(state_, p, "dataset " + p);
   const std::string where = path_ + ": dataset " + p;
@@ -374,9 +430,11 @@ hdf5_detail::AppendableBase Hdf5Writer::create_appendable_raw(const std::string&
   const hsize_t dims[2] = {0, static_cast<hsize_t>(cols)};
   const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(cols)};
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(cols)};
-  const hid_t dset = create_dataset(file, where, p, type, rank, dims, maxdims, chunk).release();
+  const bool filtered = compression == Compression::Deflate;
+  const hid_t dset = create_dataset(file, where, p, type, rank, dims, maxdims, chunk, filtered).release();
 
   auto st = std::make_shared<hdf5_detail::AppendState>();
+  st->filtered = filtered;
   st->file = state_;
   st->dset = dset;
   st->type = type;

@@ -147,7 +147,10 @@ void ResultFileWriter::begin_geodesics(double max_distance) {
   file_->write_attribute(schema::geodesics::kGroup, schema::geodesics::kMaxDistance, max_distance);
   streams_.reset(new Streams{file_->create_appendable<std::int32_t>(schema::geodesics::kNeighbor),
                              file_->create_appendable<float>(schema::geodesics::kDistance),
-                             file_->create_appendable<float>(schema::geodesics::kDirection, 2)});
+                             // Unit vectors in float: deflate saves under a fifth of them at
+                             // most of the writer's time for the table.
+                             file_->create_appendable<float>(schema::geodesics::kDirection, 2, 65536,
+                                                             Hdf5Writer::Compression::None)});
 }
 
 void ResultFileWriter::append_geodesic_block(const GeodesicTable& table, int block) {
@@ -279,9 +282,11 @@ void ResultFileWriter::write_embedding(const Eigen::MatrixXd& coordinates, const
   write_embedding_group(*file_, coordinates, eigenvalues, sigma);
 }
 
-void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds) {
+void ResultFileWriter::write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds,
+                                    const std::vector<std::pair<std::string, std::int64_t>>& counts) {
   for (const auto& [stage, seconds] : stage_seconds)
     file_->write_attribute(schema::timing::kGroup, stage + schema::timing::kSecondsSuffix, seconds);
+  for (const auto& [name, count] : counts) file_->write_attribute(schema::timing::kGroup, name, count);
 }
 
 void ResultFileWriter::commit() {

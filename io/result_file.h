@@ -170,8 +170,10 @@ class ResultFileWriter {
   // The /sfe group (Section 4.2): S x K coordinates, K eigenvalues.
   void write_embedding(const Eigen::MatrixXd& coordinates, const Eigen::VectorXd& eigenvalues, double sigma);
 
-  // The /timing group: one float64 attribute `<stage>_seconds` per (stage, wall seconds).
-  void write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds);
+  // The /timing group: one float64 attribute `<name>_seconds` per (name, seconds), one int64
+  // attribute `<name>` per (name, count).
+  void write_timing(const std::vector<std::pair<std::string, double>>& stage_seconds,
+                    const std::vector<std::pair<std::string, std::int64_t>>& counts = {});
 
   // Closes and renames the temporary to PATH.
   void commit();

@@ -92,7 +92,19 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
 }
 
 void GeodesicTable::link_reverse_directions() {
+  // Rows list their neighbours in increasing id, and a block's rows i come in increasing id, so
+  // the entries of i in a row k are met in increasing position: one cursor per row k, started by
+  // a binary search the first time the block meets k, replaces a binary search per entry.
+  struct Cursors {
+    std::vector<int> position, stamp;  // per row k: next entry to look at, block that set it
+  };
+  tbb::enumerable_thread_specific<Cursors> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, num_blocks(), 1), [&](const tbb::blocked_range<int>& range) {
+    Cursors& cursors = scratch.local();
+    if (cursors.stamp.size() != static_cast<std::size_t>(num_rows())) {
+      cursors.position.assign(num_rows(), 0);
+      cursors.stamp.assign(num_rows(), -1);
+    }
     for (int block = range.begin(); block < range.end(); ++block) {
       Block& b = blocks_[block];
       b.reverse_direction.assign(2 * b.neighbor.size(), 0.0f);
@@ -103,10 +115,17 @@ void GeodesicTable::link_reverse_directions() {
           const int k = view.neighbor[j];
           if (k < 0 || k >= num_rows()) continue;  // a row built by hand may list foreign ids
           const Row& back_row = rows_[k];
-          const int back = back_row.find(i);
-          if (back < 0) continue;
-          b.reverse_direction[2 * (start + j)] = back_row.direction[2 * back];
-          b.reverse_direction[2 * (start + j) + 1] = back_row.direction[2 * back + 1];
+          int& at = cursors.position[k];
+          if (cursors.stamp[k] != block) {
+            cursors.stamp[k] = block;
+            at = static_cast<int>(std::lower_bound(back_row.neighbor.begin(), back_row.neighbor.end(), i) -
+                                  back_row.neighbor.begin());
+          }
+          const int size = static_cast<int>(back_row.size());
+          while (at < size && back_row.neighbor[at] < i) ++at;
+          if (at == size || back_row.neighbor[at] != i) continue;
+          b.reverse_direction[2 * (start + j)] = back_row.direction[2 * at];
+          b.reverse_direction[2 * (start + j) + 1] = back_row.direction[2 * at + 1];
         }
         start += view.size();
       }

@@ -21,41 +21,85 @@
 namespace rsym {
 namespace {
 
+// std::allocator that leaves new elements uninitialized: the arrays below are written in full
+// right after they are sized, and zeroing hundreds of MB first would be a serial pass.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 // Compressed rows of (column, value) with sorted columns.
 struct CompressedRows {
   std::vector<std::int64_t> offsets;  // n + 1
-  std::vector<std::int32_t> column;
-  std::vector<float> value;
+  std::vector<std::int32_t, UninitializedAllocator<std::int32_t>> column;
+  std::vector<float, UninitializedAllocator<float>> value;
 };
 
-// Builds compressed rows in two parallel passes (count, then fill) from a per-row generator
-// `emit(row, scratch, sink, counting)` that calls sink(column, value) in increasing column
-// order (when `counting`, only the number of calls matters).
-// Every row is produced independently, so the result does not depend on the thread count.
+// Builds compressed rows from a per-row generator `emit(row, scratch, sink)` that calls
+// sink(column, value) in increasing column order. Rows are made in parallel, in fixed runs of
+// kRowsPerRun rows: each run is emitted into its thread's reused buffers (no allocation while
+// rows grow), kept in one exact-size allocation, then copied into place in parallel and freed,
+// so the rows are held about once, not twice. Every row is produced independently, so the result
+// does not depend on the thread count.
 template <typename Scratch, typename Emit>
 CompressedRows build_rows(int n, tbb::enumerable_thread_specific<Scratch>& scratch, Emit emit) {
+  constexpr int kRowsPerRun = 64;
+  struct Run {
+    std::vector<std::int32_t> column;
+    std::vector<float> value;
+  };
+  struct Buffers {
+    std::vector<std::int32_t> column;
+    std::vector<float> value;
+  };
+  const int num_runs = (n + kRowsPerRun - 1) / kRowsPerRun;
+  std::vector<Run> runs(static_cast<std::size_t>(num_runs));
+  tbb::enumerable_thread_specific<Buffers> buffers;
   CompressedRows out;
   out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& range) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, num_runs, 1), [&](const tbb::blocked_range<int>& range) {
     Scratch& s = scratch.local();
-    for (int i = range.begin(); i != range.end(); ++i) {
-      std::int64_t count = 0;
-      emit(i, s, [&count](std::int32_t, float) { ++count; }, true);
-      out.offsets[i + 1] = count;
+    Buffers& b = buffers.local();
+    for (int r = range.begin(); r != range.end(); ++r) {
+      b.column.clear();
+      b.value.clear();
+      for (int i = r * kRowsPerRun; i < std::min(n, (r + 1) * kRowsPerRun); ++i) {
+        const std::size_t before = b.column.size();
+        emit(i, s, [&b](std::int32_t c, float v) {
+          b.column.push_back(c);
+          b.value.push_back(v);
+        });
+        out.offsets[i + 1] = static_cast<std::int64_t>(b.column.size() - before);
+      }
+      Run& run = runs[static_cast<std::size_t>(r)];
+      run.column.assign(b.column.begin(), b.column.end());
+      run.value.assign(b.value.begin(), b.value.end());
     }
   });
   for (int i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.column.resize(out.offsets[n]);
   out.value.resize(out.offsets[n]);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& range) {
-    Scratch& s = scratch.local();
-    for (int i = range.begin(); i != range.end(); ++i) {
-      std::int64_t p = out.offsets[i];
-      emit(i, s, [&](std::int32_t c, float v) {
-        out.column[p] = c;
-        out.value[p] = v;
-        ++p;
-      }, false);
+  tbb::parallel_for(tbb::blocked_range<int>(0, num_runs, 1), [&](const tbb::blocked_range<int>& range) {
+    for (int r = range.begin(); r != range.end(); ++r) {
+      Run& run = runs[static_cast<std::size_t>(r)];
+      const std::int64_t at = out.offsets[r * kRowsPerRun];
+      std::copy(run.column.begin(), run.column.end(), out.column.begin() + at);
+      std::copy(run.value.begin(), run.value.end(), out.value.begin() + at);
+      run = Run();
     }
   });
   return out;
@@ -174,7 +218,7 @@ SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
   //    in both rows only (so the pattern and the values are exactly symmetric).
   struct NoScratch {};
   tbb::enumerable_thread_specific<NoScratch> no_scratch;
-  CompressedRows table = build_rows(n, no_scratch, [&](int i, NoScratch&, auto&& sink, bool) {
+  CompressedRows table = build_rows(n, no_scratch, [&](int i, NoScratch&, auto&& sink) {
     const GeodesicTable::Row& row = geodesics.row(i);
     for (std::size_t q = 0; q < row.size(); ++q) {
       const int k = row.neighbor[q];
@@ -195,7 +239,7 @@ SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
     s.best.assign(n, std::numeric_limits<float>::infinity());
     return s;
   });
-  auto dissimilarity_row = [&](int i, RowScratch& s, auto&& sink, bool counting) {
+  auto dissimilarity_row = [&](int i, RowScratch& s, auto&& sink) {
     auto offer = [&s](std::int32_t j, float d) {
       float& b = s.best[j];
       if (b == std::numeric_limits<float>::infinity()) s.touched.push_back(j);
@@ -214,15 +258,11 @@ SymmetryFactoredEmbedding compute_symmetry_factored_embedding(
       for (const std::int32_t* j = preimages.begin(ip); j != preimages.end(ip); ++j)
         offer(*j, table.value[p]);
     }
-    if (!counting) std::sort(s.touched.begin(), s.touched.end());
+    std::sort(s.touched.begin(), s.touched.end());
     for (std::int32_t j : s.touched) {
       const float d = s.best[j];
       s.best[j] = std::numeric_limits<float>::infinity();
       if (d <= cutoff) {
-        if (counting) {
-          sink(j, 0.0f);
-          continue;
-        }
         const double z = d / width;
         sink(j, static_cast<float>(std::exp(-z * z)));
       }

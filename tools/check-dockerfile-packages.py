@@ -37,6 +37,7 @@ FIND_PACKAGE_DEV = {
     "CLI11": "libcli11-dev",
     "Catch2": "catch2",
     "PNG": "libpng-dev",
+    "ZLIB": "zlib1g-dev",
 }
 # find_package() name -> the runtime packages of the shared libraries it makes rsym link;
 # header-only and test-only packages have none. Used only when no built binary is given.
@@ -49,6 +50,7 @@ FIND_PACKAGE_RUNTIME = {
     "CLI11": [],
     "Catch2": [],
     "PNG": ["libpng16-16"],
+    "ZLIB": ["zlib1g"],
 }
 # In every debian:bookworm-slim image: the C and C++ runtimes that apt itself needs.
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1", "libstdc++6"}

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -278,6 +279,62 @@ TEST_CASE("Hdf5 appendable datasets appended in uneven chunks", "[io][hdf5]") {
   CHECK(r.shape("/scoped") == std::vector<std::size_t>{11, 2});
   CHECK(r.read<std::int64_t>("/scoped") == scoped_values);
   CHECK(r.read<double>("/closed") == std::vector<double>{1, 2, 3});
+}
+
+// The allocated bytes of a dataset's chunks, and its filter count, through the C API.
+std::pair<hsize_t, int> storage_and_filters(const std::string& path, const std::string& dataset) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t dset = H5Dopen2(file, dataset.c_str(), H5P_DEFAULT);
+  const hid_t dcpl = H5Dget_create_plist(dset);
+  const std::pair<hsize_t, int> out(H5Dget_storage_size(dset), H5Pget_nfilters(dcpl));
+  H5Pclose(dcpl);
+  H5Dclose(dset);
+  H5Fclose(file);
+  return out;
+}
+
+TEST_CASE("Hdf5 appendable datasets: whole chunks filtered in parallel, or stored unfiltered", "[io][hdf5]") {
+  TempDir tmp;
+  const std::string path = tmp.file("chunks.h5");
+  const std::size_t chunk = 1000, cols = 2, rows = 12 * chunk + 37;
+  // Chunks that deflate shrinks (a ramp) and chunks it cannot (pseudo-random bits, stored with
+  // deflate marked skipped), so both kinds are read back.
+  std::vector<float> values(rows * cols);
+  std::uint32_t state = 12345;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const bool noisy = (i / (chunk * cols)) % 3 == 2;
+    if (noisy)
+      std::memcpy(&values[i], &state, sizeof state);  // any bit pattern: compared as bytes
+    else
+      values[i] = static_cast<float>(i % 97);
+  }
+  {
+    Hdf5Writer w(path);
+    auto filtered = w.create_appendable<float>("/filtered", cols, chunk);
+    auto plain = w.create_appendable<float>("/plain", cols, chunk, Hdf5Writer::Compression::None);
+    // Several whole chunks in one append (filtered together), then a ragged rest.
+    filtered.append(values.data(), 5 * chunk);
+    filtered.append(values.data() + 5 * chunk * cols, 3);
+    filtered.append(values.data() + (5 * chunk + 3) * cols, rows - 5 * chunk - 3);
+    plain.append(values.data(), rows);
+    w.close();
+  }
+  {
+    Hdf5Reader r(path);
+    CHECK(r.shape("/filtered") == std::vector<std::size_t>{rows, cols});
+    const std::vector<float> filtered = r.read<float>("/filtered"), plain = r.read<float>("/plain");
+    REQUIRE(filtered.size() == values.size());
+    REQUIRE(plain.size() == values.size());
+    CHECK(std::memcmp(filtered.data(), values.data(), values.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(plain.data(), values.data(), values.size() * sizeof(float)) == 0);
+  }
+  const auto [filtered_bytes, filtered_filters] = storage_and_filters(path, "/filtered");
+  const auto [plain_bytes, plain_filters] = storage_and_filters(path, "/plain");
+  CHECK(filtered_filters == 2);  // shuffle, deflate
+  CHECK(plain_filters == 0);
+  CHECK(plain_bytes >= rows * cols * sizeof(float));
+  CHECK(filtered_bytes < plain_bytes / 2);
 }
 
 TEST_CASE("Hdf5 zero-row datasets", "[io][hdf5]") {

@@ -72,8 +72,8 @@ packages)
   expect_failure "install-deps gains a package the image lacks" "gfortran: in .ci/install-deps" "${checker[@]}"
 
   fresh_copy
-  echo 'find_package(ZLIB REQUIRED)' >> "$work/repo/CMakeLists.txt"
-  expect_failure "an unmapped find_package()" "find_package(ZLIB) in CMakeLists.txt: no Debian package" "${checker[@]}"
+  echo 'find_package(GSL REQUIRED)' >> "$work/repo/CMakeLists.txt"
+  expect_failure "an unmapped find_package()" "find_package(GSL) in CMakeLists.txt: no Debian package" "${checker[@]}"
 
   fresh_copy
   sed -i 's/ libcgal-dev / /' "$work/repo/Dockerfile" "$work/repo/.ci/install-deps"
