@@ -9,7 +9,7 @@
 // makes every vertex a sample instead (no product run).
 //
 // Usage: bench_geodesic_tables [--mesh PATH] [--samples detect|vertices] [--sources-subset K]
-//                              [--accuracy-sources N]
+//                              [--accuracy-sources N] [--no-product]
 //   --mesh PATH           mesh file (any format io/mesh_reader.h reads); default: Watertight
 //                         mesh 123 (15,493 vertices), or a subdivided icosphere (10,242
 //                         vertices) when the data set is not present
@@ -20,6 +20,8 @@
 //   --sources-subset K    time the Heat method on every K-th sample only and extrapolate;
 //                         default: all samples, unless a probe predicts more than 10 minutes
 //   --accuracy-sources N  number of sources checked against the exact oracle (default 20)
+//   --no-product          with --samples detect: the kernel and CGAL only (the product's two
+//                         whole runs take minutes on a large mesh)
 //
 // Prints a report, then two lines "csv,<header>" and "csv,<values>".
 #include <algorithm>
@@ -71,6 +73,7 @@ double seconds_since(Clock::time_point start) {
 struct BenchOptions {
   std::string mesh_path;    // empty: the default benchmark mesh
   bool detect_samples = true;  // rsym detect's samples and the product's stage; false: every vertex
+  bool product = true;         // time rsym detect's geodesic stage (with detect_samples)
   int sources_subset = 0;   // 0: automatic (all sources unless too slow), K >= 1: every K-th
   int accuracy_sources = 20;
 };
@@ -78,7 +81,7 @@ struct BenchOptions {
 [[noreturn]] void usage_error(const std::string& problem) {
   std::cerr << "bench_geodesic_tables: " << problem << "\n"
             << "usage: bench_geodesic_tables [--mesh PATH] [--samples detect|vertices] "
-               "[--sources-subset K] [--accuracy-sources N]\n";
+               "[--sources-subset K] [--accuracy-sources N] [--no-product]\n";
   std::exit(2);
 }
 
@@ -97,6 +100,10 @@ BenchOptions parse_arguments(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") usage_error("help requested");
+    if (flag == "--no-product") {
+      options.product = false;
+      continue;
+    }
     if (i + 1 >= argc) usage_error("missing value after " + flag);
     const std::string value = argv[++i];
     if (flag == "--mesh") {
@@ -434,7 +441,8 @@ int main(int argc, char** argv) {
 
     // (a') The product: rsym detect's geodesic stage (rows computed, linked and in the file).
     ProductTiming product_one, product_all;
-    if (options.detect_samples) {
+    const bool product = options.detect_samples && options.product;
+    if (product) {
       product_one = time_product_stage(mesh_path, 1);
       product_all = time_product_stage(mesh_path, all_threads);
       if (product_one.samples != num_samples || product_one.entries != static_cast<long long>(nnz) ||
@@ -483,7 +491,7 @@ int main(int argc, char** argv) {
     std::printf("    speed ratio CGAL-heat / rsym kernel: %.1fx (1 thread), %.1fx (%d threads)\n",
                 speed_ratio_one, speed_ratio_all, all_threads);
     double product_ratio_one = 0, product_ratio_all = 0;
-    if (options.detect_samples) {
+    if (product) {
       product_ratio_one = heat_timing.projected_total_seconds / product_one.geodesic_seconds;
       product_ratio_all = heat_timing.projected_total_seconds / product_all.geodesic_seconds;
       std::printf("    speed ratio CGAL-heat / rsym detect's geodesic stage: %.1fx (1 thread), %.1fx (%d threads)\n",
@@ -525,7 +533,7 @@ int main(int argc, char** argv) {
         "accuracy_sources,rsym_rel_err_median,rsym_rel_err_p95,rsym_dir_err_median_deg,"
         "rsym_dir_err_p95_deg,heat_rel_err_median,heat_rel_err_p95\n");
     const double product_efficiency =
-        options.detect_samples ? product_one.geodesic_seconds / (all_threads * product_all.geodesic_seconds) : 0;
+        product ? product_one.geodesic_seconds / (all_threads * product_all.geodesic_seconds) : 0;
     std::printf("csv,%s,%d,%d,%d,%s,%.0f,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%d,%d,%s,%s,%s,%s,%d,%s,%s,%s,%s,%s,%s\n",
                 mesh_name.c_str(), num_vertices, mesh.num_faces(), num_samples,
                 format_double(table_radius, 6).c_str(), nnz,
