@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <zlib.h>
 
 #include "io/hdf5_internal.h"
@@ -99,8 +100,12 @@ struct AppendState {
       const auto* bytes = static_cast<const unsigned char*>(data);
       const std::size_t chunk_bytes = chunk_rows * row_bytes();
       std::vector<FilteredChunk> filtered(whole_chunks);
-      tbb::parallel_for(std::size_t(0), whole_chunks, [&](std::size_t c) {
-        filtered[c] = filter_chunk(bytes + c * chunk_bytes, chunk_bytes, element_size(type));
+      // Isolated: while it waits for its chunks, the writer's thread takes only those, never a
+      // long job of another stage, so the serial writer is back as soon as its chunks are done.
+      tbb::this_task_arena::isolate([&] {
+        tbb::parallel_for(std::size_t(0), whole_chunks, [&](std::size_t c) {
+          filtered[c] = filter_chunk(bytes + c * chunk_bytes, chunk_bytes, element_size(type));
+        });
       });
       for (std::size_t c = 0; c < whole_chunks; ++c) {
         const hsize_t offset[2] = {static_cast<hsize_t>(written_rows), 0};
