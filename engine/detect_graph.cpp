@@ -58,14 +58,15 @@ struct SampleBlock {
 };
 
 // Splits `count` items (samples, seeds) of a shape into blocks of per_block on port 0, after setting the
-// stage's block count and countdown; a shape with nothing to compute (failed, or no samples)
-// goes on port 1 straight to the next stage.
+// stage's block count and countdown and sizing the shape's block_seconds; a shape with nothing to
+// compute (failed, or no samples) goes on port 1 straight to the next stage.
 template <class Ports>
 void emit_sample_blocks(const ShapePtr& shape, int count, int per_block, int& num_blocks,
                         std::atomic<int>& remaining, Ports& out) {
   per_block = std::max(1, per_block);
   num_blocks = shape->failed() ? 0 : (count + per_block - 1) / per_block;
   remaining = num_blocks;
+  shape->block_seconds.assign(static_cast<std::size_t>(num_blocks), 0.0);
   if (num_blocks == 0) {
     std::get<1>(out).try_put(shape);
     return;
@@ -147,7 +148,6 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
         });
         shape->geodesics_started = Clock::now();
         shape->progress.samples = num_rows;
-        shape->block_seconds.assign(static_cast<std::size_t>(shape->table.num_blocks()), 0.0);
         emit_sample_blocks(shape, num_rows, shape->job.parameters.rows_per_block, shape->num_blocks,
                            shape->blocks_remaining, out);
       });
@@ -197,8 +197,6 @@ std::vector<ShapePtr> run_detect_graph(std::vector<ShapePtr> shapes, const Detec
               std::make_unique<tbb::enumerable_thread_specific<SlippageSolver>>(slippage);
         });
         shape->slippage_started = Clock::now();
-        shape->block_seconds.assign(static_cast<std::size_t>(
-            (num_samples + std::max(1, shape->job.parameters.rows_per_block) - 1) / std::max(1, shape->job.parameters.rows_per_block)), 0.0);
         emit_sample_blocks(shape, num_samples, shape->job.parameters.rows_per_block,
                            shape->num_slippage_blocks, shape->slippage_blocks_remaining, out);
       });

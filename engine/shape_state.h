@@ -54,9 +54,9 @@ inline const char* stage_name(int stage) {
 // its jobs ran in `waves` (jobs of a wave run in parallel, a wave starts when the last finished);
 // task_seconds sums the jobs' times, critical_seconds the longest job of each wave, and
 // serial_seconds is the stage's time on one thread between waves (planning, merging), and
-// beside_seconds serial work that runs beside the waves (the writer compressing the geodesic
-// rows). With p threads the stage takes at least
-// max(serial + max(critical, task / p), beside).
+// beside_seconds the writer's work that runs beside the waves (compressing and writing the
+// geodesic rows), which shares the threads. With p threads the stage takes at least
+// serial + max(critical, (task + beside) / p) (tools/one-shape-model.py).
 struct StageProfile {
   long long waves = 0, tasks = 0;
   double task_seconds = 0, critical_seconds = 0, serial_seconds = 0, beside_seconds = 0;

@@ -58,22 +58,18 @@ struct CompressedRows {
 template <typename Scratch, typename Emit>
 CompressedRows build_rows(int n, tbb::enumerable_thread_specific<Scratch>& scratch, Emit emit) {
   constexpr int kRowsPerRun = 64;
-  struct Run {
-    std::vector<std::int32_t> column;
-    std::vector<float> value;
-  };
-  struct Buffers {
+  struct Entries {  // a run's entries, or a thread's buffer for them
     std::vector<std::int32_t> column;
     std::vector<float> value;
   };
   const int num_runs = (n + kRowsPerRun - 1) / kRowsPerRun;
-  std::vector<Run> runs(static_cast<std::size_t>(num_runs));
-  tbb::enumerable_thread_specific<Buffers> buffers;
+  std::vector<Entries> runs(static_cast<std::size_t>(num_runs));
+  tbb::enumerable_thread_specific<Entries> buffers;
   CompressedRows out;
   out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, num_runs, 1), [&](const tbb::blocked_range<int>& range) {
     Scratch& s = scratch.local();
-    Buffers& b = buffers.local();
+    Entries& b = buffers.local();
     for (int r = range.begin(); r != range.end(); ++r) {
       b.column.clear();
       b.value.clear();
@@ -85,7 +81,7 @@ CompressedRows build_rows(int n, tbb::enumerable_thread_specific<Scratch>& scrat
         });
         out.offsets[i + 1] = static_cast<std::int64_t>(b.column.size() - before);
       }
-      Run& run = runs[static_cast<std::size_t>(r)];
+      Entries& run = runs[static_cast<std::size_t>(r)];
       run.column.assign(b.column.begin(), b.column.end());
       run.value.assign(b.value.begin(), b.value.end());
     }
@@ -95,11 +91,11 @@ CompressedRows build_rows(int n, tbb::enumerable_thread_specific<Scratch>& scrat
   out.value.resize(out.offsets[n]);
   tbb::parallel_for(tbb::blocked_range<int>(0, num_runs, 1), [&](const tbb::blocked_range<int>& range) {
     for (int r = range.begin(); r != range.end(); ++r) {
-      Run& run = runs[static_cast<std::size_t>(r)];
+      Entries& run = runs[static_cast<std::size_t>(r)];
       const std::int64_t at = out.offsets[r * kRowsPerRun];
       std::copy(run.column.begin(), run.column.end(), out.column.begin() + at);
       std::copy(run.value.begin(), run.value.end(), out.value.begin() + at);
-      run = Run();
+      run = Entries();
     }
   });
   return out;
