@@ -17,6 +17,7 @@
 #include "io/sha256.h"
 #include "kernels/candidate_selection.h"
 #include "kernels/landmark_symmetry_map.h"
+#include "kernels/spectral_symmetry.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/seed_order.h"
@@ -272,28 +273,14 @@ std::optional<SymmetryMap> consensus_symmetry_map(const ShapeState& shape, const
 
 }  // namespace
 
-// The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
-// input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
-// edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
-// Up to symmetry_map_extensions kept maps are first regrown from their seeds to their full
-// extent (Section 4.1: V "is grown to the largest possible size"), without the search's cost
-// bounds (growth_radius_factor, max_region), and enter the assembly first, under the id of the
-// map they extend. Which ones: the kept maps are first merged among themselves, and the
-// members of the merged maps that most kept maps support come first (a true symmetry is found
-// from many seeds, a drift on a smooth part from one), largest member first; a candidate that
-// agrees with a map regrown before (the join test of assembly, partial_map_agrees) is skipped,
-// since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the
-// choice does not depend on the thread count. The consensus map (above) joins the assembled
-// maps before all are measured, filtered and ordered by their whole-surface distortion. The
-// regrown maps only shape the symmetry maps: the pairs of /discrete/pairs stay those of the
-// search.
-void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
+namespace {
+
+// The assembled and consensus maps of the kept maps (the stage's comment), bounded and least
+// distorted first; view_map: the partial map (row of /discrete/maps) of each view a member
+// names. Empty when interrupted.
+std::vector<SymmetryMap> assembled_symmetry_maps(ShapeState& shape, const std::vector<const GrownMap*>& kept,
+                                                 std::vector<int>& view_map, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
-  std::vector<const GrownMap*> kept;
-  for (const auto& wave : shape.kept_maps)
-    for (const GrownMap& map : *wave) kept.push_back(&map);
-  shape.symmetry_maps.clear();
-  if (kept.empty()) return;
   const SymmetryMapOptions map_options = symmetry_map_options(p);
 
   std::vector<PartialMapView> kept_views;
@@ -331,7 +318,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   std::vector<int> extended_map;  // the kept map each regrowth extends
   std::size_t next = 0;
   while (extended.size() < max_extensions && next < candidates.size()) {
-    if (interrupted && interrupted->load()) return;
+    if (interrupted && interrupted->load()) return {};
     std::vector<int> wave;
     while (wave.size() < kRegrowthWave && extended.size() + wave.size() < max_extensions && next < candidates.size()) {
       const int m = candidates[next++];
@@ -361,7 +348,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
 
   // The regrown maps first, then every kept map; view_map: the map id (row of /discrete/maps).
   std::vector<PartialMapView> views;
-  std::vector<int> view_map = extended_map;
+  view_map = extended_map;
   for (const GrownRegion& grown : extended) views.push_back({grown.seed.orientation, &grown.region, &grown.image});
   views.insert(views.end(), kept_views.begin(), kept_views.end());
   for (std::size_t i = 0; i < kept.size(); ++i) view_map.push_back(static_cast<int>(i));
@@ -377,6 +364,58 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
     std::stable_sort(maps.begin(), maps.end(),
                      [](const SymmetryMap& a, const SymmetryMap& b) { return a.distortion < b.distortion; });
   }
+  return maps;
+}
+
+// The involution of the whole surface's spectrum (kernels/spectral_symmetry.h) as a symmetry
+// map without members, measured like the others and kept under spectral_map_max_distortion.
+std::optional<SymmetryMap> spectral_symmetry_map_of(const ShapeState& shape) {
+  const DetectParameters& p = shape.job.parameters;
+  const std::optional<SpectralSymmetryMap> spectral =
+      spectral_symmetry_map(*shape.halfedge, shape.samples.sample_vertex, spectral_symmetry_options(p));
+  if (!spectral) return std::nullopt;
+  std::vector<SymmetryMap> maps(1);
+  maps[0].orientation = spectral->orientation;
+  maps[0].image = spectral->image;
+  maps[0].domain_size = static_cast<int>(spectral->image.size());
+  SymmetryMapOptions options = symmetry_map_options(p);
+  options.max_distortion = p.spectral_map_max_distortion * p.radius();
+  measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, options);
+  if (maps.empty()) return std::nullopt;
+  return std::move(maps[0]);
+}
+
+}  // namespace
+
+// The global symmetry maps of the kept partial maps (kernels/symmetry_maps.h), taken to the
+// input mesh's vertices: input vertex u -> its processed vertex -> the sample nearest it along
+// edges -> that sample's image sample -> the input vertex nearest the image sample's vertex.
+// Up to symmetry_map_extensions kept maps are first regrown from their seeds to their full
+// extent (Section 4.1: V "is grown to the largest possible size"), without the search's cost
+// bounds (growth_radius_factor, max_region), and enter the assembly first, under the id of the
+// map they extend. Which ones: the kept maps are first merged among themselves, and the
+// members of the merged maps that most kept maps support come first (a true symmetry is found
+// from many seeds, a drift on a smooth part from one), largest member first; a candidate that
+// agrees with a map regrown before (the join test of assembly, partial_map_agrees) is skipped,
+// since its regrowth would repeat that map. Regrowth runs in waves of a fixed size, so the
+// choice does not depend on the thread count. The consensus map (above) joins the assembled
+// maps before all are measured, filtered and ordered by their whole-surface distortion. The
+// regrown maps only shape the symmetry maps: the pairs of /discrete/pairs stay those of the
+// search. When no map is kept (none assembled, or all too distorted), the spectral involution
+// of the whole surface is tried as the one map: a posed shape whose long geodesics bend can
+// have partial maps that never chain into its mirror while its spectrum still shows it.
+void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
+  const DetectParameters& p = shape.job.parameters;
+  std::vector<const GrownMap*> kept;
+  for (const auto& wave : shape.kept_maps)
+    for (const GrownMap& map : *wave) kept.push_back(&map);
+  shape.symmetry_maps.clear();
+  std::vector<int> view_map;
+  std::vector<SymmetryMap> maps;
+  if (!kept.empty()) maps = assembled_symmetry_maps(shape, kept, view_map, interrupted);
+  if (interrupted && interrupted->load()) return;
+  if (maps.empty() && p.spectral_map_max_distortion > 0)
+    if (std::optional<SymmetryMap> spectral = spectral_symmetry_map_of(shape)) maps.push_back(std::move(*spectral));
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;

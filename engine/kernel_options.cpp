@@ -80,6 +80,13 @@ LandmarkSymmetryMapOptions landmark_symmetry_map_options(const DetectParameters&
   return options;
 }
 
+SpectralSymmetryOptions spectral_symmetry_options(const DetectParameters& p) {
+  SpectralSymmetryOptions options;
+  options.radius = p.radius();
+  options.seed = p.seed;
+  return options;
+}
+
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples) {
   SymmetryFactoredEmbeddingOptions options;
   options.sigma = p.sfe_sigma;

@@ -14,6 +14,7 @@
 #include "kernels/seed_coverage.h"
 #include "kernels/symmetry_maps.h"
 #include "kernels/slippage_analysis.h"
+#include "kernels/spectral_symmetry.h"
 #include "kernels/symmetry_factored_embedding.h"
 
 namespace rsym {
@@ -49,6 +50,7 @@ SeedCoverageOptions seed_coverage_options(const DetectParameters& p, double spac
 // reported when it covers symmetry_map_min_domain of the samples.
 SymmetryMapOptions symmetry_map_options(const DetectParameters& p);
 LandmarkSymmetryMapOptions landmark_symmetry_map_options(const DetectParameters& p);
+SpectralSymmetryOptions spectral_symmetry_options(const DetectParameters& p);
 
 // sigma and diam = 2 R; sfe_dimensions eigenpairs, at most num_samples (the rows of C~).
 SymmetryFactoredEmbeddingOptions symmetry_factored_embedding_options(const DetectParameters& p, int num_samples);

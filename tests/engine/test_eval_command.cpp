@@ -600,12 +600,13 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
   CHECK(pairs_per_set["scape"] == 12 * 28);
 }
 
-// The discrete stage on real data, at the defaults (skipped without the benchmark data): two
+// The discrete stage on real data, at the defaults (skipped without the benchmark data): three
 // TOSCA shapes through `rsym batch` and `rsym eval`, pairs within 2 r left out. Both reference
 // poses have an exact mirror, so the dense map is right almost everywhere; the floors of 0.8
 // (dense) and 0.4 (best of K) per shape leave room for small changes and fail on a large loss
-// of recall (docs/RESULTS.md has the measured figures).
-TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % best-of-K recall",
+// of recall (docs/RESULTS.md has the measured figures). cat3 is posed so that no assembled map
+// stays within the distortion bound: its dense map is the spectral involution (no members).
+TEST_CASE("TOSCA david0, michael0 and cat3 at the defaults: at least 80 % dense recall",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(rsym_test::source_dir()) + "/datasets.txt");
   if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
@@ -618,7 +619,8 @@ TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % 
     std::ifstream in(std::string(rsym_test::source_dir()) + "/datasets.txt");
     std::ofstream out(dir / "datasets.txt");
     for (std::string line; std::getline(in, line);)
-      if (line.rfind("tosca_isometric david0 ", 0) == 0 || line.rfind("tosca_isometric michael0 ", 0) == 0)
+      if (line.rfind("tosca_isometric david0 ", 0) == 0 || line.rfind("tosca_isometric michael0 ", 0) == 0 ||
+          line.rfind("tosca_isometric cat3 ", 0) == 0)
         out << line << "\n";
   }
   const std::string common = " " + (dir / "datasets.txt").string() + " --data-root " + manifest.default_data_root;
@@ -629,10 +631,14 @@ TEST_CASE("TOSCA david0 and michael0 at the defaults: at least 80 % dense, 40 % 
   INFO("eval stderr: " << eval.err);
   REQUIRE(eval.exit_code == kExitSuccess);
   const auto rows = read_csv(results / "eval" / "report.csv");
-  REQUIRE(rows.size() == 2);
+  REQUIRE(rows.size() == 3);
   for (const char* shape : {"david0", "michael0"}) {
     INFO(shape);
     CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.4);
     CHECK(std::stod(row_of(rows, shape).at("dense_recall_0.2")) >= 0.8);
   }
+  CHECK(std::stod(row_of(rows, "cat3").at("dense_recall_0.2")) >= 0.8);
+  const ResultFileReader cat3((results / "tosca_isometric" / "cat3.h5").string());
+  REQUIRE(cat3.discrete().symmetry_maps.size() == 1);
+  CHECK(cat3.discrete().symmetry_maps[0].members.empty());
 }
