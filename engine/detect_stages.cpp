@@ -17,11 +17,11 @@
 #include "io/sha256.h"
 #include "kernels/candidate_selection.h"
 #include "kernels/landmark_symmetry_map.h"
-#include "kernels/spectral_symmetry.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/seed_coverage.h"
 #include "kernels/seed_order.h"
 #include "kernels/shape_generators.h"
+#include "kernels/spectral_symmetry.h"
 #include "kernels/symmetry_maps.h"
 
 namespace rsym {
@@ -369,10 +369,18 @@ std::vector<SymmetryMap> assembled_symmetry_maps(ShapeState& shape, const std::v
 
 // The involution of the whole surface's spectrum (kernels/spectral_symmetry.h) as a symmetry
 // map without members, measured like the others and kept under spectral_map_max_distortion.
+// It only adds a map where there is none, so a mesh whose whole-surface Laplacian cannot be
+// built or solved (a degenerate face the disks never reached) keeps its results without it.
 std::optional<SymmetryMap> spectral_symmetry_map_of(const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  const std::optional<SpectralSymmetryMap> spectral =
-      spectral_symmetry_map(*shape.halfedge, shape.samples.sample_vertex, spectral_symmetry_options(p));
+  std::optional<SpectralSymmetryMap> spectral;
+  try {
+    spectral = spectral_symmetry_map(*shape.halfedge, shape.samples.sample_vertex, spectral_symmetry_options(p));
+  } catch (const SolverException&) {
+    return std::nullopt;
+  } catch (const InvalidInputException&) {
+    return std::nullopt;
+  }
   if (!spectral) return std::nullopt;
   std::vector<SymmetryMap> maps(1);
   maps[0].orientation = spectral->orientation;
