@@ -164,9 +164,13 @@ std::vector<Field> make_table() {
               "(0 = none)",
               0, 1000, &P::symmetry_map_compositions),
       real("spectral_map_max_distortion", "--spectral-map-max-distortion", kSymmetryMaps,
-           "when no symmetry map is kept, the involution of the whole surface's Laplace-Beltrami spectrum "
-           "(Ovsjanikov et al. 2008) is kept as one if its distortion is at most this many r (0 = not tried)",
+           "the involution of the whole surface's Laplace-Beltrami spectrum (Ovsjanikov et al. 2008) is kept "
+           "as the first symmetry map, the dense map, if its distortion is at most this many r (0 = not tried)",
            0.0, 100.0, &P::spectral_map_max_distortion),
+      real("spectral_map_above", "--spectral-map-above", kSymmetryMaps,
+           "the spectral involution is tried unless a symmetry map from the partial maps has a distortion of "
+           "at most this many r: such a map is already near an isometry and stays first (0 = always tried)",
+           0.0, 100.0, &P::spectral_map_above),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "kernel width sigma, a fraction of the diameter: two samples are similar when one lies within "
            "about sigma diam of the other or of its images, C~ = exp(-(S / (sigma diam))^2)", 1e-6,
            100.0, &P::sfe_sigma),

@@ -80,9 +80,11 @@ struct DetectParameters {
                                     // 0: no consensus map
   int symmetry_map_compositions = 0;  // at most this many maps added as compositions f o g of the
                                       // kept ones (kernels/symmetry_maps.h); 0: none
-  double spectral_map_max_distortion = 1.2;  // no symmetry map kept: the spectral involution of the
-                                   // whole surface (kernels/spectral_symmetry.h) is kept when its
+  double spectral_map_max_distortion = 1.2;  // the spectral involution of the whole surface
+                                   // (kernels/spectral_symmetry.h) is kept, as map 0, when its
                                    // distortion is at most this many r (0: not tried)
+  double spectral_map_above = 0.15;  // and it is tried unless a kept map's distortion is at most
+                                   // this many r (0: always)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
   // Several scales in one run (`--radius-fraction 0.1,0.2,0.3`): every radius_fraction, in the

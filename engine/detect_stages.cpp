@@ -369,8 +369,8 @@ std::vector<SymmetryMap> assembled_symmetry_maps(ShapeState& shape, const std::v
 
 // The involution of the whole surface's spectrum (kernels/spectral_symmetry.h) as a symmetry
 // map without members, measured like the others and kept under spectral_map_max_distortion.
-// It only adds a map where there is none, so a mesh whose whole-surface Laplacian cannot be
-// built or solved (a degenerate face the disks never reached) keeps its results without it.
+// It is a hypothesis beside the assembled maps, so a mesh whose whole-surface Laplacian cannot
+// be built or solved (a degenerate face the disks never reached) keeps its results without it.
 std::optional<SymmetryMap> spectral_symmetry_map_of(const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
   std::optional<SpectralSymmetryMap> spectral;
@@ -409,9 +409,11 @@ std::optional<SymmetryMap> spectral_symmetry_map_of(const ShapeState& shape) {
 // choice does not depend on the thread count. The consensus map (above) joins the assembled
 // maps before all are measured, filtered and ordered by their whole-surface distortion. The
 // regrown maps only shape the symmetry maps: the pairs of /discrete/pairs stay those of the
-// search. When no map is kept (none assembled, or all too distorted), the spectral involution
-// of the whole surface is tried as the one map: a posed shape whose long geodesics bend can
-// have partial maps that never chain into its mirror while its spectrum still shows it.
+// search. Unless the least distorted map is near an isometry already (spectral_map_above), the
+// spectral involution of the whole surface is tried and, when kept, becomes map 0, the dense
+// map, ahead of the assembled ones: chained partial maps can drift on part of a posed shape
+// (a limb sent to the wrong limb) while their median distortion stays that of a right map,
+// and the spectrum sees the shape at once (docs/DISCRETE.md has the whole-set comparison).
 void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
   std::vector<const GrownMap*> kept;
@@ -422,8 +424,10 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   std::vector<SymmetryMap> maps;
   if (!kept.empty()) maps = assembled_symmetry_maps(shape, kept, view_map, interrupted);
   if (interrupted && interrupted->load()) return;
-  if (maps.empty() && p.spectral_map_max_distortion > 0)
-    if (std::optional<SymmetryMap> spectral = spectral_symmetry_map_of(shape)) maps.push_back(std::move(*spectral));
+  const bool near_isometry = !maps.empty() && maps[0].distortion <= p.spectral_map_above * p.radius();
+  if (p.spectral_map_max_distortion > 0 && !near_isometry)
+    if (std::optional<SymmetryMap> spectral = spectral_symmetry_map_of(shape))
+      maps.insert(maps.begin(), std::move(*spectral));
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;

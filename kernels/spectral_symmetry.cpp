@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
+#include "kernels/farthest_point_order.h"
 #include "kernels/local_geodesics.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/portable_random.h"
@@ -22,6 +23,17 @@ namespace {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
+
+// The squared distance from q to the row p of `dims` values, summed in coordinate order: the
+// one formula of every nearest-neighbour answer here, so equal inputs give equal bits.
+double squared_distance(const double* q, const double* p, int dims) {
+  double d2 = 0;
+  for (int d = 0; d < dims; ++d) {
+    const double t = q[d] - p[d];
+    d2 += t * t;
+  }
+  return d2;
+}
 
 // Exact Euclidean nearest neighbours among the rows of `points`, by a kd-tree split at the
 // median of the widest coordinate; ties go to the lower row, so the answer is unique.
@@ -88,11 +100,8 @@ class KdTree {
     if (node.dim < 0) {
       for (int i = node.begin; i < node.end; ++i) {
         const int row = index_[static_cast<std::size_t>(i)];
-        double d2 = 0;
-        for (int d = 0; d < points_.cols(); ++d) {
-          const double t = q[d] - points_(row, d);
-          d2 += t * t;
-        }
+        const double d2 = squared_distance(q, points_.data() + static_cast<std::ptrdiff_t>(row) * points_.cols(),
+                                           static_cast<int>(points_.cols()));
         if (d2 < best.second || (d2 == best.second && row < best.first)) best = {row, d2};
       }
       return;
@@ -132,6 +141,62 @@ std::vector<int> nearest_rows(const RowMatrix& q, const RowMatrix& p) {
     }
   });
   return out;
+}
+
+// For every non-identity sign vector v (bit i set: coordinate i flipped) and query row x of
+// `queries`, the distance from diag(s_v) x to the nearest row of `points` (k columns, k < 31),
+// at [(v - 1) * Q + x]: the answer of an exhaustive search (and of KdTree), without one per
+// vector. The vectors are visited in Gray-code order, so consecutive ones differ in one flip,
+// and flipping coordinate i changes every squared distance by 4 s_i x_i y_i: one multiply-add
+// per point instead of a search. The running values drift by rounding (by less than 1e-13 of
+// the bound 4 max |row|^2 between the exact recomputations every kRefresh vectors), so they
+// only shortlist: every point within 1e-10 of the bound of the running minimum is measured
+// exactly, and the nearest (the lower row on a tie) gives the distance. Work per query:
+// 2^k (2 S) plus S k every kRefresh vectors.
+std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix& queries) {
+  constexpr int kRefresh = 64;
+  const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
+  const int num_queries = static_cast<int>(queries.rows());
+  const int num_signs = (1 << dims) - 1;
+  std::vector<double> residual(static_cast<std::size_t>(num_signs) * static_cast<std::size_t>(num_queries), 0.0);
+  if (num_points == 0) return residual;
+  const Eigen::MatrixXd columns = points;  // column-major: one coordinate of every point, contiguous
+  double largest = 0;  // squared norms bound every squared distance by 4 * largest
+  for (int y = 0; y < num_points; ++y) largest = std::max(largest, points.row(y).squaredNorm());
+  for (int x = 0; x < num_queries; ++x) largest = std::max(largest, queries.row(x).squaredNorm());
+  const double tolerance = 1e-10 * 4 * largest;
+  tbb::parallel_for(0, num_queries, [&](int x) {
+    std::vector<double> q(queries.row(x).data(), queries.row(x).data() + dims);
+    Eigen::ArrayXd d2(num_points);
+    const auto exact = [&](int y) { return squared_distance(q.data(), points.data() + static_cast<std::ptrdiff_t>(y) * dims, dims); };
+    for (int y = 0; y < num_points; ++y) d2(y) = exact(y);
+    for (int g = 1; g <= num_signs; ++g) {
+      const int bit = __builtin_ctz(static_cast<unsigned>(g));
+      const double coefficient = 4 * q[static_cast<std::size_t>(bit)];
+      q[static_cast<std::size_t>(bit)] = -q[static_cast<std::size_t>(bit)];
+      if (g % kRefresh == 0) {
+        d2.setZero();
+        for (int d = 0; d < dims; ++d) d2 += (q[static_cast<std::size_t>(d)] - columns.col(d).array()).square();
+      } else {
+        d2 += coefficient * columns.col(bit).array();
+      }
+      const double cutoff = d2.minCoeff() + tolerance;
+      int best = -1;
+      double best_d2 = kInfinity;
+      for (int y = 0; y < num_points; ++y)
+        if (d2(y) <= cutoff) {
+          const double value = exact(y);
+          if (value < best_d2) {  // ascending y: a tie keeps the lower row
+            best_d2 = value;
+            best = y;
+          }
+        }
+      const int v = g ^ (g >> 1);
+      residual[static_cast<std::size_t>(v - 1) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
+          best >= 0 ? std::sqrt(std::max(0.0, best_d2)) : kInfinity;
+    }
+  });
+  return residual;
 }
 
 // The symmetric orthogonal matrix nearest A in the Frobenius norm: U sign(D) U^T for the
@@ -291,18 +356,22 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     query_phi.row(i) = phi.row(pool[static_cast<std::size_t>(i)]).head(k0);
     query_embedding.row(i) = embedding.row(pool[static_cast<std::size_t>(i)]);
   }
-  // (divided score, undivided residual) of C on the queries.
-  const auto score = [&](const Eigen::MatrixXd& c) {
+  // (divided score, undivided residual) of C on the queries; residual_of(i, moved row i): the
+  // distance from the moved query i to the nearest embedded sample.
+  const auto score_with = [&](const Eigen::MatrixXd& c, const auto& residual_of) {
     const RowMatrix moved = query_phi * c * weight.head(k0).asDiagonal();
     double residual = 0, displacement = 0;
     for (int i = 0; i < num_queries; ++i) {
       const Eigen::VectorXd row = moved.row(i).transpose();
-      residual += std::sqrt(std::max(0.0, tree.nearest(row.data()).second));
+      residual += residual_of(i, row);
       displacement += (moved.row(i) - query_embedding.row(i)).norm();
     }
     residual /= num_queries;
     displacement /= num_queries;
     return std::pair<double, double>{displacement > 0 ? residual / displacement : kInfinity, residual};
+  };
+  const auto score = [&](const Eigen::MatrixXd& c) {
+    return score_with(c, [&](int, const Eigen::VectorXd& row) { return std::sqrt(std::max(0.0, tree.nearest(row.data()).second)); });
   };
   const int num_signs = (1 << k0) - 1;  // sign vector v: bit i set flips phi_i; v = 0 is the identity
   std::vector<std::pair<double, double>> sign_score(static_cast<std::size_t>(num_signs));
@@ -312,7 +381,13 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
       if (v & (1 << i)) c(i, i) = -1;
     return c;
   };
-  tbb::parallel_for(1, num_signs + 1, [&](int v) { sign_score[static_cast<std::size_t>(v - 1)] = score(sign_matrix(v)); });
+  // diag(s) e(x) is the moved query of the sign matrix exactly, so these are the tree's answers.
+  const std::vector<double> flip_residual = sign_flip_residuals(embedding, query_embedding);
+  tbb::parallel_for(1, num_signs + 1, [&](int v) {
+    const double* residual = flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries;
+    sign_score[static_cast<std::size_t>(v - 1)] =
+        score_with(sign_matrix(v), [residual](int i, const Eigen::VectorXd&) { return residual[i]; });
+  });
   std::vector<int> by_divided(static_cast<std::size_t>(num_signs)), by_plain;
   std::iota(by_divided.begin(), by_divided.end(), 1);
   by_plain = by_divided;
@@ -394,28 +469,9 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
   // Landmarks for the motion test: a farthest-point order over the refinement samples (the
   // extremities, which every non-identity isometry moves far), with whole-surface geodesic
   // distances to every refinement sample.
-  const int num_landmarks = std::min(options.motion_landmarks, m);
-  std::vector<int> landmark{0};
-  std::vector<std::vector<double>> landmark_distance;
-  std::vector<double> nearest_landmark(static_cast<std::size_t>(m), kInfinity);
-  LocalGeodesicSolver solver(mesh);
-  while (true) {
-    solver.solve(refined_vertex[static_cast<std::size_t>(landmark.back())], kInfinity);
-    std::vector<double> d(static_cast<std::size_t>(m));
-    for (int i = 0; i < m; ++i) {
-      d[static_cast<std::size_t>(i)] = solver.distance(refined_vertex[static_cast<std::size_t>(i)]);
-      nearest_landmark[static_cast<std::size_t>(i)] = std::min(nearest_landmark[static_cast<std::size_t>(i)], d[static_cast<std::size_t>(i)]);
-    }
-    landmark_distance.push_back(std::move(d));
-    if (static_cast<int>(landmark.size()) == num_landmarks) break;
-    int farthest = -1;
-    for (int i = 0; i < m; ++i)
-      if (std::isfinite(nearest_landmark[static_cast<std::size_t>(i)]) &&
-          (farthest < 0 || nearest_landmark[static_cast<std::size_t>(i)] > nearest_landmark[static_cast<std::size_t>(farthest)]))
-        farthest = i;
-    if (farthest < 0 || nearest_landmark[static_cast<std::size_t>(farthest)] <= 0) break;
-    landmark.push_back(farthest);
-  }
+  const FarthestPointOrder landmarks = farthest_point_order(mesh, refined_vertex, std::min(options.motion_landmarks, m));
+  const std::vector<int>& landmark = landmarks.order;
+  const std::vector<std::vector<double>>& landmark_distance = landmarks.distance;
   std::vector<int> sizes;
   for (const int k : options.refinement_sizes)
     if (k > k0 && k <= num_pairs && (sizes.empty() || k > sizes.back())) sizes.push_back(k);

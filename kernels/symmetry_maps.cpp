@@ -9,6 +9,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "kernels/farthest_point_order.h"
 #include "kernels/local_geodesics.h"
 
 namespace rsym {
@@ -240,26 +241,10 @@ void measure_symmetry_map_distortion(const HalfedgeMesh& mesh, const std::vector
 
   // A farthest-point order over the samples, from sample 0, long enough that every map with a
   // domain of more than half the surface holds several of its first entries.
-  LocalGeodesicSolver solver(mesh);
-  const int num_order = std::min(num_samples, 4 * options.distortion_landmarks + 4);
-  std::vector<int> order{0};
-  std::vector<std::vector<double>> from_order;  // S distances from each order sample
-  std::vector<double> nearest(static_cast<std::size_t>(num_samples), unlimited);
-  while (true) {
-    solver.solve(sample_vertex[static_cast<std::size_t>(order.back())], unlimited);
-    std::vector<double> d(static_cast<std::size_t>(num_samples));
-    for (int y = 0; y < num_samples; ++y) d[static_cast<std::size_t>(y)] = solver.distance(sample_vertex[static_cast<std::size_t>(y)]);
-    for (int y = 0; y < num_samples; ++y) nearest[static_cast<std::size_t>(y)] = std::min(nearest[static_cast<std::size_t>(y)], d[static_cast<std::size_t>(y)]);
-    from_order.push_back(std::move(d));
-    if (static_cast<int>(order.size()) == num_order) break;
-    int farthest = -1;  // unreached samples (other components) last, so they cannot be chosen
-    for (int y = 0; y < num_samples; ++y)
-      if (std::isfinite(nearest[static_cast<std::size_t>(y)]) &&
-          (farthest < 0 || nearest[static_cast<std::size_t>(y)] > nearest[static_cast<std::size_t>(farthest)]))
-        farthest = y;
-    if (farthest < 0 || nearest[static_cast<std::size_t>(farthest)] <= 0) break;
-    order.push_back(farthest);
-  }
+  const FarthestPointOrder landmarks =
+      farthest_point_order(mesh, sample_vertex, std::min(num_samples, 4 * options.distortion_landmarks + 4));
+  const std::vector<int>& order = landmarks.order;
+  const std::vector<std::vector<double>>& from_order = landmarks.distance;
 
   tbb::enumerable_thread_specific<LocalGeodesicSolver> solvers([&mesh] { return LocalGeodesicSolver(mesh); });
   tbb::parallel_for(std::size_t(0), maps.size(), [&](std::size_t m) {

@@ -29,7 +29,7 @@ const char* const kLongFormDefaults =
     "\"wks_tolerance\": 0.14999999999999999, \"best_matches\": 8, \"context_rings\": 8, "
     "\"wks_max_energy_factor\": 1, \"alignments_per_pair\": 2, \"growth_radius_factor\": 5, "
     "\"max_region\": 4000, \"seeds_per_wave\": 16, \"coverage_spacings\": 2, \"seeds_per_source_turn\": 1, "
-    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"symmetry_map_extensions\": 16, \"symmetry_map_min_domain\": 0.5, \"symmetry_map_max_distortion\": 0.59999999999999998, \"symmetry_map_landmarks\": 24, \"symmetry_map_compositions\": 0, \"spectral_map_max_distortion\": 1.1999999999999999, \"sfe_sigma\": 0.029999999999999999, "
+    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"symmetry_map_extensions\": 16, \"symmetry_map_min_domain\": 0.5, \"symmetry_map_max_distortion\": 0.59999999999999998, \"symmetry_map_landmarks\": 24, \"symmetry_map_compositions\": 0, \"spectral_map_max_distortion\": 1.1999999999999999, \"spectral_map_above\": 0.14999999999999999, \"sfe_sigma\": 0.029999999999999999, "
     "\"sfe_dimensions\": 10}";
 
 // Every stored field set to a value unlike its default and unlike every other field's, with
@@ -68,7 +68,7 @@ TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine]
       "alignments_per_pair", "growth_radius_factor", "max_region", "seeds_per_wave", "coverage_spacings",
       "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "symmetry_map_extensions", "symmetry_map_min_domain",
       "symmetry_map_max_distortion", "symmetry_map_landmarks", "symmetry_map_compositions",
-      "spectral_map_max_distortion", "sfe_sigma",
+      "spectral_map_max_distortion", "spectral_map_above", "sfe_sigma",
       "sfe_dimensions"};
   std::vector<std::string> keys;
   std::set<const void*> seen;

@@ -604,9 +604,12 @@ TEST_CASE("every ground truth of datasets.txt parses against its mesh", "[engine
 // TOSCA shapes through `rsym batch` and `rsym eval`, pairs within 2 r left out. Both reference
 // poses have an exact mirror, so the dense map is right almost everywhere; the floors of 0.8
 // (dense) and 0.4 (best of K) per shape leave room for small changes and fail on a large loss
-// of recall (docs/RESULTS.md has the measured figures). cat3 is posed so that no assembled map
-// stays within the distortion bound: its dense map is the spectral involution (no members).
-TEST_CASE("TOSCA david0, michael0 and cat3 at the defaults: at least 80 % dense recall",
+// of recall (docs/RESULTS.md has the measured figures). Their assembled maps are near an
+// isometry (distortion <= spectral_map_above r) and stay first; victoria12 is posed so that its
+// least distorted assembled map is above that bound and far from the mirror on much of the
+// surface: the spectral involution (no members) is tried, kept, and goes first, the assembled
+// map after it.
+TEST_CASE("TOSCA david0, michael0 and victoria12 at the defaults: at least 80 % dense recall",
           "[engine][eval][datasets]") {
   const DatasetManifest manifest = read_dataset_manifest(std::string(rsym_test::source_dir()) + "/datasets.txt");
   if (!fs::exists(resolve_data_path(manifest.default_data_root, "tosca_isometric/vtx_5k/david0.off"))) {
@@ -620,7 +623,7 @@ TEST_CASE("TOSCA david0, michael0 and cat3 at the defaults: at least 80 % dense 
     std::ofstream out(dir / "datasets.txt");
     for (std::string line; std::getline(in, line);)
       if (line.rfind("tosca_isometric david0 ", 0) == 0 || line.rfind("tosca_isometric michael0 ", 0) == 0 ||
-          line.rfind("tosca_isometric cat3 ", 0) == 0)
+          line.rfind("tosca_isometric victoria12 ", 0) == 0)
         out << line << "\n";
   }
   const std::string common = " " + (dir / "datasets.txt").string() + " --data-root " + manifest.default_data_root;
@@ -637,8 +640,14 @@ TEST_CASE("TOSCA david0, michael0 and cat3 at the defaults: at least 80 % dense 
     CHECK(std::stod(row_of(rows, shape).at("recall_0.2")) >= 0.4);
     CHECK(std::stod(row_of(rows, shape).at("dense_recall_0.2")) >= 0.8);
   }
-  CHECK(std::stod(row_of(rows, "cat3").at("dense_recall_0.2")) >= 0.8);
-  const ResultFileReader cat3((results / "tosca_isometric" / "cat3.h5").string());
-  REQUIRE(cat3.discrete().symmetry_maps.size() == 1);
-  CHECK(cat3.discrete().symmetry_maps[0].members.empty());
+  for (const char* shape : {"david0", "michael0"}) {
+    const ResultFileReader reader((results / "tosca_isometric" / (std::string(shape) + ".h5")).string());
+    REQUIRE_FALSE(reader.discrete().symmetry_maps.empty());
+    CHECK_FALSE(reader.discrete().symmetry_maps[0].members.empty());
+  }
+  CHECK(std::stod(row_of(rows, "victoria12").at("dense_recall_0.2")) >= 0.8);
+  const ResultFileReader victoria12((results / "tosca_isometric" / "victoria12.h5").string());
+  REQUIRE(victoria12.discrete().symmetry_maps.size() >= 2);
+  CHECK(victoria12.discrete().symmetry_maps[0].members.empty());
+  CHECK_FALSE(victoria12.discrete().symmetry_maps[1].members.empty());
 }

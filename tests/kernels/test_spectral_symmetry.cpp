@@ -14,25 +14,35 @@
 
 namespace {
 
-std::vector<int> every_other_vertex(int n) {
+// The triaxial ellipsoid with semi-axes 1.2, 0.9, 0.6, every other vertex a sample, r = 0.1.
+struct Ellipsoid {
+  rsym::TriangleMesh triangles;
+  rsym::HalfedgeMesh mesh;
   std::vector<int> sample_vertex;
-  for (int v = 0; v < n; v += 2) sample_vertex.push_back(v);
-  return sample_vertex;
-}
+  rsym::SpectralSymmetryOptions options;
+
+  explicit Ellipsoid(int target_vertices)
+      : triangles(rsym::ellipsoid(1.2, 0.9, 0.6, target_vertices)), mesh(triangles) {
+    for (int v = 0; v < triangles.num_vertices(); v += 2) sample_vertex.push_back(v);
+    options.radius = 0.1;
+  }
+};
 
 }  // namespace
 
 TEST_CASE("spectral_symmetry_map finds an isometry of a triaxial ellipsoid, not the identity", "[spectral_symmetry]") {
-  const rsym::TriangleMesh triangles = rsym::ellipsoid(1.2, 0.9, 0.6, 2000);
-  const rsym::HalfedgeMesh mesh(triangles);
-  const std::vector<int> sample_vertex = every_other_vertex(triangles.num_vertices());
-  rsym::SpectralSymmetryOptions options;
-  options.radius = 0.1;
-  const std::optional<rsym::SpectralSymmetryMap> map = rsym::spectral_symmetry_map(mesh, sample_vertex, options);
+  const Ellipsoid shape(2000);
+  const rsym::TriangleMesh& triangles = shape.triangles;
+  const std::vector<int>& sample_vertex = shape.sample_vertex;
+  const rsym::SpectralSymmetryOptions& options = shape.options;
+  const std::optional<rsym::SpectralSymmetryMap> map = rsym::spectral_symmetry_map(shape.mesh, sample_vertex, options);
   REQUIRE(map.has_value());
   REQUIRE(map->image.size() == sample_vertex.size());
   CHECK(map->orthogonality > 0.9);
   CHECK(map->motion >= options.min_motion);
+  CHECK(map->fixed_share <= options.max_fixed_share);
+  CHECK(map->candidates >= 1);
+  CHECK(map->refinement_distortion >= 0);
   // The seven non-identity elements of the group, as sign changes of the coordinates; the map
   // must be one of them on most samples, with the orientation of that element.
   const std::array<Eigen::Vector3d, 7> element{{{-1, 1, 1}, {1, -1, 1}, {1, 1, -1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}}};
@@ -57,11 +67,10 @@ TEST_CASE("spectral_symmetry_map finds an isometry of a triaxial ellipsoid, not 
 }
 
 TEST_CASE("spectral_symmetry_map gives the same map on 1 and on all threads and checks its options", "[spectral_symmetry]") {
-  const rsym::TriangleMesh triangles = rsym::ellipsoid(1.2, 0.9, 0.6, 800);
-  const rsym::HalfedgeMesh mesh(triangles);
-  const std::vector<int> sample_vertex = every_other_vertex(triangles.num_vertices());
-  rsym::SpectralSymmetryOptions options;
-  options.radius = 0.1;
+  Ellipsoid shape(800);
+  const rsym::HalfedgeMesh& mesh = shape.mesh;
+  const std::vector<int>& sample_vertex = shape.sample_vertex;
+  rsym::SpectralSymmetryOptions& options = shape.options;
   std::optional<rsym::SpectralSymmetryMap> one;
   {
     const tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
