@@ -35,87 +35,6 @@ double squared_distance(const double* q, const double* p, int dims) {
   return d2;
 }
 
-// Exact Euclidean nearest neighbours among the rows of `points`, by a kd-tree split at the
-// median of the widest coordinate; ties go to the lower row, so the answer is unique.
-class KdTree {
- public:
-  explicit KdTree(const RowMatrix& points) : points_(points), index_(static_cast<std::size_t>(points.rows())) {
-    std::iota(index_.begin(), index_.end(), 0);
-    if (points.rows() > 0) build(0, static_cast<int>(points.rows()));
-  }
-
-  // The nearest row to q (points_.cols() values) and its squared distance.
-  std::pair<int, double> nearest(const double* q) const {
-    std::pair<int, double> best{-1, kInfinity};
-    if (!nodes_.empty()) search(0, q, best);
-    return best;
-  }
-
- private:
-  struct Node {
-    int begin = 0, end = 0;   // index_ range
-    int dim = -1;             // -1: a leaf
-    double split = 0;
-    int left = -1, right = -1;
-  };
-  static constexpr int kLeaf = 12;
-
-  int build(int begin, int end) {
-    const int id = static_cast<int>(nodes_.size());
-    nodes_.push_back({begin, end, -1, 0, -1, -1});
-    if (end - begin <= kLeaf) return id;
-    int dim = -1;
-    double widest = 0;
-    for (int d = 0; d < points_.cols(); ++d) {
-      double lo = kInfinity, hi = -kInfinity;
-      for (int i = begin; i < end; ++i) {
-        const double x = points_(index_[static_cast<std::size_t>(i)], d);
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
-      if (hi - lo > widest) {
-        widest = hi - lo;
-        dim = d;
-      }
-    }
-    if (dim < 0) return id;  // all points equal
-    const int mid = (begin + end) / 2;
-    std::nth_element(index_.begin() + begin, index_.begin() + mid, index_.begin() + end, [&](int a, int b) {
-      const double pa = points_(a, dim), pb = points_(b, dim);
-      return pa < pb || (pa == pb && a < b);
-    });
-    const double split = points_(index_[static_cast<std::size_t>(mid)], dim);
-    const int left = build(begin, mid);
-    const int right = build(mid, end);
-    Node& node = nodes_[static_cast<std::size_t>(id)];
-    node.dim = dim;
-    node.split = split;
-    node.left = left;
-    node.right = right;
-    return id;
-  }
-
-  void search(int id, const double* q, std::pair<int, double>& best) const {
-    const Node& node = nodes_[static_cast<std::size_t>(id)];
-    if (node.dim < 0) {
-      for (int i = node.begin; i < node.end; ++i) {
-        const int row = index_[static_cast<std::size_t>(i)];
-        const double d2 = squared_distance(q, points_.data() + static_cast<std::ptrdiff_t>(row) * points_.cols(),
-                                           static_cast<int>(points_.cols()));
-        if (d2 < best.second || (d2 == best.second && row < best.first)) best = {row, d2};
-      }
-      return;
-    }
-    const double diff = q[node.dim] - node.split;
-    search(diff < 0 ? node.left : node.right, q, best);
-    if (diff * diff <= best.second) search(diff < 0 ? node.right : node.left, q, best);
-  }
-
-  const RowMatrix& points_;
-  std::vector<int> index_;
-  std::vector<Node> nodes_;
-};
-
 // For every row of q, the row of p nearest it (ties: the lower row), by dense products over
 // fixed blocks of rows (run in parallel; the blocks, hence the sums, do not depend on it).
 std::vector<int> nearest_rows(const RowMatrix& q, const RowMatrix& p) {
@@ -145,8 +64,7 @@ std::vector<int> nearest_rows(const RowMatrix& q, const RowMatrix& p) {
 
 // For every non-identity sign vector v (bit i set: coordinate i flipped) and query row x of
 // `queries`, the distance from diag(s_v) x to the nearest row of `points` (k columns, k < 31),
-// at [(v - 1) * Q + x]: the answer of an exhaustive search (and of KdTree), without one per
-// vector. The vectors are visited in Gray-code order, so consecutive ones differ in one flip,
+// at [(v - 1) * Q + x]: an exhaustive search's answer, without one search per vector. The vectors are visited in Gray-code order, so consecutive ones differ in one flip,
 // and flipping coordinate i changes every squared distance by 4 s_i x_i y_i: one multiply-add
 // per point instead of a search. The running values drift by rounding (by less than 1e-13 of
 // the bound 4 max |row|^2 between the exact recomputations every kRefresh vectors), so they
@@ -194,6 +112,44 @@ std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix
       const int v = g ^ (g >> 1);
       residual[static_cast<std::size_t>(v - 1) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
           best >= 0 ? std::sqrt(std::max(0.0, best_d2)) : kInfinity;
+    }
+  });
+  return residual;
+}
+
+// For R moved copies of the same Q queries (moved[t]: Q x k) that differ only in coordinates
+// [first, first + size), the distance from each moved query to the nearest row of `points`, at
+// [t * Q + x]: an exhaustive search's answer, in fewer operations. The squared distance over
+// the other coordinates is summed once per query; per copy only the block's coordinates are
+// added (size operations per point), and, as in sign_flip_residuals, those sums only shortlist
+// the points within 1e-10 of the bound 4 max |row|^2 of the minimum, measured exactly.
+std::vector<double> block_residuals(const RowMatrix& points, const std::vector<RowMatrix>& moved, int first, int size) {
+  const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
+  const int copies = static_cast<int>(moved.size());
+  const int num_queries = copies > 0 ? static_cast<int>(moved[0].rows()) : 0;
+  std::vector<double> residual(static_cast<std::size_t>(copies) * static_cast<std::size_t>(num_queries), kInfinity);
+  if (num_points == 0 || copies == 0) return residual;
+  const Eigen::MatrixXd columns = points;  // column-major: one coordinate of every point, contiguous
+  double largest = 0;
+  for (int y = 0; y < num_points; ++y) largest = std::max(largest, points.row(y).squaredNorm());
+  for (const RowMatrix& m : moved)
+    for (int x = 0; x < num_queries; ++x) largest = std::max(largest, m.row(x).squaredNorm());
+  const double tolerance = 1e-10 * 4 * largest;
+  tbb::parallel_for(0, num_queries, [&](int x) {
+    Eigen::ArrayXd outside = Eigen::ArrayXd::Zero(num_points), d2(num_points);
+    for (int d = 0; d < dims; ++d)
+      if (d < first || d >= first + size) outside += (moved[0](x, d) - columns.col(d).array()).square();
+    for (int t = 0; t < copies; ++t) {
+      const double* q = moved[static_cast<std::size_t>(t)].row(x).data();
+      d2 = outside;
+      for (int d = first; d < first + size; ++d) d2 += (q[d] - columns.col(d).array()).square();
+      const double cutoff = d2.minCoeff() + tolerance;
+      double best = kInfinity;
+      for (int y = 0; y < num_points; ++y)
+        if (d2(y) <= cutoff)
+          best = std::min(best, squared_distance(q, points.data() + static_cast<std::ptrdiff_t>(y) * dims, dims));
+      residual[static_cast<std::size_t>(t) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
+          std::sqrt(std::max(0.0, best));
     }
   });
   return residual;
@@ -342,7 +298,6 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
   // 2. Signs, scored on random samples against the embedding of every sample.
   const int k0 = options.search_eigenpairs;
   const RowMatrix embedding = phi.leftCols(k0) * weight.head(k0).asDiagonal();
-  const KdTree tree(embedding);
   std::mt19937_64 random(options.seed);
   std::vector<int> pool(static_cast<std::size_t>(num_samples));
   std::iota(pool.begin(), pool.end(), 0);
@@ -370,9 +325,6 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     displacement /= num_queries;
     return std::pair<double, double>{displacement > 0 ? residual / displacement : kInfinity, residual};
   };
-  const auto score = [&](const Eigen::MatrixXd& c) {
-    return score_with(c, [&](int, const Eigen::VectorXd& row) { return std::sqrt(std::max(0.0, tree.nearest(row.data()).second)); });
-  };
   const int num_signs = (1 << k0) - 1;  // sign vector v: bit i set flips phi_i; v = 0 is the identity
   std::vector<std::pair<double, double>> sign_score(static_cast<std::size_t>(num_signs));
   const auto sign_matrix = [k0](int v) {
@@ -381,7 +333,7 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
       if (v & (1 << i)) c(i, i) = -1;
     return c;
   };
-  // diag(s) e(x) is the moved query of the sign matrix exactly, so these are the tree's answers.
+  // diag(s) e(x) is the moved query of the sign matrix exactly, so these are its residuals.
   const std::vector<double> flip_residual = sign_flip_residuals(embedding, query_embedding);
   tbb::parallel_for(1, num_signs + 1, [&](int v) {
     const double* residual = flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries;
@@ -418,15 +370,26 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     for (int sweep = 0; sweep < options.sweeps; ++sweep)
       for (std::size_t b = 0; b < blocks.size(); ++b) {
         const auto [first, size] = blocks[b];
-        double best = kInfinity;
-        Eigen::MatrixXd chosen = c.block(first, first, size, size);
+        // Every involution of the block that does not make C the identity, moved queries and all.
+        const Eigen::MatrixXd start_block = c.block(first, first, size, size);
+        std::vector<const Eigen::MatrixXd*> tried;
+        std::vector<RowMatrix> moved;
         for (const Eigen::MatrixXd& r : block_involutions[b]) {
           c.block(first, first, size, size) = r;
           if ((c - identity).cwiseAbs().maxCoeff() < 1e-12) continue;
-          const double e = score(c).first;
+          tried.push_back(&r);
+          moved.push_back(query_phi * c * weight.head(k0).asDiagonal());
+        }
+        const std::vector<double> residual = block_residuals(embedding, moved, first, size);
+        double best = kInfinity;
+        Eigen::MatrixXd chosen = start_block;
+        for (std::size_t t = 0; t < tried.size(); ++t) {
+          c.block(first, first, size, size) = *tried[t];
+          const double* r = residual.data() + static_cast<std::ptrdiff_t>(t) * num_queries;
+          const double e = score_with(c, [r](int q, const Eigen::VectorXd&) { return r[q]; }).first;
           if (e < best) {
             best = e;
-            chosen = r;
+            chosen = *tried[t];
           }
         }
         c.block(first, first, size, size) = chosen;
