@@ -62,56 +62,65 @@ std::vector<int> nearest_rows(const RowMatrix& q, const RowMatrix& p) {
   return out;
 }
 
+// The shortlist tolerance of the two searches below: running squared distances, summed in
+// another order than squared_distance or updated in place, drift by rounding by far less than
+// 1e-10 of the bound 4 max |row|^2 of every squared distance between `points` and `queries`.
+double shortlist_tolerance(const RowMatrix& points, const std::vector<const RowMatrix*>& queries) {
+  double largest = points.rows() > 0 ? points.rowwise().squaredNorm().maxCoeff() : 0.0;
+  for (const RowMatrix* m : queries)
+    if (m->rows() > 0) largest = std::max(largest, m->rowwise().squaredNorm().maxCoeff());
+  return 1e-10 * 4 * largest;
+}
+
+// The distance from q to the nearest row of `points`, as an exhaustive search computes it:
+// `running` (one approximate squared distance per row) shortlists the rows within `tolerance`
+// of its minimum, and those are measured exactly (squared_distance).
+double shortlisted_nearest(const Eigen::ArrayXd& running, double tolerance, const double* q, const RowMatrix& points) {
+  const int dims = static_cast<int>(points.cols());
+  const double cutoff = running.minCoeff() + tolerance;
+  double best = kInfinity;
+  for (int y = 0; y < static_cast<int>(points.rows()); ++y)
+    if (running(y) <= cutoff)
+      best = std::min(best, squared_distance(q, points.data() + static_cast<std::ptrdiff_t>(y) * dims, dims));
+  return std::sqrt(std::max(0.0, best));
+}
+
 // For every non-identity sign vector v (bit i set: coordinate i flipped) and query row x of
 // `queries`, the distance from diag(s_v) x to the nearest row of `points` (k columns, k < 31),
-// at [(v - 1) * Q + x]: an exhaustive search's answer, without one search per vector. The vectors are visited in Gray-code order, so consecutive ones differ in one flip,
-// and flipping coordinate i changes every squared distance by 4 s_i x_i y_i: one multiply-add
-// per point instead of a search. The running values drift by rounding (by less than 1e-13 of
-// the bound 4 max |row|^2 between the exact recomputations every kRefresh vectors), so they
-// only shortlist: every point within 1e-10 of the bound of the running minimum is measured
-// exactly, and the nearest (the lower row on a tie) gives the distance. Work per query:
-// 2^k (2 S) plus S k every kRefresh vectors.
+// at [(v - 1) * Q + x]: an exhaustive search's answer, without one search per vector. The
+// vectors are visited in Gray-code order, so consecutive ones differ in one flip, and flipping
+// coordinate i changes every squared distance by 4 s_i x_i y_i: one multiply-add per point
+// instead of a search. The running values are recomputed every kRefresh vectors, so their drift
+// stays far below shortlist_tolerance. Work per query: 2^k (2 S) plus S k every kRefresh vectors.
 std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix& queries) {
   constexpr int kRefresh = 64;
   const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
   const int num_queries = static_cast<int>(queries.rows());
   const int num_signs = (1 << dims) - 1;
-  std::vector<double> residual(static_cast<std::size_t>(num_signs) * static_cast<std::size_t>(num_queries), 0.0);
+  std::vector<double> residual(static_cast<std::size_t>(num_signs) * static_cast<std::size_t>(num_queries), kInfinity);
   if (num_points == 0) return residual;
   const Eigen::MatrixXd columns = points;  // column-major: one coordinate of every point, contiguous
-  double largest = 0;  // squared norms bound every squared distance by 4 * largest
-  for (int y = 0; y < num_points; ++y) largest = std::max(largest, points.row(y).squaredNorm());
-  for (int x = 0; x < num_queries; ++x) largest = std::max(largest, queries.row(x).squaredNorm());
-  const double tolerance = 1e-10 * 4 * largest;
+  const double tolerance = shortlist_tolerance(points, {&queries});
+  const auto recompute = [&](const std::vector<double>& q, Eigen::ArrayXd& d2) {
+    d2.setZero();
+    for (int d = 0; d < dims; ++d) d2 += (q[static_cast<std::size_t>(d)] - columns.col(d).array()).square();
+  };
   tbb::parallel_for(0, num_queries, [&](int x) {
     std::vector<double> q(queries.row(x).data(), queries.row(x).data() + dims);
     Eigen::ArrayXd d2(num_points);
-    const auto exact = [&](int y) { return squared_distance(q.data(), points.data() + static_cast<std::ptrdiff_t>(y) * dims, dims); };
-    for (int y = 0; y < num_points; ++y) d2(y) = exact(y);
+    recompute(q, d2);
     for (int g = 1; g <= num_signs; ++g) {
       const int bit = __builtin_ctz(static_cast<unsigned>(g));
       const double coefficient = 4 * q[static_cast<std::size_t>(bit)];
       q[static_cast<std::size_t>(bit)] = -q[static_cast<std::size_t>(bit)];
       if (g % kRefresh == 0) {
-        d2.setZero();
-        for (int d = 0; d < dims; ++d) d2 += (q[static_cast<std::size_t>(d)] - columns.col(d).array()).square();
+        recompute(q, d2);
       } else {
         d2 += coefficient * columns.col(bit).array();
       }
-      const double cutoff = d2.minCoeff() + tolerance;
-      int best = -1;
-      double best_d2 = kInfinity;
-      for (int y = 0; y < num_points; ++y)
-        if (d2(y) <= cutoff) {
-          const double value = exact(y);
-          if (value < best_d2) {  // ascending y: a tie keeps the lower row
-            best_d2 = value;
-            best = y;
-          }
-        }
       const int v = g ^ (g >> 1);
       residual[static_cast<std::size_t>(v - 1) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
-          best >= 0 ? std::sqrt(std::max(0.0, best_d2)) : kInfinity;
+          shortlisted_nearest(d2, tolerance, q.data(), points);
     }
   });
   return residual;
@@ -121,8 +130,7 @@ std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix
 // [first, first + size), the distance from each moved query to the nearest row of `points`, at
 // [t * Q + x]: an exhaustive search's answer, in fewer operations. The squared distance over
 // the other coordinates is summed once per query; per copy only the block's coordinates are
-// added (size operations per point), and, as in sign_flip_residuals, those sums only shortlist
-// the points within 1e-10 of the bound 4 max |row|^2 of the minimum, measured exactly.
+// added (size operations per point), and the sums shortlist (shortlisted_nearest).
 std::vector<double> block_residuals(const RowMatrix& points, const std::vector<RowMatrix>& moved, int first, int size) {
   const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
   const int copies = static_cast<int>(moved.size());
@@ -130,26 +138,19 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
   std::vector<double> residual(static_cast<std::size_t>(copies) * static_cast<std::size_t>(num_queries), kInfinity);
   if (num_points == 0 || copies == 0) return residual;
   const Eigen::MatrixXd columns = points;  // column-major: one coordinate of every point, contiguous
-  double largest = 0;
-  for (int y = 0; y < num_points; ++y) largest = std::max(largest, points.row(y).squaredNorm());
-  for (const RowMatrix& m : moved)
-    for (int x = 0; x < num_queries; ++x) largest = std::max(largest, m.row(x).squaredNorm());
-  const double tolerance = 1e-10 * 4 * largest;
+  std::vector<const RowMatrix*> all_moved;
+  for (const RowMatrix& m : moved) all_moved.push_back(&m);
+  const double tolerance = shortlist_tolerance(points, all_moved);
   tbb::parallel_for(0, num_queries, [&](int x) {
     Eigen::ArrayXd outside = Eigen::ArrayXd::Zero(num_points), d2(num_points);
     for (int d = 0; d < dims; ++d)
       if (d < first || d >= first + size) outside += (moved[0](x, d) - columns.col(d).array()).square();
     for (int t = 0; t < copies; ++t) {
       const double* q = moved[static_cast<std::size_t>(t)].row(x).data();
-      d2 = outside;
+      std::copy(outside.data(), outside.data() + num_points, d2.data());  // same size: no reallocation
       for (int d = first; d < first + size; ++d) d2 += (q[d] - columns.col(d).array()).square();
-      const double cutoff = d2.minCoeff() + tolerance;
-      double best = kInfinity;
-      for (int y = 0; y < num_points; ++y)
-        if (d2(y) <= cutoff)
-          best = std::min(best, squared_distance(q, points.data() + static_cast<std::ptrdiff_t>(y) * dims, dims));
       residual[static_cast<std::size_t>(t) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
-          std::sqrt(std::max(0.0, best));
+          shortlisted_nearest(d2, tolerance, q, points);
     }
   });
   return residual;
@@ -311,14 +312,13 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     query_phi.row(i) = phi.row(pool[static_cast<std::size_t>(i)]).head(k0);
     query_embedding.row(i) = embedding.row(pool[static_cast<std::size_t>(i)]);
   }
-  // (divided score, undivided residual) of C on the queries; residual_of(i, moved row i): the
-  // distance from the moved query i to the nearest embedded sample.
-  const auto score_with = [&](const Eigen::MatrixXd& c, const auto& residual_of) {
+  // (divided score, undivided residual) of C on the queries; residual[i]: the distance from the
+  // moved query i to the nearest embedded sample (sign_flip_residuals, block_residuals).
+  const auto score_with = [&](const Eigen::MatrixXd& c, const double* residual_of) {
     const RowMatrix moved = query_phi * c * weight.head(k0).asDiagonal();
     double residual = 0, displacement = 0;
     for (int i = 0; i < num_queries; ++i) {
-      const Eigen::VectorXd row = moved.row(i).transpose();
-      residual += residual_of(i, row);
+      residual += residual_of[i];
       displacement += (moved.row(i) - query_embedding.row(i)).norm();
     }
     residual /= num_queries;
@@ -336,9 +336,8 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
   // diag(s) e(x) is the moved query of the sign matrix exactly, so these are its residuals.
   const std::vector<double> flip_residual = sign_flip_residuals(embedding, query_embedding);
   tbb::parallel_for(1, num_signs + 1, [&](int v) {
-    const double* residual = flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries;
     sign_score[static_cast<std::size_t>(v - 1)] =
-        score_with(sign_matrix(v), [residual](int i, const Eigen::VectorXd&) { return residual[i]; });
+        score_with(sign_matrix(v), flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries);
   });
   std::vector<int> by_divided(static_cast<std::size_t>(num_signs)), by_plain;
   std::iota(by_divided.begin(), by_divided.end(), 1);
@@ -385,8 +384,7 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
         Eigen::MatrixXd chosen = start_block;
         for (std::size_t t = 0; t < tried.size(); ++t) {
           c.block(first, first, size, size) = *tried[t];
-          const double* r = residual.data() + static_cast<std::ptrdiff_t>(t) * num_queries;
-          const double e = score_with(c, [r](int q, const Eigen::VectorXd&) { return r[q]; }).first;
+          const double e = score_with(c, residual.data() + static_cast<std::ptrdiff_t>(t) * num_queries).first;
           if (e < best) {
             best = e;
             chosen = *tried[t];
