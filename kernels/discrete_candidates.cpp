@@ -81,8 +81,10 @@ void build_grid(Descriptor& d, double r, double cell, int max_profile_points) {
 bool interpolate_wkm(const Descriptor& d, double x, double y, double r, Eigen::VectorXf& out) {
   const int cx = grid_coordinate(x, r, d.cell, d.grid), cy = grid_coordinate(y, r, d.cell, d.grid);
   const double c2 = d.cell * d.cell;
+  const int columns = static_cast<int>(d.wkm.cols());
+  float* value = out.data();
+  std::fill(value, value + columns, 0.0f);
   double total = 0;
-  out.setZero();
   for (int gy = std::max(0, cy - 1); gy <= std::min(d.grid - 1, cy + 1); ++gy)
     for (int gx = std::max(0, cx - 1); gx <= std::min(d.grid - 1, cx + 1); ++gx) {
       const int c = gy * d.grid + gx;
@@ -90,13 +92,16 @@ bool interpolate_wkm(const Descriptor& d, double x, double y, double r, Eigen::V
         const int i = d.cell_point[k];
         const double d2 = (d.px[i] - x) * (d.px[i] - x) + (d.py[i] - y) * (d.py[i] - y);
         if (d2 >= c2) continue;
-        const double w = (1 - d2 / c2) * (1 - d2 / c2);
-        out += static_cast<float>(w) * d.wkm.row(i).transpose();
+        const double u = 1 - d2 / c2, w = u * u;
+        const float weight = static_cast<float>(w);
+        const float* row = d.wkm.data() + static_cast<std::ptrdiff_t>(i) * columns;  // row-major
+        for (int e = 0; e < columns; ++e) value[e] += weight * row[e];
         total += w;
       }
     }
   if (total <= 0) return false;
-  out /= static_cast<float>(total);
+  const float scale = static_cast<float>(total);
+  for (int e = 0; e < columns; ++e) value[e] /= scale;
   return true;
 }
 

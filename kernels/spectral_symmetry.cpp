@@ -129,8 +129,13 @@ std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix
 // For R moved copies of the same Q queries (moved[t]: Q x k) that differ only in coordinates
 // [first, first + size), the distance from each moved query to the nearest row of `points`, at
 // [t * Q + x]: an exhaustive search's answer, in fewer operations. The squared distance over
-// the other coordinates is summed once per query; per copy only the block's coordinates are
-// added (size operations per point), and the sums shortlist (shortlisted_nearest).
+// the other coordinates ("outside") is summed once per query and the points are visited in
+// increasing order of it; per copy only the block's coordinates are added, and the visit stops
+// at the first point whose outside sum alone exceeds the running minimum plus the shortlist
+// tolerance: every later point's running value (its outside sum plus non-negative terms) does
+// too, so none of them is the nearest or would be shortlisted. The visited points within the
+// tolerance are measured exactly (squared_distance), as in shortlisted_nearest, so the answer
+// is the exhaustive one whatever the order of the running sums.
 std::vector<double> block_residuals(const RowMatrix& points, const std::vector<RowMatrix>& moved, int first, int size) {
   const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
   const int copies = static_cast<int>(moved.size());
@@ -141,16 +146,58 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
   std::vector<const RowMatrix*> all_moved;
   for (const RowMatrix& m : moved) all_moved.push_back(&m);
   const double tolerance = shortlist_tolerance(points, all_moved);
+  constexpr int kLanes = 8;
+  const int chunk = std::max(64, num_points / 32);
   tbb::parallel_for(0, num_queries, [&](int x) {
-    Eigen::ArrayXd outside = Eigen::ArrayXd::Zero(num_points), d2(num_points);
+    Eigen::ArrayXd outside = Eigen::ArrayXd::Zero(num_points);
     for (int d = 0; d < dims; ++d)
       if (d < first || d >= first + size) outside += (moved[0](x, d) - columns.col(d).array()).square();
+    // (outside sum, point), put in increasing order only as far as a visit reaches: each
+    // extension selects the next chunk (nth_element) and sorts it. Beside it, the same points'
+    // outside sums and block coordinates (coordinate-major), contiguous in that order.
+    std::vector<std::pair<double, int>> order(static_cast<std::size_t>(num_points));
+    for (int y = 0; y < num_points; ++y) order[static_cast<std::size_t>(y)] = {outside(y), y};
+    const std::size_t padded = static_cast<std::size_t>(num_points + kLanes);
+    std::vector<double> sorted_outside(padded, kInfinity), sorted_block(padded * static_cast<std::size_t>(size), 0.0);
+    int ordered = 0;
+    const auto extend = [&]() {
+      const int end = std::min(num_points, ordered + std::max(chunk, ordered));
+      const auto from = order.begin() + ordered, to = order.begin() + end;
+      if (end < num_points) std::nth_element(from, to, order.end());
+      std::sort(from, to);
+      for (int j = ordered; j < end; ++j) {
+        const int y = order[static_cast<std::size_t>(j)].second;
+        sorted_outside[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j)].first;
+        for (int d = 0; d < size; ++d) sorted_block[static_cast<std::size_t>(d) * padded + static_cast<std::size_t>(j)] = points(y, first + d);
+      }
+      ordered = end;
+    };
+    std::vector<double> running(padded);
     for (int t = 0; t < copies; ++t) {
       const double* q = moved[static_cast<std::size_t>(t)].row(x).data();
-      std::copy(outside.data(), outside.data() + num_points, d2.data());  // same size: no reallocation
-      for (int d = first; d < first + size; ++d) d2 += (q[d] - columns.col(d).array()).square();
+      // kLanes points at a time (no dependence between them, so the loop vectorizes); the
+      // padding past the points has an infinite outside sum and is never shortlisted.
+      double least = kInfinity;
+      int visited = 0;
+      while (visited < num_points) {
+        while (ordered < num_points && visited + kLanes > ordered) extend();
+        if (sorted_outside[static_cast<std::size_t>(visited)] > least + tolerance) break;
+        double* value = running.data() + visited;
+        for (int i = 0; i < kLanes; ++i) value[i] = sorted_outside[static_cast<std::size_t>(visited + i)];
+        for (int d = 0; d < size; ++d) {
+          const double c = q[first + d];
+          const double* b = sorted_block.data() + static_cast<std::size_t>(d) * padded + static_cast<std::size_t>(visited);
+          for (int i = 0; i < kLanes; ++i) value[i] += (c - b[i]) * (c - b[i]);
+        }
+        for (int i = 0; i < kLanes; ++i) least = std::min(least, value[i]);
+        visited = std::min(num_points, visited + kLanes);
+      }
+      double best = kInfinity;
+      for (int j = 0; j < visited; ++j)
+        if (running[static_cast<std::size_t>(j)] <= least + tolerance)
+          best = std::min(best, squared_distance(q, points.row(order[static_cast<std::size_t>(j)].second).data(), dims));
       residual[static_cast<std::size_t>(t) * static_cast<std::size_t>(num_queries) + static_cast<std::size_t>(x)] =
-          shortlisted_nearest(d2, tolerance, q, points);
+          std::sqrt(std::max(0.0, best));
     }
   });
   return residual;
