@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <queue>
 #include <stdexcept>
@@ -16,6 +17,24 @@ namespace {
 
 using Field = std::vector<float>;  // whole-surface geodesic distance from one sample to every sample
 
+// The mesh's edges as adjacency lists (compressed rows): each vertex's outgoing halfedges'
+// heads and lengths, contiguous, for the Dijkstra solves below.
+struct EdgeGraph {
+  std::vector<int> offset;  // num_vertices + 1
+  std::vector<int> head;
+  std::vector<double> length;
+
+  explicit EdgeGraph(const HalfedgeMesh& mesh) : offset(static_cast<std::size_t>(mesh.num_vertices()) + 1, 0) {
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      for (const int* h = mesh.outgoing_begin(v); h != mesh.outgoing_end(v); ++h) {
+        head.push_back(mesh.head(*h));
+        length.push_back(mesh.edge_length(*h));
+      }
+      offset[static_cast<std::size_t>(v) + 1] = static_cast<int>(head.size());
+    }
+  }
+};
+
 // Distances along mesh edges (Dijkstra) from sample s to every sample; samples it does not
 // reach (another component) get `unreached`, a finite value far beyond any distance, so they
 // never match a reached sample. Edge paths overestimate surface distances by a few percent, but
@@ -23,7 +42,7 @@ using Field = std::vector<float>;  // whole-surface geodesic distance from one s
 // triangle-unfolding solver of local_geodesics.h (docs/DISCRETE.md), and cost less.
 class EdgeDistances {
  public:
-  explicit EdgeDistances(const HalfedgeMesh& mesh) : mesh_(mesh), distance_(static_cast<std::size_t>(mesh.num_vertices())) {}
+  explicit EdgeDistances(const EdgeGraph& graph) : graph_(graph), distance_(graph.offset.size() - 1) {}
 
   Field solve(const std::vector<int>& sample_vertex, int s, float unreached) {
     std::fill(distance_.begin(), distance_.end(), std::numeric_limits<double>::infinity());
@@ -34,9 +53,10 @@ class EdgeDistances {
       const auto [d, u] = heap_.top();
       heap_.pop();
       if (d > distance_[static_cast<std::size_t>(u)]) continue;
-      for (const int* h = mesh_.outgoing_begin(u); h != mesh_.outgoing_end(u); ++h) {
-        const int v = mesh_.head(*h);
-        const double through = d + mesh_.edge_length(*h);
+      const int end = graph_.offset[static_cast<std::size_t>(u) + 1];
+      for (int e = graph_.offset[static_cast<std::size_t>(u)]; e < end; ++e) {
+        const int v = graph_.head[static_cast<std::size_t>(e)];
+        const double through = d + graph_.length[static_cast<std::size_t>(e)];
         if (through < distance_[static_cast<std::size_t>(v)]) {
           distance_[static_cast<std::size_t>(v)] = through;
           heap_.push({through, v});
@@ -52,9 +72,38 @@ class EdgeDistances {
   }
 
  private:
-  const HalfedgeMesh& mesh_;
+  const EdgeGraph& graph_;
   std::vector<double> distance_;
   std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> heap_;
+};
+
+// The field of each sample, solved on its first use and kept: the refinement rounds of
+// different hypotheses pick many of the same samples. A field is a function of its sample
+// alone (Dijkstra's distances do not depend on the order of equal keys), so which thread
+// solves it does not matter.
+class FieldCache {
+ public:
+  FieldCache(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex, float unreached)
+      : graph_(mesh),
+        sample_vertex_(sample_vertex),
+        unreached_(unreached),
+        fields_(sample_vertex.size()),
+        solved_(sample_vertex.size()),
+        solvers_([this] { return EdgeDistances(graph_); }) {}
+
+  const Field& field(int s) {
+    const std::size_t i = static_cast<std::size_t>(s);
+    std::call_once(solved_[i], [&] { fields_[i] = solvers_.local().solve(sample_vertex_, s, unreached_); });
+    return fields_[i];
+  }
+
+ private:
+  EdgeGraph graph_;
+  const std::vector<int>& sample_vertex_;
+  float unreached_;
+  std::vector<Field> fields_;
+  std::vector<std::once_flag> solved_;
+  tbb::enumerable_thread_specific<EdgeDistances> solvers_;
 };
 
 double median_of(std::vector<double> values) {
@@ -137,7 +186,7 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
   if (num_samples < 3) return std::nullopt;
   const float unreached = static_cast<float>(1e3 * r);
 
-  // The candidates of each (set, orientation), and the fields of all their samples.
+  // The candidates of each (set, orientation).
   std::vector<std::vector<SampleCorrespondence>> groups;
   for (const auto& set : candidate_sets)
     for (const int orientation : {-1, 1}) {
@@ -148,21 +197,19 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
       if (group.size() >= 3) groups.push_back(std::move(group));
     }
   if (groups.empty()) return std::nullopt;
-  std::vector<int> field_index(static_cast<std::size_t>(num_samples), -1);
+  // The fields of all the candidates' samples, solved in parallel up front.
+  std::vector<char> listed(static_cast<std::size_t>(num_samples), 0);
   std::vector<int> field_samples;
   for (const auto& group : groups)
     for (const SampleCorrespondence& c : group)
       for (const int s : {c.source, c.target})
-        if (field_index[static_cast<std::size_t>(s)] < 0) {
-          field_index[static_cast<std::size_t>(s)] = static_cast<int>(field_samples.size());
+        if (!listed[static_cast<std::size_t>(s)]) {
+          listed[static_cast<std::size_t>(s)] = 1;
           field_samples.push_back(s);
         }
-  tbb::enumerable_thread_specific<EdgeDistances> solvers([&mesh] { return EdgeDistances(mesh); });
-  std::vector<Field> fields(field_samples.size());
-  tbb::parallel_for(std::size_t(0), field_samples.size(), [&](std::size_t i) {
-    fields[i] = solvers.local().solve(sample_vertex, field_samples[i], unreached);
-  });
-  const auto field_of = [&](int s) -> const Field& { return fields[static_cast<std::size_t>(field_index[static_cast<std::size_t>(s)])]; };
+  FieldCache cache(mesh, sample_vertex, unreached);
+  tbb::parallel_for(std::size_t(0), field_samples.size(), [&](std::size_t i) { cache.field(field_samples[i]); });
+  const auto field_of = [&](int s) -> const Field& { return cache.field(s); };
 
   // Step 1: consensus, `starts` hypotheses per group.
   std::vector<Hypothesis> hypotheses;
@@ -220,7 +267,6 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
   for (int x = 0; x < num_samples; x += step) scoring.push_back(x);
   tbb::parallel_for(std::size_t(0), hypotheses.size(), [&](std::size_t hi) {
     Hypothesis& h = hypotheses[hi];
-    EdgeDistances& solver = solvers.local();
     std::vector<int> xs = scoring;
     xs.push_back(h.landmarks.front());  // the start, whose image each round re-derives
     std::vector<int> image;
@@ -245,7 +291,7 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
           if (nearest[static_cast<std::size_t>(xs[i])] > nearest[static_cast<std::size_t>(xs[far])]) far = i;
         if (!(nearest[static_cast<std::size_t>(xs[far])] > 0)) break;
         picked.push_back(far);
-        from_landmark.push_back(solver.solve(sample_vertex, xs[far], unreached));
+        from_landmark.push_back(cache.field(xs[far]));
         for (int y = 0; y < num_samples; ++y)
           nearest[static_cast<std::size_t>(y)] = std::min(nearest[static_cast<std::size_t>(y)], from_landmark.back()[static_cast<std::size_t>(y)]);
       }
@@ -255,7 +301,7 @@ std::optional<LandmarkSymmetryMap> landmark_symmetry_map(const HalfedgeMesh& mes
       for (const std::size_t i : picked) {
         h.landmarks.push_back(xs[i]);
         h.images.push_back(image[i]);
-        h.from_image.push_back(solver.solve(sample_vertex, image[i], unreached));
+        h.from_image.push_back(cache.field(image[i]));
       }
       h.from_landmark = std::move(from_landmark);
     }

@@ -128,14 +128,16 @@ std::vector<double> sign_flip_residuals(const RowMatrix& points, const RowMatrix
 
 // For R moved copies of the same Q queries (moved[t]: Q x k) that differ only in coordinates
 // [first, first + size), the distance from each moved query to the nearest row of `points`, at
-// [t * Q + x]: an exhaustive search's answer, in fewer operations. The squared distance over
-// the other coordinates ("outside") is summed once per query and the points are visited in
-// increasing order of it; per copy only the block's coordinates are added, and the visit stops
-// at the first point whose outside sum alone exceeds the running minimum plus the shortlist
-// tolerance: every later point's running value (its outside sum plus non-negative terms) does
-// too, so none of them is the nearest or would be shortlisted. The visited points within the
-// tolerance are measured exactly (squared_distance), as in shortlisted_nearest, so the answer
-// is the exhaustive one whatever the order of the running sums.
+// [t * Q + x]: an exhaustive search's answer, in fewer operations. Per query, every point gets
+// one lower bound on its squared distance to all the copies: the squared distance over the
+// other coordinates ("outside", shared by the copies) plus (|q_B| - |y_B|)^2 over the block,
+// with |q_B| the nearest of the copies' block norms (the copies are the query turned within the
+// block, so their norms lie close together). The points are visited in increasing order of the
+// bound, each copy adding only the block's coordinates to the outside sum, and a copy's visit
+// stops at the first point whose bound exceeds its running minimum plus the shortlist
+// tolerance: no later point can be the nearest or be shortlisted. The visited points within
+// the tolerance are measured exactly (squared_distance), as in shortlisted_nearest, so the
+// answer is the exhaustive one.
 std::vector<double> block_residuals(const RowMatrix& points, const std::vector<RowMatrix>& moved, int first, int size) {
   const int num_points = static_cast<int>(points.rows()), dims = static_cast<int>(points.cols());
   const int copies = static_cast<int>(moved.size());
@@ -143,6 +145,7 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
   std::vector<double> residual(static_cast<std::size_t>(copies) * static_cast<std::size_t>(num_queries), kInfinity);
   if (num_points == 0 || copies == 0) return residual;
   const Eigen::MatrixXd columns = points;  // column-major: one coordinate of every point, contiguous
+  const Eigen::ArrayXd block_norm = points.middleCols(first, size).rowwise().norm().array();
   std::vector<const RowMatrix*> all_moved;
   for (const RowMatrix& m : moved) all_moved.push_back(&m);
   const double tolerance = shortlist_tolerance(points, all_moved);
@@ -152,13 +155,21 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
     Eigen::ArrayXd outside = Eigen::ArrayXd::Zero(num_points);
     for (int d = 0; d < dims; ++d)
       if (d < first || d >= first + size) outside += (moved[0](x, d) - columns.col(d).array()).square();
-    // (outside sum, point), put in increasing order only as far as a visit reaches: each
-    // extension selects the next chunk (nth_element) and sorts it. Beside it, the same points'
+    double low = kInfinity, high = 0;  // the copies' block norms
+    for (const RowMatrix& m : moved) {
+      const double norm = m.row(x).segment(first, size).norm();
+      low = std::min(low, norm);
+      high = std::max(high, norm);
+    }
+    const Eigen::ArrayXd gap = (low - block_norm).max(block_norm - high).max(0.0);
+    // (bound, point), put in increasing order only as far as a visit reaches: each extension
+    // selects the next chunk (nth_element) and sorts it. Beside it, the same points' bounds,
     // outside sums and block coordinates (coordinate-major), contiguous in that order.
     std::vector<std::pair<double, int>> order(static_cast<std::size_t>(num_points));
-    for (int y = 0; y < num_points; ++y) order[static_cast<std::size_t>(y)] = {outside(y), y};
+    for (int y = 0; y < num_points; ++y) order[static_cast<std::size_t>(y)] = {outside(y) + gap(y) * gap(y), y};
     const std::size_t padded = static_cast<std::size_t>(num_points + kLanes);
-    std::vector<double> sorted_outside(padded, kInfinity), sorted_block(padded * static_cast<std::size_t>(size), 0.0);
+    std::vector<double> sorted_bound(padded, kInfinity), sorted_outside(padded, kInfinity),
+        sorted_block(padded * static_cast<std::size_t>(size), 0.0);
     int ordered = 0;
     const auto extend = [&]() {
       const int end = std::min(num_points, ordered + std::max(chunk, ordered));
@@ -167,7 +178,8 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
       std::sort(from, to);
       for (int j = ordered; j < end; ++j) {
         const int y = order[static_cast<std::size_t>(j)].second;
-        sorted_outside[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j)].first;
+        sorted_bound[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j)].first;
+        sorted_outside[static_cast<std::size_t>(j)] = outside(y);
         for (int d = 0; d < size; ++d) sorted_block[static_cast<std::size_t>(d) * padded + static_cast<std::size_t>(j)] = points(y, first + d);
       }
       ordered = end;
@@ -181,7 +193,7 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
       int visited = 0;
       while (visited < num_points) {
         while (ordered < num_points && visited + kLanes > ordered) extend();
-        if (sorted_outside[static_cast<std::size_t>(visited)] > least + tolerance) break;
+        if (sorted_bound[static_cast<std::size_t>(visited)] > least + tolerance) break;
         double* value = running.data() + visited;
         for (int i = 0; i < kLanes; ++i) value[i] = sorted_outside[static_cast<std::size_t>(visited + i)];
         for (int d = 0; d < size; ++d) {
