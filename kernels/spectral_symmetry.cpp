@@ -163,13 +163,12 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
     }
     const Eigen::ArrayXd gap = (low - block_norm).max(block_norm - high).max(0.0);
     // (bound, point), put in increasing order only as far as a visit reaches: each extension
-    // selects the next chunk (nth_element) and sorts it. Beside it, the same points' bounds,
-    // outside sums and block coordinates (coordinate-major), contiguous in that order.
+    // selects the next chunk (nth_element) and sorts it. Beside it, the same points' outside
+    // sums and block coordinates (coordinate-major), contiguous in that order.
     std::vector<std::pair<double, int>> order(static_cast<std::size_t>(num_points));
     for (int y = 0; y < num_points; ++y) order[static_cast<std::size_t>(y)] = {outside(y) + gap(y) * gap(y), y};
     const std::size_t padded = static_cast<std::size_t>(num_points + kLanes);
-    std::vector<double> sorted_bound(padded, kInfinity), sorted_outside(padded, kInfinity),
-        sorted_block(padded * static_cast<std::size_t>(size), 0.0);
+    std::vector<double> sorted_outside(padded, kInfinity), sorted_block(padded * static_cast<std::size_t>(size), 0.0);
     int ordered = 0;
     const auto extend = [&]() {
       const int end = std::min(num_points, ordered + std::max(chunk, ordered));
@@ -178,7 +177,6 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
       std::sort(from, to);
       for (int j = ordered; j < end; ++j) {
         const int y = order[static_cast<std::size_t>(j)].second;
-        sorted_bound[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j)].first;
         sorted_outside[static_cast<std::size_t>(j)] = outside(y);
         for (int d = 0; d < size; ++d) sorted_block[static_cast<std::size_t>(d) * padded + static_cast<std::size_t>(j)] = points(y, first + d);
       }
@@ -193,7 +191,7 @@ std::vector<double> block_residuals(const RowMatrix& points, const std::vector<R
       int visited = 0;
       while (visited < num_points) {
         while (ordered < num_points && visited + kLanes > ordered) extend();
-        if (sorted_bound[static_cast<std::size_t>(visited)] > least + tolerance) break;
+        if (order[static_cast<std::size_t>(visited)].first > least + tolerance) break;
         double* value = running.data() + visited;
         for (int i = 0; i < kLanes; ++i) value[i] = sorted_outside[static_cast<std::size_t>(visited + i)];
         for (int d = 0; d < size; ++d) {
@@ -371,10 +369,11 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     query_phi.row(i) = phi.row(pool[static_cast<std::size_t>(i)]).head(k0);
     query_embedding.row(i) = embedding.row(pool[static_cast<std::size_t>(i)]);
   }
-  // (divided score, undivided residual) of C on the queries; residual[i]: the distance from the
+  // The queries moved by C (Q x k0, in the embedding's weights).
+  const auto move = [&](const Eigen::MatrixXd& c) { return RowMatrix(query_phi * c * weight.head(k0).asDiagonal()); };
+  // (divided score, undivided residual) of the moved queries; residual_of[i]: the distance from
   // moved query i to the nearest embedded sample (sign_flip_residuals, block_residuals).
-  const auto score_with = [&](const Eigen::MatrixXd& c, const double* residual_of) {
-    const RowMatrix moved = query_phi * c * weight.head(k0).asDiagonal();
+  const auto score_of = [&](const RowMatrix& moved, const double* residual_of) {
     double residual = 0, displacement = 0;
     for (int i = 0; i < num_queries; ++i) {
       residual += residual_of[i];
@@ -396,7 +395,7 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
   const std::vector<double> flip_residual = sign_flip_residuals(embedding, query_embedding);
   tbb::parallel_for(1, num_signs + 1, [&](int v) {
     sign_score[static_cast<std::size_t>(v - 1)] =
-        score_with(sign_matrix(v), flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries);
+        score_of(move(sign_matrix(v)), flip_residual.data() + static_cast<std::ptrdiff_t>(v - 1) * num_queries);
   });
   std::vector<int> by_divided(static_cast<std::size_t>(num_signs)), by_plain;
   std::iota(by_divided.begin(), by_divided.end(), 1);
@@ -436,14 +435,13 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
           c.block(first, first, size, size) = r;
           if ((c - identity).cwiseAbs().maxCoeff() < 1e-12) continue;
           tried.push_back(&r);
-          moved.push_back(query_phi * c * weight.head(k0).asDiagonal());
+          moved.push_back(move(c));
         }
         const std::vector<double> residual = block_residuals(embedding, moved, first, size);
         double best = kInfinity;
         Eigen::MatrixXd chosen = start_block;
         for (std::size_t t = 0; t < tried.size(); ++t) {
-          c.block(first, first, size, size) = *tried[t];
-          const double e = score_with(c, residual.data() + static_cast<std::ptrdiff_t>(t) * num_queries).first;
+          const double e = score_of(moved[t], residual.data() + static_cast<std::ptrdiff_t>(t) * num_queries).first;
           if (e < best) {
             best = e;
             chosen = *tried[t];

@@ -36,12 +36,14 @@
 // The map is a hypothesis like the assembled ones: the engine measures its whole-surface
 // distortion (symmetry_maps.h) and keeps it only under a bound.
 //
-// Work: one sparse shift-invert eigensolve of the whole mesh; for the signs, (2^search_eigenpairs)
-// x `queries` x S multiply-adds (Gray-code order, one flip at a time), for each involution of a
-// run of b eigenvalues `queries` x S x b; per candidate and refinement step one dense (m x m x k) product,
-// m = min(S, refinement_samples); `motion_landmarks` whole-surface geodesic solves; one (S x S x
-// eigenpairs) product for the chosen map. Deterministic: random choices come from a fixed seed,
-// parallel loops write disjoint results, so the map does not depend on the thread count.
+// Work: one sparse shift-invert eigensolve of the whole mesh; for the signs,
+// (2^search_eigenpairs) x `queries` x S multiply-adds (Gray-code order, one flip at a time); for
+// each involution of a run of b eigenvalues at most `queries` x S x b (the samples visited in
+// order of a lower bound, stopping where it exceeds the nearest found); per candidate and
+// refinement step one dense (m x m x k) product, m = min(S, refinement_samples);
+// `motion_landmarks` whole-surface geodesic solves; one (S x S x eigenpairs) product for the
+// chosen map. Deterministic: random choices come from a fixed seed, parallel loops write
+// disjoint results, so the map does not depend on the thread count.
 #pragma once
 
 #include <cstdint>
