@@ -68,6 +68,15 @@ HalfedgeMesh::HalfedgeMesh(const TriangleMesh& mesh) : mesh_(mesh) {
     // atan2 of |cross| and dot is accurate for angles near 0 and pi (acos is not).
     corner_angle_[h] = std::atan2(to_head.cross(to_prev).norm(), to_head.dot(to_prev));
   }
+  // The apex of each halfedge's face in the plane of its edge, from the edge lengths alone (the
+  // triangle update of kernels/local_geodesics.cpp reads it once per offer).
+  apex_.resize(2 * static_cast<std::size_t>(num_h));
+  for (int h = 0; h < num_h; ++h) {
+    const double l12 = edge_length_[h], l13 = edge_length_[prev(h)], l23 = edge_length_[next(h)];
+    const double x3 = (l12 * l12 + l13 * l13 - l23 * l23) / (2 * l12);
+    apex_[2 * h] = x3;
+    apex_[2 * h + 1] = std::sqrt(std::max(l13 * l13 - x3 * x3, 0.0));
+  }
   mean_edge_length_ =
       num_h ? std::accumulate(edge_length_.begin(), edge_length_.end(), 0.0) / num_h : 0.0;
 

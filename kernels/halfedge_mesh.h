@@ -47,6 +47,9 @@ class HalfedgeMesh {
   double edge_length(int h) const { return edge_length_[h]; }
   // Interior angle of face(h) at tail(h), between h and the reverse of prev(h).
   double corner_angle(int h) const { return corner_angle_[h]; }
+  // The third corner of face(h), tail(prev(h)), laid out in the plane with tail(h) at the
+  // origin and head(h) on the positive x axis: apex(h)[0] = x, apex(h)[1] = y >= 0.
+  const double* apex(int h) const { return apex_.data() + 2 * static_cast<std::size_t>(h); }
 
   // The reference outgoing halfedge of v: angle 0 of v's tangent frame. For a boundary
   // vertex it is the outgoing boundary halfedge, so angles sweep the interior wedge.
@@ -86,6 +89,7 @@ class HalfedgeMesh {
   std::vector<int> twin_;
   std::vector<double> edge_length_;
   std::vector<double> corner_angle_;
+  std::vector<double> apex_;  // 2 per halfedge
   std::vector<int> reference_halfedge_;
   std::vector<int> outgoing_offset_;
   std::vector<int> outgoing_;

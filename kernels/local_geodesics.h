@@ -39,21 +39,30 @@ class LocalGeodesicSolver {
  private:
   void reset();
   void update_from_triangle(int h);
+  // Offers v the distance d with source angle a (see the .cpp).
+  void offer(int v, double d, double a);
+  // The front: an indexed 4-ary min-heap on (distance, vertex), one entry per open vertex,
+  // lowered in place when the vertex's distance improves. Its order is total, so the vertices
+  // leave it in the same order as from any other exact priority queue.
+  struct HeapEntry {
+    double distance;
+    int vertex;
+  };
+  static bool before(const HeapEntry& a, const HeapEntry& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.vertex < b.vertex);
+  }
+  void sift_up(int position);
+  void sift_down(int position);
+  HeapEntry pop();
 
   const HalfedgeMesh& mesh_;
   std::vector<double> distance_;
   std::vector<double> angle_;
   std::vector<char> state_;          // 0 far, 1 in the heap, 2 accepted
   std::vector<char> ever_accepted_;  // accepted at least once (its distance is usable)
+  std::vector<int> heap_position_;   // index in heap_, -1 when not in it
   std::vector<int> touched_;
   std::vector<int> reached_;
-  struct HeapEntry {
-    double distance;
-    int vertex;
-    bool operator<(const HeapEntry& o) const {
-      return distance > o.distance || (distance == o.distance && vertex > o.vertex);
-    }
-  };
   std::vector<HeapEntry> heap_;
   int source_ = -1;
 };
