@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <string>
 
@@ -57,37 +59,56 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
       throw InvalidInputException("geodesic table: a row's neighbours, distances and angles differ in count");
     entries += row.neighbor.size();
   }
-  b.neighbor.resize(entries);
-  b.distance.resize(entries);
-  b.angle.resize(entries);
-  b.direction.resize(2 * entries);
-  b.by_distance.resize(entries);
-  std::size_t start = 0;
+  // Appended rather than sized first: the arrays are written once, not zeroed and then written.
+  b.neighbor.clear();
+  b.distance.clear();
+  b.angle.clear();
+  b.direction.clear();
+  b.by_distance.clear();
+  b.neighbor.reserve(entries);
+  b.distance.reserve(entries);
+  b.angle.reserve(entries);
+  b.direction.reserve(2 * entries);
+  b.by_distance.reserve(entries);
+  std::vector<std::uint64_t> keys;
   for (int r = 0; r < end - begin; ++r) {
     GeodesicRow& row = rows[r];
     const std::size_t n = row.neighbor.size();
-    std::copy(row.neighbor.begin(), row.neighbor.end(), b.neighbor.begin() + start);
-    std::copy(row.distance.begin(), row.distance.end(), b.distance.begin() + start);
-    std::copy(row.angle.begin(), row.angle.end(), b.angle.begin() + start);
+    b.neighbor.insert(b.neighbor.end(), row.neighbor.begin(), row.neighbor.end());
+    b.distance.insert(b.distance.end(), row.distance.begin(), row.distance.end());
+    b.angle.insert(b.angle.end(), row.angle.begin(), row.angle.end());
     for (std::size_t j = 0; j < n; ++j) {
-      b.direction[2 * (start + j)] = std::cos(row.angle[j]);  // float, from the float angle
-      b.direction[2 * (start + j) + 1] = std::sin(row.angle[j]);
+      b.direction.push_back(std::cos(row.angle[j]));  // float, from the float angle
+      b.direction.push_back(std::sin(row.angle[j]));
     }
-    std::int32_t* order = b.by_distance.data() + start;
-    std::iota(order, order + n, 0);
-    std::sort(order, order + n, [&row](int u, int v) {
-      return row.distance[u] < row.distance[v] ||
-             (row.distance[u] == row.distance[v] && row.neighbor[u] < row.neighbor[v]);
-    });
+    // The (distance, neighbour) order: entries come in increasing neighbour, so it is the
+    // order of (distance, entry index), and for distances >= 0 a float's bits order as its
+    // value: one integer key per entry.
+    keys.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &row.distance[j], sizeof bits);
+      keys[j] = (static_cast<std::uint64_t>(bits) << 32) | j;
+    }
+    std::sort(keys.begin(), keys.end());
+    for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
     Row& view = rows_[begin + r];
+    view.neighbor = ArrayView<std::int32_t>(nullptr, n);  // pointed into the block below
+    view.boundary_distance = row.boundary_distance;
+    row.neighbor.clear();
+    row.distance.clear();
+    row.angle.clear();
+  }
+  std::size_t start = 0;
+  for (int r = 0; r < end - begin; ++r) {
+    Row& view = rows_[begin + r];
+    const std::size_t n = view.neighbor.size();
     view.neighbor = ArrayView<std::int32_t>(b.neighbor.data() + start, n);
     view.distance = ArrayView<float>(b.distance.data() + start, n);
     view.angle = ArrayView<float>(b.angle.data() + start, n);
     view.direction = b.direction.data() + 2 * start;
-    view.by_distance = order;
-    view.boundary_distance = row.boundary_distance;
+    view.by_distance = b.by_distance.data() + start;
     start += n;
-    row = GeodesicRow();
   }
 }
 
@@ -222,7 +243,8 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
                           const std::vector<int>& sample_of_vertex, int row, double max_distance,
                           GeodesicRow& out) {
   solver.solve(sample_vertex[row], max_distance);
-  std::vector<int> neighbors;
+  thread_local std::vector<int> neighbors;
+  neighbors.clear();
   const HalfedgeMesh& mesh = solver.mesh();
   out.boundary_distance = std::numeric_limits<float>::infinity();
   for (int v : solver.reached()) {
@@ -245,7 +267,9 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
 void compute_geodesic_block(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,
                             const std::vector<int>& sample_of_vertex, int block, GeodesicTable& table) {
   const int begin = table.block_begin(block), end = table.block_end(block);
-  std::vector<GeodesicRow> rows(static_cast<std::size_t>(end - begin));
+  // The rows' buffers are kept per thread: set_block empties them without freeing.
+  thread_local std::vector<GeodesicRow> rows;
+  rows.resize(static_cast<std::size_t>(end - begin));
   for (int row = begin; row < end; ++row)
     compute_geodesic_row(solver, sample_vertex, sample_of_vertex, row, table.max_distance(), rows[row - begin]);
   table.set_block(block, rows);

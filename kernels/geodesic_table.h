@@ -92,7 +92,8 @@ class GeodesicTable {
   double max_distance() const { return max_distance_; }
 
   // Packs rows [block_begin(b), block_end(b)) of the block, rows[j] being row
-  // block_begin(b) + j, and releases them. Distinct blocks may be set concurrently.
+  // block_begin(b) + j, and empties them (their capacity is kept for reuse). Distinct blocks
+  // may be set concurrently.
   void set_block(int block, std::vector<GeodesicRow>& rows);
 
   const Row& row(int i) const { return rows_[i]; }

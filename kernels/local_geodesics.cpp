@@ -19,20 +19,18 @@ constexpr double kReopenFactor = 1 - 1e-12;
 
 LocalGeodesicSolver::LocalGeodesicSolver(const HalfedgeMesh& mesh)
     : mesh_(mesh),
-      distance_(mesh.num_vertices(), kInfinity),
-      angle_(mesh.num_vertices(), 0.0),
-      state_(mesh.num_vertices(), kFar),
-      ever_accepted_(mesh.num_vertices(), 0),
-      heap_position_(mesh.num_vertices(), -1) {}
+      vertex_(mesh.num_vertices(), VertexState{kInfinity, 0.0, -1, kFar, 0}) {
+  const int* first = mesh.num_vertices() > 0 ? mesh.outgoing_begin(0) : nullptr;
+  const int* last = mesh.num_vertices() > 0 ? mesh.outgoing_end(mesh.num_vertices() - 1) : nullptr;
+  fan_.reserve(static_cast<std::size_t>(last - first));
+  for (const int* it = first; it != last; ++it) {
+    const int h = *it, back = HalfedgeMesh::prev(h);
+    fan_.push_back({h, back, mesh.head(h), mesh.tail(back)});
+  }
+}
 
 void LocalGeodesicSolver::reset() {
-  for (int v : touched_) {
-    distance_[v] = kInfinity;
-    angle_[v] = 0;
-    state_[v] = kFar;
-    ever_accepted_[v] = 0;
-    heap_position_[v] = -1;
-  }
+  for (int v : touched_) vertex_[v] = VertexState{kInfinity, 0.0, -1, kFar, 0};
   touched_.clear();
   reached_.clear();
   heap_.clear();
@@ -44,11 +42,11 @@ void LocalGeodesicSolver::sift_up(int position) {
     const int parent = (position - 1) / 4;
     if (!before(entry, heap_[parent])) break;
     heap_[position] = heap_[parent];
-    heap_position_[heap_[position].vertex] = position;
+    vertex_[heap_[position].vertex].heap_position = position;
     position = parent;
   }
   heap_[position] = entry;
-  heap_position_[entry.vertex] = position;
+  vertex_[entry.vertex].heap_position = position;
 }
 
 void LocalGeodesicSolver::sift_down(int position) {
@@ -63,16 +61,16 @@ void LocalGeodesicSolver::sift_down(int position) {
       if (before(heap_[c], heap_[best])) best = c;
     if (!before(heap_[best], entry)) break;
     heap_[position] = heap_[best];
-    heap_position_[heap_[position].vertex] = position;
+    vertex_[heap_[position].vertex].heap_position = position;
     position = best;
   }
   heap_[position] = entry;
-  heap_position_[entry.vertex] = position;
+  vertex_[entry.vertex].heap_position = position;
 }
 
 LocalGeodesicSolver::HeapEntry LocalGeodesicSolver::pop() {
   const HeapEntry top = heap_.front();
-  heap_position_[top.vertex] = -1;
+  vertex_[top.vertex].heap_position = -1;
   const HeapEntry last = heap_.back();
   heap_.pop_back();
   if (!heap_.empty()) {
@@ -89,12 +87,12 @@ LocalGeodesicSolver::HeapEntry LocalGeodesicSolver::pop() {
 // Reopening makes every distance the minimum over all its triangles' final updates, which
 // is exact on flat and developable meshes.
 inline void LocalGeodesicSolver::offer(int v, double d, double a) {
-  if (!(d < distance_[v] * kReopenFactor)) return;
-  if (state_[v] == kFar) touched_.push_back(v);
-  distance_[v] = d;
-  angle_[v] = a;
-  state_[v] = kInHeap;
-  int position = heap_position_[v];
+  if (!(d < vertex_[v].distance * kReopenFactor)) return;
+  if (vertex_[v].state == kFar) touched_.push_back(v);
+  vertex_[v].distance = d;
+  vertex_[v].angle = a;
+  vertex_[v].state = kInHeap;
+  int position = vertex_[v].heap_position;
   if (position < 0) {
     position = static_cast<int>(heap_.size());
     heap_.push_back({d, v});
@@ -104,17 +102,17 @@ inline void LocalGeodesicSolver::offer(int v, double d, double a) {
   sift_up(position);
 }
 
-// Updates the third corner of face(h) from the two accepted corners tail(h) and head(h).
+// Updates the third corner v3 = tail(prev(h)) of face(h) from the two accepted corners
+// v1 = tail(h) and v2 = head(h) (the caller has them at hand).
 // The triangle is laid out in the plane with v1 = tail(h) at the origin and v2 = head(h) on
 // the x axis (v3 at HalfedgeMesh::apex); the virtual source S is the point at distances d1, d2
 // from them on the far side of the edge (Novotni and Klein 2002). If the straight segment
 // S -> v3 crosses the edge, the geodesic enters the triangle through it: distance |S v3|, and
 // the direction at the source is interpolated between those of v1 and v2 by the angle the ray
 // makes at S.
-void LocalGeodesicSolver::update_from_triangle(int h) {
-  const int v1 = mesh_.tail(h), v2 = mesh_.head(h), v3 = mesh_.tail(HalfedgeMesh::prev(h));
+inline void LocalGeodesicSolver::update_from_triangle(int h, int v1, int v2, int v3) {
   if (v3 == source_) return;
-  const double d1 = distance_[v1], d2 = distance_[v2];
+  const double d1 = vertex_[v1].distance, d2 = vertex_[v2].distance;
   const double l12 = mesh_.edge_length(h);
   const double* apex = mesh_.apex(h);
   const double x3 = apex[0], y3 = apex[1];
@@ -122,28 +120,41 @@ void LocalGeodesicSolver::update_from_triangle(int h) {
   const double sy2 = d1 * d1 - sx * sx;
   if (sy2 < 0) return;  // d1, d2, l12 violate the triangle inequality: no planar source
   const double sy = -std::sqrt(sy2);
-  // Where the segment S -> v3 meets the line of the edge (y = 0).
-  const double crossing = sx + (x3 - sx) * (-sy) / (y3 - sy);
+  // |S v3| >= ry, also in floating point (sqrt of a rounded square is exact, and adding rx^2
+  // only rounds up), so an update that cannot lower v3 stops here; most updates of a corner
+  // behind the front (closer to the source) do.
+  const double ry = y3 - sy;
+  const double current = vertex_[v3].distance * kReopenFactor;
+  if (!(ry < current)) return;
+  // Where the segment S -> v3 meets the line of the edge (y = 0): crossing = sx + t / ry. Most
+  // segments pass well beside the edge, which t against ry's multiples of the ends shows
+  // without the division (the margin is far above the rounding of either form); the rest take
+  // the division, whose rounding decides.
+  const double t = (x3 - sx) * (-sy);
+  const double margin = 1e-9 * (std::abs(t) + (std::abs(sx) + l12) * ry);
+  if (t + margin < -sx * ry || t - margin > (l12 - sx) * ry) return;
+  const double crossing = sx + t / ry;
   if (crossing < 0 || crossing > l12) return;  // passes beside the edge: edge updates cover it
-  const double rx = x3 - sx, ry = y3 - sy;
+  const double rx = x3 - sx;
   const double d3 = std::sqrt(rx * rx + ry * ry);
-  if (!(d3 < distance_[v3] * kReopenFactor)) return;
+  if (!(d3 < current)) return;
   // Fraction of the angle at S between the rays to v1 and v2 that the ray to v3 sweeps: for a
   // true planar source it is exactly the fraction of the source angle between v1 and v2.
   const double u1x = -sx, u1y = -sy, u2x = l12 - sx, u2y = -sy;
   const double swept = std::atan2(u1x * ry - u1y * rx, u1x * rx + u1y * ry);
   const double span = std::atan2(u1x * u2y - u1y * u2x, u1x * u2x + u1y * u2y);
   const double weight = std::abs(span) > 1e-15 ? std::clamp(swept / span, 0.0, 1.0) : 0.5;
-  const double a3 = wrap_angle(angle_[v1] + weight * angle_difference(angle_[v1], angle_[v2]));
+  const double a1 = vertex_[v1].angle;
+  const double a3 = wrap_angle(a1 + weight * angle_difference(a1, vertex_[v2].angle));
   offer(v3, d3, a3);
 }
 
 void LocalGeodesicSolver::solve(int source, double max_distance) {
   reset();
   source_ = source;
-  distance_[source] = 0;
-  state_[source] = kAccepted;
-  ever_accepted_[source] = 1;
+  vertex_[source].distance = 0;
+  vertex_[source].state = kAccepted;
+  vertex_[source].ever_accepted = 1;
   touched_.push_back(source);
   reached_.push_back(source);
 
@@ -163,28 +174,27 @@ void LocalGeodesicSolver::solve(int source, double max_distance) {
   const double stop_distance = max_distance + 2 * mesh_.mean_edge_length();
   while (!heap_.empty() && heap_.front().distance <= stop_distance) {
     const int v = pop().vertex;
-    if (!ever_accepted_[v]) {
-      ever_accepted_[v] = 1;
+    if (!vertex_[v].ever_accepted) {
+      vertex_[v].ever_accepted = 1;
       reached_.push_back(v);
     }
-    state_[v] = kAccepted;
-    const double dv = distance_[v];
-    for (const int* it = mesh_.outgoing_begin(v); it != mesh_.outgoing_end(v); ++it) {
-      const int h = *it;                       // v -> a in face (v, a, b)
-      const int a = mesh_.head(h);
-      const int back = HalfedgeMesh::prev(h);  // b -> v
-      const int b = mesh_.tail(back);
+    vertex_[v].state = kAccepted;
+    const double dv = vertex_[v].distance;
+    const Fan* fan_end = fan_.data() + (mesh_.outgoing_end(v) - fan_origin());
+    for (const Fan* f = fan_.data() + (mesh_.outgoing_begin(v) - fan_origin()); f != fan_end; ++f) {
+      const int h = f->h, back = f->back;  // h: v -> a in face (v, a, b), back: b -> v
+      const int a = f->a, b = f->b;
       // Triangle updates through the edges (v, a) and (b, v) when their far end is known;
       // the source's star was set exactly above and is not recomputed.
-      if (ever_accepted_[a] && a != source_) update_from_triangle(h);
-      if (ever_accepted_[b] && b != source_) update_from_triangle(back);
+      if (vertex_[a].ever_accepted && a != source_) update_from_triangle(h, v, a, b);
+      if (vertex_[b].ever_accepted && b != source_) update_from_triangle(back, b, v, a);
       // Edge updates: the geodesic may pass through v itself (a saddle vertex).
-      if (a != source_) offer(a, dv + mesh_.edge_length(h), angle_[v]);
-      if (b != source_) offer(b, dv + mesh_.edge_length(back), angle_[v]);
+      if (a != source_) offer(a, dv + mesh_.edge_length(h), vertex_[v].angle);
+      if (b != source_) offer(b, dv + mesh_.edge_length(back), vertex_[v].angle);
     }
   }
   reached_.erase(std::remove_if(reached_.begin(), reached_.end(),
-                                [&](int v) { return distance_[v] > max_distance; }),
+                                [&](int v) { return vertex_[v].distance > max_distance; }),
                  reached_.end());
 }
 

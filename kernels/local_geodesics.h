@@ -31,14 +31,14 @@ class LocalGeodesicSolver {
   // Vertices with distance <= max_distance, in order of first acceptance.
   const std::vector<int>& reached() const { return reached_; }
   // Geodesic distance from the source, +inf for vertices not reached.
-  double distance(int v) const { return distance_[v]; }
+  double distance(int v) const { return vertex_[v].distance; }
   // Direction at the source of the geodesic to v, as an angle in [0, 2 pi) in the source's
   // tangent frame (HalfedgeMesh::outgoing_angle).
-  double source_angle(int v) const { return angle_[v]; }
+  double source_angle(int v) const { return vertex_[v].angle; }
 
  private:
   void reset();
-  void update_from_triangle(int h);
+  void update_from_triangle(int h, int v1, int v2, int v3);
   // Offers v the distance d with source angle a (see the .cpp).
   void offer(int v, double d, double a);
   // The front: an indexed 4-ary min-heap on (distance, vertex), one entry per open vertex,
@@ -56,11 +56,23 @@ class LocalGeodesicSolver {
   HeapEntry pop();
 
   const HalfedgeMesh& mesh_;
-  std::vector<double> distance_;
-  std::vector<double> angle_;
-  std::vector<char> state_;          // 0 far, 1 in the heap, 2 accepted
-  std::vector<char> ever_accepted_;  // accepted at least once (its distance is usable)
-  std::vector<int> heap_position_;   // index in heap_, -1 when not in it
+  // What the front knows of one vertex, together: the propagation reads a neighbour's fields
+  // at once, at scattered vertices.
+  struct VertexState {
+    double distance;
+    double angle;
+    int heap_position;   // index in heap_, -1 when not in it
+    char state;          // 0 far, 1 in the heap, 2 accepted
+    char ever_accepted;  // accepted at least once (its distance is usable)
+  };
+  std::vector<VertexState> vertex_;
+  // Each outgoing halfedge of every vertex, in HalfedgeMesh's outgoing order, with its face's
+  // other corners: the propagation's inner loop reads one record per face.
+  struct Fan {
+    int h, back, a, b;  // h: v -> a, back: b -> v, face (v, a, b)
+  };
+  std::vector<Fan> fan_;
+  const int* fan_origin() const { return mesh_.num_vertices() > 0 ? mesh_.outgoing_begin(0) : nullptr; }
   std::vector<int> touched_;
   std::vector<int> reached_;
   std::vector<HeapEntry> heap_;
