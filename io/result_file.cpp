@@ -145,10 +145,12 @@ void ResultFileWriter::write_samples(const std::vector<int>& sample_vertex,
 
 void ResultFileWriter::begin_geodesics(double max_distance) {
   file_->write_attribute(schema::geodesics::kGroup, schema::geodesics::kMaxDistance, max_distance);
+  // Only the neighbour ids are deflated (to about a quarter). Deflate saves a fifth of the
+  // float distances and less of the unit directions, at most of the writer's time for the
+  // table, so those two are stored as they are.
   streams_.reset(new Streams{file_->create_appendable<std::int32_t>(schema::geodesics::kNeighbor),
-                             file_->create_appendable<float>(schema::geodesics::kDistance),
-                             // Unit vectors in float: deflate saves under a fifth of them at
-                             // most of the writer's time for the table.
+                             file_->create_appendable<float>(schema::geodesics::kDistance, 1, 65536,
+                                                             Hdf5Writer::Compression::None),
                              file_->create_appendable<float>(schema::geodesics::kDirection, 2, 65536,
                                                              Hdf5Writer::Compression::None)});
 }

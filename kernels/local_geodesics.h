@@ -30,7 +30,10 @@ class LocalGeodesicSolver {
 
   // Vertices with distance <= max_distance, in order of first acceptance.
   const std::vector<int>& reached() const { return reached_; }
-  // Geodesic distance from the source, +inf for vertices not reached.
+  // Geodesic distance from the source: the front's value for every vertex it accepted (the
+  // reached ones and those up to two edges beyond max_distance), its last offer (an upper
+  // bound) for the vertices just beyond those, which patch extraction interpolates cut edges
+  // with, and +inf elsewhere.
   double distance(int v) const { return vertex_[v].distance; }
   // Direction at the source of the geodesic to v, as an angle in [0, 2 pi) in the source's
   // tangent frame (HalfedgeMesh::outgoing_angle).
