@@ -23,9 +23,15 @@ LocalGeodesicSolver::LocalGeodesicSolver(const HalfedgeMesh& mesh)
   const int* first = mesh.num_vertices() > 0 ? mesh.outgoing_begin(0) : nullptr;
   const int* last = mesh.num_vertices() > 0 ? mesh.outgoing_end(mesh.num_vertices() - 1) : nullptr;
   fan_.reserve(static_cast<std::size_t>(last - first));
-  for (const int* it = first; it != last; ++it) {
-    const int h = *it, back = HalfedgeMesh::prev(h);
-    fan_.push_back({h, back, mesh.head(h), mesh.tail(back)});
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    for (const int* it = mesh.outgoing_begin(v); it != mesh.outgoing_end(v); ++it) {
+      const int h = *it, back = HalfedgeMesh::prev(h), a = mesh.head(h);
+      // Counter-clockwise around v, the previous record's b is this one's a, over the same
+      // edge: its edge offer to a, with the same value, came first (see solve).
+      const bool a_repeats = it != mesh.outgoing_begin(v) && fan_.back().b == a &&
+                             mesh.edge_length(fan_.back().back) == mesh.edge_length(h);
+      fan_.push_back({h, back, a, mesh.tail(back), a_repeats});
+    }
   }
 }
 
@@ -92,6 +98,10 @@ inline void LocalGeodesicSolver::offer(int v, double d, double a) {
   vertex_[v].distance = d;
   vertex_[v].angle = a;
   vertex_[v].state = kInHeap;
+  // Beyond the stop the vertex keeps its offer but stays out of the heap: the front would never
+  // take it, and a heap entry above the stop cannot change what the heap yields below it. (A
+  // vertex in the heap has a key below the stop, so it never comes here.)
+  if (d > stop_distance_) return;
   int position = vertex_[v].heap_position;
   if (position < 0) {
     position = static_cast<int>(heap_.size());
@@ -152,6 +162,9 @@ inline void LocalGeodesicSolver::update_from_triangle(int h, int v1, int v2, int
 void LocalGeodesicSolver::solve(int source, double max_distance) {
   reset();
   source_ = source;
+  // The front runs two edge lengths past max_distance: a vertex near the rim may take its
+  // distance from a triangle whose far corner lies just beyond it (obtuse corners).
+  stop_distance_ = max_distance + 2 * mesh_.mean_edge_length();
   vertex_[source].distance = 0;
   vertex_[source].state = kAccepted;
   vertex_[source].ever_accepted = 1;
@@ -169,10 +182,7 @@ void LocalGeodesicSolver::solve(int source, double max_distance) {
             wrap_angle(mesh_.outgoing_angle(h) + scale * mesh_.corner_angle(h)));
   }
 
-  // The front runs two edge lengths past max_distance: a vertex near the rim may take its
-  // distance from a triangle whose far corner lies just beyond it (obtuse corners).
-  const double stop_distance = max_distance + 2 * mesh_.mean_edge_length();
-  while (!heap_.empty() && heap_.front().distance <= stop_distance) {
+  while (!heap_.empty() && heap_.front().distance <= stop_distance_) {
     const int v = pop().vertex;
     if (!vertex_[v].ever_accepted) {
       vertex_[v].ever_accepted = 1;
@@ -188,8 +198,10 @@ void LocalGeodesicSolver::solve(int source, double max_distance) {
       // the source's star was set exactly above and is not recomputed.
       if (vertex_[a].ever_accepted && a != source_) update_from_triangle(h, v, a, b);
       if (vertex_[b].ever_accepted && b != source_) update_from_triangle(back, b, v, a);
-      // Edge updates: the geodesic may pass through v itself (a saddle vertex).
-      if (a != source_) offer(a, dv + mesh_.edge_length(h), vertex_[v].angle);
+      // Edge updates: the geodesic may pass through v itself (a saddle vertex). An offer to a
+      // that repeats the previous record's offer to b changes nothing: that offer set a's
+      // distance to at most this value, and the strict test below then refuses it.
+      if (a != source_ && !f->a_repeats) offer(a, dv + mesh_.edge_length(h), vertex_[v].angle);
       if (b != source_) offer(b, dv + mesh_.edge_length(back), vertex_[v].angle);
     }
   }

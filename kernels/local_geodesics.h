@@ -73,6 +73,7 @@ class LocalGeodesicSolver {
   // other corners: the propagation's inner loop reads one record per face.
   struct Fan {
     int h, back, a, b;  // h: v -> a, back: b -> v, face (v, a, b)
+    bool a_repeats;     // a is the previous record's b, over the same edge
   };
   std::vector<Fan> fan_;
   const int* fan_origin() const { return mesh_.num_vertices() > 0 ? mesh_.outgoing_begin(0) : nullptr; }
@@ -80,6 +81,7 @@ class LocalGeodesicSolver {
   std::vector<int> reached_;
   std::vector<HeapEntry> heap_;
   int source_ = -1;
+  double stop_distance_ = 0;  // the front stops at the first vertex beyond it (see solve)
 };
 
 }  // namespace rsym
