@@ -38,6 +38,10 @@ const std::vector<Builtin>& builtins() {
       // would be 0-slippable.
       {{"bumpy-sphere", "Random smooth bumps finer than r on a sphere: 0-slippable, no continuous symmetry."},
        12000, [](int n) { return bumpy_sphere(1.0, 120, 0.05, 1, n, 0.12); }},
+      // Coarse frequency 7: a disk of r = 0.1 R holds about five cone points, so few hold only
+      // two (whose joining geodesic is the mirror line of a local reflection; docs/DISCRETE.md).
+      {{"polyhedron-dihedral", "Flat faces between cone points of random D5-symmetric deficits: isometry group D5, nothing else."},
+       12000, [](int n) { return dihedral_polyhedron(7, 0.2, 1, n); }},
       {{"arms", "Body with 5 identical straight arms: 0-slippable tips pair discretely."},
        6000, [](int n) { return arms_body(5, 1, n).mesh; }},
       {{"arms-bent", "5 identical arms each bent into its own pose: tips stay intrinsically congruent."},

@@ -440,4 +440,103 @@ TriangleMesh bumpy_sphere(double radius, int bump_count, double bump_height, std
   return to_triangle_mesh(P, F);
 }
 
+
+TriangleMesh dihedral_polyhedron(int coarse_frequency, double radius_spread, std::uint64_t seed,
+                                 int target_vertices) {
+  if (coarse_frequency < 1) throw std::invalid_argument("dihedral_polyhedron: coarse_frequency must be >= 1");
+  if (!(radius_spread >= 0 && radius_spread < 0.5))
+    throw std::invalid_argument("dihedral_polyhedron: radius_spread must be in [0, 0.5)");
+  constexpr int kOrder = 5;
+  // The icosahedron with a vertex on +z and the mirror plane through it and its neighbour
+  // (-t, 0, 1) on y = 0: its subgroup fixing the z axis is then exactly the D5 of the doc.
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  const Eigen::Quaterniond to_z = Eigen::Quaterniond::FromTwoVectors(Vec3(-1, t, 0).normalized(), Vec3::UnitZ());
+  const Vec3 neighbour = to_z * Vec3(-t, 0, 1).normalized();
+  const Eigen::Matrix3d frame =
+      (Eigen::AngleAxisd(-std::atan2(neighbour.y(), neighbour.x()), Vec3::UnitZ()) * to_z).toRotationMatrix();
+
+  std::vector<Vec3> coarse;
+  std::vector<Tri> coarse_faces;
+  unit_icosphere(coarse_frequency, coarse, coarse_faces);
+  for (Vec3& p : coarse) p = frame * p;
+  // The group's elements, then each coarse vertex's orbit (its least-index image).
+  std::vector<Eigen::Matrix3d> group;
+  for (int j = 0; j < kOrder; ++j) {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(2 * kPi * j / kOrder, Vec3::UnitZ()).toRotationMatrix();
+    group.push_back(turn);
+    group.push_back(turn * Eigen::Vector3d(1, -1, 1).asDiagonal());
+  }
+  const int nc = static_cast<int>(coarse.size());
+  auto nearest_coarse = [&](const Vec3& q) {
+    int nearest = 0;
+    for (int k = 1; k < nc; ++k)
+      if ((coarse[k] - q).squaredNorm() < (coarse[nearest] - q).squaredNorm()) nearest = k;
+    return nearest;
+  };
+  // Orbits: each vertex's least-index image is its orbit's representative, and each member
+  // records one element that carries the representative onto it.
+  std::vector<int> orbit(static_cast<std::size_t>(nc), -1), carrier(static_cast<std::size_t>(nc), -1);
+  std::vector<int> orbit_size(static_cast<std::size_t>(nc), 0);
+  for (int i = 0; i < nc; ++i) {
+    if (orbit[i] >= 0) continue;
+    for (int e = 0; e < static_cast<int>(group.size()); ++e) {
+      const int j = nearest_coarse(group[e] * coarse[i]);
+      if (orbit[j] < 0) {
+        orbit[j] = i;
+        carrier[j] = e;
+        ++orbit_size[i];
+      }
+    }
+  }
+  // Each orbit gets its own radius and, where no mirror or the axis holds its points (orbits
+  // of 10), its own small turn off the icosphere: the cone points then lie at irregular
+  // distances with irregular deficits, so no other element of the icosahedron's group nearly
+  // survives.
+  std::mt19937_64 rng(seed);
+  const double edge = (coarse[coarse_faces[0][0]] - coarse[coarse_faces[0][1]]).norm();
+  std::vector<Vec3> corner(static_cast<std::size_t>(nc));
+  for (int i = 0; i < nc; ++i) {
+    if (orbit[i] != i) continue;
+    const double radius = 1.0 + radius_spread * (2.0 * uniform01(rng) - 1.0);
+    Vec3 direction = coarse[i];
+    if (orbit_size[i] == static_cast<int>(group.size())) {
+      Vec3 e1 = direction.unitOrthogonal(), e2 = direction.cross(e1);
+      const double angle = 2 * kPi * uniform01(rng), shift = 0.3 * edge * uniform01(rng);
+      direction = (direction + shift * (std::cos(angle) * e1 + std::sin(angle) * e2)).normalized();
+    }
+    corner[i] = radius * direction;
+  }
+  for (int i = 0; i < nc; ++i)
+    if (orbit[i] != i) corner[i] = group[carrier[i]] * corner[orbit[i]];
+
+  // A finer icosphere (frequency a multiple of the coarse one, so its vertices include the
+  // coarse ones and its edges nest in the coarse edges' planes), each vertex carried onto the
+  // flat face of its coarse triangle by its barycentric coordinates there: every small
+  // triangle lies in one face, and a vertex on a coarse edge lands on that edge.
+  const int multiple = std::max(1, static_cast<int>(std::lround(
+                                       static_cast<double>(icosphere_frequency(target_vertices)) / coarse_frequency)));
+  std::vector<Vec3> P;
+  std::vector<Tri> F;
+  unit_icosphere(coarse_frequency * multiple, P, F);
+  for (Vec3& p : P) {
+    const Vec3 d = frame * p;
+    bool placed = false;
+    for (const Tri& f : coarse_faces) {
+      const Vec3 &q0 = coarse[f[0]], &q1 = coarse[f[1]], &q2 = coarse[f[2]];
+      // Signed by the face's orientation, so that the opposite cone does not count.
+      const double sign = q0.dot(q1.cross(q2)) > 0 ? 1.0 : -1.0;
+      const double a = sign * q1.cross(q2).dot(d), b = sign * q2.cross(q0).dot(d), c = sign * q0.cross(q1).dot(d);
+      constexpr double kTolerance = 1e-9;
+      if (!(a >= -kTolerance && b >= -kTolerance && c >= -kTolerance)) continue;
+      // d = (a q0 + b q1 + c q2) / det up to scale: a, b, c are its barycentric weights.
+      const double sum = a + b + c;
+      p = (a * corner[f[0]] + b * corner[f[1]] + c * corner[f[2]]) / sum;
+      placed = true;
+      break;
+    }
+    if (!placed) throw std::logic_error("dihedral_polyhedron: a direction in no face");
+  }
+  return to_triangle_mesh(P, F);
+}
+
 }  // namespace rsym

@@ -65,4 +65,18 @@ TriangleMesh bumpy_sphere(double radius = 1.0, int bump_count = 12, double bump_
                           std::uint64_t seed = 1, int target_vertices = 6000,
                           double bump_width = 0.35);
 
+// A polyhedron whose isometry group is the dihedral group D5 and nothing more. Its corners are
+// the vertices of an icosphere of frequency `coarse_frequency` (one vertex on +z, a mirror
+// plane of the icosahedron on y = 0); each D5 orbit of them gets its own random radius in
+// [1 - radius_spread, 1 + radius_spread] and, where no mirror or the axis holds it, its own
+// small turn off the sphere (both from `seed`); flat triangles join them, split into about
+// `target_vertices` vertices (a finer icosphere carried onto the faces). Intrinsically it is
+// flat except at the corners, cone points whose angle deficits and mutual distances differ
+// from orbit to orbit, so a disk holding three or more of them maps only onto its images under
+// D5: rotations by 2 pi j / 5 about z and the mirrors through the vertical planes at azimuths
+// pi j / 5. (A disk holding just two has a local reflection, about the geodesic joining them:
+// a partial symmetry outside D5; the frequency sets how many a disk holds.)
+TriangleMesh dihedral_polyhedron(int coarse_frequency = 7, double radius_spread = 0.2,
+                                 std::uint64_t seed = 1, int target_vertices = 12000);
+
 }  // namespace rsym

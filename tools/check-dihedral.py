@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-# Precision of a results file of builtin:arms-dihedral against its isometry group D5
-# (docs/DISCRETE.md):   tools/check-dihedral.py OUT.h5
+# Precision of a results file of a D5 builtin (builtin:polyhedron-dihedral, builtin:arms-dihedral)
+# against its isometry group D5 (docs/DISCRETE.md):   tools/check-dihedral.py OUT.h5
 # For every reported pair (s, f(s)) of /discrete/pairs: is f(s) within 2 sample spacings
 # (epsilon / 2) of g(s) for some non-identity element g of D5 (Euclidean, the shape's own
 # coordinates, centred on the origin)? For every symmetry map: the element it agrees with best.

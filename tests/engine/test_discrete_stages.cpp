@@ -3,7 +3,9 @@
 // with the image within 2 sample spacings of the true tip, straight and bent (the analysis is
 // intrinsic); the tips form one class of the symmetry-factored embedding; at r = 0.4 R a tripod
 // of identical arms pairs its tips, and the same tripod with distinct arms (no repeated parts)
-// reports no pair farther apart than 2r; results do not depend on threads.
+// reports no pair farther apart than 2r; on a polyhedron whose isometry group is D5, 95 % of
+// the pairs are images under D5 and the symmetry maps reproduce its 9 elements; results do not
+// depend on threads.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 
 #include "engine/exit_codes.h"
 #include "io/result_reader.h"
+#include "kernels/angles.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/ply_file.h"
 #include "tests/support/run_command.h"
@@ -250,6 +253,71 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
   std::vector<double> offset;
   const std::vector<int> tips = nearest_tip_samples(out, body, offset);
   require_every_tip_pair(out, tips, offset);
+}
+
+// builtin:polyhedron-dihedral (kernels/primitive_shapes.h) has the isometry group D5 and no
+// other partial symmetry at the defaults: flat faces between cone points whose deficits and
+// distances differ from orbit to orbit. D5's non-identity elements as 3 x 3 matrices about the
+// z axis (the processed mesh keeps the axis: scaling and a shift along it).
+std::vector<Eigen::Matrix3d> dihedral_elements() {
+  std::vector<Eigen::Matrix3d> out;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 2 * kPi * k / 5, c = std::cos(a), s = std::sin(a);
+    Eigen::Matrix3d rotation, mirror;  // mirror: through the vertical plane at azimuth a / 2
+    rotation << c, -s, 0, s, c, 0, 0, 0, 1;
+    mirror << c, s, 0, s, -c, 0, 0, 0, 1;
+    if (k > 0) out.push_back(rotation);
+    out.push_back(mirror);
+  }
+  return out;
+}
+
+TEST_CASE("the D5 polyhedron: 95 % of the pairs are images under D5, and the symmetry maps are its elements",
+          "[engine][discrete]") {
+  const fs::path& path = detect_output("polyhedron-dihedral");
+  const ResultFileReader file(path.string());
+  const ResultMesh& mesh = file.mesh();
+  const ResultDiscrete& discrete = file.discrete();
+  const std::vector<int>& sample_vertex = file.samples().vertex;
+  const double spacing = discrete.epsilon / 2;  // epsilon is 2 spacings at the defaults
+  auto position = [&](int vertex) -> Eigen::Vector3d { return mesh.mesh.vertices.row(vertex).transpose(); };
+  const std::vector<Eigen::Matrix3d> group = dihedral_elements();
+  REQUIRE(group.size() == 9);
+
+  // Precision: a pair (s, f(s)) is right when f(s) lies within 2 spacings of g(s) for some g.
+  const SymmetricPairTable& pairs = discrete.pairs;
+  REQUIRE(pairs.size() > 10000);
+  std::size_t right = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const Eigen::Vector3d x = position(sample_vertex[pairs.sample[p]]);
+    const Eigen::Vector3d y = position(sample_vertex[pairs.image[p]]);
+    double nearest = INFINITY;
+    for (const Eigen::Matrix3d& g : group) nearest = std::min(nearest, (g * x - y).norm());
+    right += nearest <= 2 * spacing;
+  }
+  const double precision = static_cast<double>(right) / pairs.size();
+  INFO(pairs.size() << " pairs, " << precision << " within 2 spacings of an element of D5");
+  CHECK(precision >= 0.95);
+
+  // Every element is some symmetry map: it sends 90 % of that map's domain within 2 spacings
+  // of the element's image (on the input vertices, through their nearest processed vertex).
+  REQUIRE(discrete.has_symmetry_maps);
+  for (std::size_t e = 0; e < group.size(); ++e) {
+    double best = 0;
+    for (const SymmetryMapRecord& map : discrete.symmetry_maps) {
+      std::size_t domain = 0, agree = 0;
+      for (std::size_t v = 0; v < map.image.size(); ++v) {
+        if (map.image[v] < 0) continue;
+        ++domain;
+        const Eigen::Vector3d x = position(mesh.nearest_processed_vertex[v]);
+        const Eigen::Vector3d y = position(mesh.nearest_processed_vertex[static_cast<std::size_t>(map.image[v])]);
+        agree += (group[e] * x - y).norm() <= 2 * spacing;
+      }
+      if (domain > 0) best = std::max(best, static_cast<double>(agree) / domain);
+    }
+    INFO("element " << e << " of D5 (" << discrete.symmetry_maps.size() << " symmetry maps): best agreement " << best);
+    CHECK(best >= 0.9);
+  }
 }
 
 // The tripods are made for r = 0.4 R (kernels/shape_generators.h): there every r-disk holds part
