@@ -142,8 +142,10 @@ off = f["geodesics/offsets"][:]; nb = f["geodesics/neighbor"]; d = f["geodesics/
 assert off.dtype == np.int64 and off.shape == (S.shape[0] + 1,)
 assert nb.dtype == np.int32 and d.dtype == np.float32
 assert f["geodesics/direction"].shape == (nb.shape[0], 2)
-for name in ["mesh/vertices", "geodesics/neighbor", "geodesics/distance"]:
+for name in ["mesh/vertices", "geodesics/neighbor"]:
     assert f[name].compression == "gzip" and f[name].shuffle, name
+for name in ["geodesics/distance", "geodesics/direction"]:  # unfiltered (docs/FORMAT.md)
+    assert f[name].compression is None, name
 i = 17
 row = nb[off[i]:off[i + 1]]
 dist = d[off[i]:off[i + 1]]

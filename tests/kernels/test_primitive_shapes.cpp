@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "kernels/primitive_shapes.h"
 #include "tests/support/shape_checks.h"
@@ -55,4 +58,58 @@ TEST_CASE("wavy sheet is isometric to its flat domain", "[primitive_shapes][shap
   // the sheet follows z = a sin(2 pi x / lambda)
   for (int v = 0; v < w.num_vertices(); ++v)
     CHECK(std::abs(w.vertices(v, 2) - 0.1 * std::sin(2 * kPi * w.vertices(v, 0))) < 1e-12);
+}
+
+TEST_CASE("the dihedral polyhedron is symmetric under D5 and flat away from its corners",
+          "[primitive_shapes][shape_generators]") {
+  const rsym::TriangleMesh m = rsym::dihedral_polyhedron(7, 0.2, 1, 12000);
+  const int n = m.num_vertices();
+  REQUIRE(n > 10000);
+  // Every element of D5 carries the vertex set onto itself (the finer icosphere and its map
+  // onto the faces are both equivariant), up to round-off.
+  double mean_edge = 0;
+  for (int f = 0; f < m.num_faces(); ++f)
+    mean_edge += (m.vertices.row(m.faces(f, 0)) - m.vertices.row(m.faces(f, 1))).norm();
+  mean_edge /= m.num_faces();
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) order[static_cast<std::size_t>(v)] = v;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return m.vertices(a, 2) < m.vertices(b, 2); });
+  auto nearest = [&](const Eigen::Vector3d& q) {  // among the vertices at q's height
+    double best = INFINITY;
+    auto first = std::lower_bound(order.begin(), order.end(), q.z() - 1e-6,
+                                  [&](int v, double z) { return m.vertices(v, 2) < z; });
+    for (auto it = first; it != order.end() && m.vertices(*it, 2) <= q.z() + 1e-6; ++it)
+      best = std::min(best, (m.vertices.row(*it).transpose() - q).norm());
+    return best;
+  };
+  double worst = 0;
+  for (int k = 1; k < 10; ++k) {
+    const double a = 2 * kPi * (k / 2) / 5, c = std::cos(a), s = std::sin(a);
+    Eigen::Matrix3d g;
+    if (k % 2 == 0) g << c, -s, 0, s, c, 0, 0, 0, 1;  // rotation by 2 pi j / 5
+    else g << c, s, 0, s, -c, 0, 0, 0, 1;             // mirror through azimuth pi j / 5
+    for (int v = 0; v < n; v += 7) worst = std::max(worst, nearest(g * m.vertices.row(v).transpose()));
+  }
+  INFO("worst distance of an image vertex to the mesh's vertices: " << worst / mean_edge << " edges");
+  CHECK(worst < 1e-6 * mean_edge);
+  // Intrinsically flat except at the coarse corners: the angle sum is 2 pi at all but a few
+  // hundred vertices (492 corners for frequency 7), and the corners' deficits are not all equal.
+  int cones = 0;
+  std::vector<double> angle_sum(static_cast<std::size_t>(n), 0.0);
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d p = m.vertices.row(m.faces(f, i)), q = m.vertices.row(m.faces(f, (i + 1) % 3)),
+                            r = m.vertices.row(m.faces(f, (i + 2) % 3));
+      angle_sum[static_cast<std::size_t>(m.faces(f, i))] += std::acos(std::clamp((q - p).normalized().dot((r - p).normalized()), -1.0, 1.0));
+    }
+  double smallest = INFINITY, largest = 0;
+  for (double sum : angle_sum) {
+    const double deficit = 2 * kPi - sum;
+    if (std::abs(deficit) < 1e-6) continue;
+    ++cones;
+    smallest = std::min(smallest, deficit);
+    largest = std::max(largest, deficit);
+  }
+  CHECK(cones == 492);
+  CHECK(largest - smallest > 0.01);
 }

@@ -118,6 +118,7 @@ struct Expect {
   int euler;
   double area;  // <= 0: no analytic value
   int default_target;
+  double max_edge_ratio = 3.0;  // longest over shortest edge
 };
 
 // Topology, area and default vertex target of every builtin shape (kernels/builtin_shapes.h).
@@ -135,6 +136,8 @@ inline std::map<std::string, Expect> builtin_expectations() {
       {"arms", {true, 2, -1, 6000}},
       {"arms-bent", {true, 2, -1, 6000}},
       {"arms-dihedral", {true, 2, -1, 12000}},
+      // Its flat faces differ in size (random radii and turns) and are split at one frequency.
+      {"polyhedron-dihedral", {true, 2, -1, 12000, 4.5}},
       {"tripod", {true, 2, -1, 6000}},
       {"tripod-distinct", {true, 2, -1, 6000}},
   };
@@ -164,7 +167,7 @@ inline void check_quality(const std::string& name, const rsym::TriangleMesh& m, 
   CHECK(s.min_area > 1e-6 * s.mean_edge * s.mean_edge);
   CHECK(s.min_angle_deg > 15.0);
   CHECK(s.frac_under_25 < 0.05);
-  CHECK(s.edge_ratio < 3.0);
+  CHECK(s.edge_ratio < e.max_edge_ratio);
   CHECK(std::abs(s.V - target) < 0.3 * target);
   if (e.area > 0) CHECK(std::abs(s.area / e.area - 1.0) < 0.01);
 }
