@@ -78,8 +78,10 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
     b.distance.insert(b.distance.end(), row.distance.begin(), row.distance.end());
     b.angle.insert(b.angle.end(), row.angle.begin(), row.angle.end());
     for (std::size_t j = 0; j < n; ++j) {
-      b.direction.push_back(std::cos(row.angle[j]));  // float, from the float angle
-      b.direction.push_back(std::sin(row.angle[j]));
+      const float angle = row.angle[j];  // float, from the float angle
+      const float c = std::cos(angle), s = std::sin(angle);
+      b.direction.push_back(c);
+      b.direction.push_back(s);
     }
     // The (distance, neighbour) order: entries come in increasing neighbour, so it is the
     // order of (distance, entry index), and for distances >= 0 a float's bits order as its
@@ -128,27 +130,31 @@ void GeodesicTable::link_reverse_directions() {
     }
     for (int block = range.begin(); block < range.end(); ++block) {
       Block& b = blocks_[block];
-      b.reverse_direction.assign(2 * b.neighbor.size(), 0.0f);
-      std::size_t start = 0;
+      b.reverse_direction.clear();  // written once, entry by entry, in order
+      b.reverse_direction.reserve(2 * b.neighbor.size());
       for (int i = block_begin(block); i < block_end(block); ++i) {
         Row& view = rows_[i];
         for (std::size_t j = 0; j < view.size(); ++j) {
           const int k = view.neighbor[j];
-          if (k < 0 || k >= num_rows()) continue;  // a row built by hand may list foreign ids
-          const Row& back_row = rows_[k];
-          int& at = cursors.position[k];
-          if (cursors.stamp[k] != block) {
-            cursors.stamp[k] = block;
-            at = static_cast<int>(std::lower_bound(back_row.neighbor.begin(), back_row.neighbor.end(), i) -
-                                  back_row.neighbor.begin());
+          float cos_back = 0.0f, sin_back = 0.0f;  // (0, 0): k's row does not list i
+          if (k >= 0 && k < num_rows()) {          // a row built by hand may list foreign ids
+            const Row& back_row = rows_[k];
+            int& at = cursors.position[k];
+            if (cursors.stamp[k] != block) {
+              cursors.stamp[k] = block;
+              at = static_cast<int>(std::lower_bound(back_row.neighbor.begin(), back_row.neighbor.end(), i) -
+                                    back_row.neighbor.begin());
+            }
+            const int size = static_cast<int>(back_row.size());
+            while (at < size && back_row.neighbor[at] < i) ++at;
+            if (at < size && back_row.neighbor[at] == i) {
+              cos_back = back_row.direction[2 * at];
+              sin_back = back_row.direction[2 * at + 1];
+            }
           }
-          const int size = static_cast<int>(back_row.size());
-          while (at < size && back_row.neighbor[at] < i) ++at;
-          if (at == size || back_row.neighbor[at] != i) continue;
-          b.reverse_direction[2 * (start + j)] = back_row.direction[2 * at];
-          b.reverse_direction[2 * (start + j) + 1] = back_row.direction[2 * at + 1];
+          b.reverse_direction.push_back(cos_back);
+          b.reverse_direction.push_back(sin_back);
         }
-        start += view.size();
       }
     }
   });
