@@ -73,7 +73,7 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
   std::vector<std::uint64_t> keys;
   for (int r = 0; r < end - begin; ++r) {
     GeodesicRow& row = rows[r];
-    const std::size_t n = row.neighbor.size();
+    const std::size_t n = row.neighbor.size(), start = b.neighbor.size();
     b.neighbor.insert(b.neighbor.end(), row.neighbor.begin(), row.neighbor.end());
     b.distance.insert(b.distance.end(), row.distance.begin(), row.distance.end());
     b.angle.insert(b.angle.end(), row.angle.begin(), row.angle.end());
@@ -94,23 +94,17 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
     }
     std::sort(keys.begin(), keys.end());
     for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
+    // The arrays were reserved whole above, so these pointers stay valid.
     Row& view = rows_[begin + r];
-    view.neighbor = ArrayView<std::int32_t>(nullptr, n);  // pointed into the block below
-    view.boundary_distance = row.boundary_distance;
-    row.neighbor.clear();
-    row.distance.clear();
-    row.angle.clear();
-  }
-  std::size_t start = 0;
-  for (int r = 0; r < end - begin; ++r) {
-    Row& view = rows_[begin + r];
-    const std::size_t n = view.neighbor.size();
     view.neighbor = ArrayView<std::int32_t>(b.neighbor.data() + start, n);
     view.distance = ArrayView<float>(b.distance.data() + start, n);
     view.angle = ArrayView<float>(b.angle.data() + start, n);
     view.direction = b.direction.data() + 2 * start;
     view.by_distance = b.by_distance.data() + start;
-    start += n;
+    view.boundary_distance = row.boundary_distance;
+    row.neighbor.clear();
+    row.distance.clear();
+    row.angle.clear();
   }
 }
 

@@ -10,7 +10,6 @@
 namespace rsym {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 enum : char { kFar = 0, kInHeap = 1, kAccepted = 2 };
 // Relative improvement below which an accepted vertex is not reopened (round-off level).
 constexpr double kReopenFactor = 1 - 1e-12;
@@ -19,10 +18,8 @@ constexpr double kReopenFactor = 1 - 1e-12;
 
 LocalGeodesicSolver::LocalGeodesicSolver(const HalfedgeMesh& mesh)
     : mesh_(mesh),
-      vertex_(mesh.num_vertices(), VertexState{kInfinity, 0.0, -1, kFar, 0}) {
-  const int* first = mesh.num_vertices() > 0 ? mesh.outgoing_begin(0) : nullptr;
-  const int* last = mesh.num_vertices() > 0 ? mesh.outgoing_end(mesh.num_vertices() - 1) : nullptr;
-  fan_.reserve(static_cast<std::size_t>(last - first));
+      vertex_(static_cast<std::size_t>(mesh.num_vertices())) {
+  fan_.reserve(static_cast<std::size_t>(mesh.num_halfedges()));  // one outgoing entry each
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     for (const int* it = mesh.outgoing_begin(v); it != mesh.outgoing_end(v); ++it) {
       const int h = *it, back = HalfedgeMesh::prev(h), a = mesh.head(h);
@@ -36,7 +33,7 @@ LocalGeodesicSolver::LocalGeodesicSolver(const HalfedgeMesh& mesh)
 }
 
 void LocalGeodesicSolver::reset() {
-  for (int v : touched_) vertex_[v] = VertexState{kInfinity, 0.0, -1, kFar, 0};
+  for (int v : touched_) vertex_[v] = VertexState();
   touched_.clear();
   reached_.clear();
   heap_.clear();

@@ -62,11 +62,11 @@ class LocalGeodesicSolver {
   // What the front knows of one vertex, together: the propagation reads a neighbour's fields
   // at once, at scattered vertices.
   struct VertexState {
-    double distance;
-    double angle;
-    int heap_position;   // index in heap_, -1 when not in it
-    char state;          // 0 far, 1 in the heap, 2 accepted
-    char ever_accepted;  // accepted at least once (its distance is usable)
+    double distance = std::numeric_limits<double>::infinity();
+    double angle = 0;
+    int heap_position = -1;  // index in heap_, -1 when not in it
+    char state = 0;          // 0 far, 1 in the heap, 2 accepted
+    char ever_accepted = 0;  // accepted at least once (its distance is usable)
   };
   std::vector<VertexState> vertex_;
   // Each outgoing halfedge of every vertex, in HalfedgeMesh's outgoing order, with its face's

@@ -440,7 +440,6 @@ TriangleMesh bumpy_sphere(double radius, int bump_count, double bump_height, std
   return to_triangle_mesh(P, F);
 }
 
-
 TriangleMesh dihedral_polyhedron(int coarse_frequency, double radius_spread, std::uint64_t seed,
                                  int target_vertices) {
   if (coarse_frequency < 1) throw std::invalid_argument("dihedral_polyhedron: coarse_frequency must be >= 1");

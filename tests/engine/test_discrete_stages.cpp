@@ -19,9 +19,9 @@
 
 #include "engine/exit_codes.h"
 #include "io/result_reader.h"
-#include "kernels/angles.h"
 #include "kernels/shape_generators.h"
 #include "tests/support/ply_file.h"
+#include "tests/support/shape_checks.h"
 #include "tests/support/run_command.h"
 
 using namespace rsym;
@@ -257,21 +257,8 @@ TEST_CASE("arms bent into different poses: the tip pairs are still found (intrin
 
 // builtin:polyhedron-dihedral (kernels/primitive_shapes.h) has the isometry group D5 and no
 // other partial symmetry at the defaults: flat faces between cone points whose deficits and
-// distances differ from orbit to orbit. D5's non-identity elements as 3 x 3 matrices about the
-// z axis (the processed mesh keeps the axis: scaling and a shift along it).
-std::vector<Eigen::Matrix3d> dihedral_elements() {
-  std::vector<Eigen::Matrix3d> out;
-  for (int k = 0; k < 5; ++k) {
-    const double a = 2 * kPi * k / 5, c = std::cos(a), s = std::sin(a);
-    Eigen::Matrix3d rotation, mirror;  // mirror: through the vertical plane at azimuth a / 2
-    rotation << c, -s, 0, s, c, 0, 0, 0, 1;
-    mirror << c, s, 0, s, -c, 0, 0, 0, 1;
-    if (k > 0) out.push_back(rotation);
-    out.push_back(mirror);
-  }
-  return out;
-}
-
+// distances differ from orbit to orbit. The processed mesh keeps its z axis (scaling and a
+// shift along it), about which tests/support/shape_checks.h gives D5's elements.
 TEST_CASE("the D5 polyhedron: 95 % of the pairs are images under D5, and the symmetry maps are its elements",
           "[engine][discrete]") {
   const fs::path& path = detect_output("polyhedron-dihedral");

@@ -83,13 +83,8 @@ TEST_CASE("the dihedral polyhedron is symmetric under D5 and flat away from its 
     return best;
   };
   double worst = 0;
-  for (int k = 1; k < 10; ++k) {
-    const double a = 2 * kPi * (k / 2) / 5, c = std::cos(a), s = std::sin(a);
-    Eigen::Matrix3d g;
-    if (k % 2 == 0) g << c, -s, 0, s, c, 0, 0, 0, 1;  // rotation by 2 pi j / 5
-    else g << c, s, 0, s, -c, 0, 0, 0, 1;             // mirror through azimuth pi j / 5
+  for (const Eigen::Matrix3d& g : dihedral_elements())
     for (int v = 0; v < n; v += 7) worst = std::max(worst, nearest(g * m.vertices.row(v).transpose()));
-  }
   INFO("worst distance of an image vertex to the mesh's vertices: " << worst / mean_edge << " edges");
   CHECK(worst < 1e-6 * mean_edge);
   // Intrinsically flat except at the coarse corners: the angle sum is 2 pi at all but a few

@@ -184,6 +184,22 @@ inline double weighted_area(const rsym::TriangleMesh& m, const Eigen::Vector3d& 
   return A;
 }
 
+// The 9 non-identity elements of the dihedral group D5 about the z axis, as the D5 builtins
+// (builtin:polyhedron-dihedral, builtin:arms-dihedral) hold them: the rotations by 2 pi k / 5
+// (k = 1..4) and the mirrors through the vertical planes at azimuths pi k / 5 (k = 0..4).
+inline std::vector<Eigen::Matrix3d> dihedral_elements() {
+  std::vector<Eigen::Matrix3d> out;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 2 * kPi * k / 5, c = std::cos(a), s = std::sin(a);
+    Eigen::Matrix3d rotation, mirror;
+    rotation << c, -s, 0, s, c, 0, 0, 0, 1;
+    mirror << c, s, 0, s, -c, 0, 0, 0, 1;
+    if (k > 0) out.push_back(rotation);
+    out.push_back(mirror);
+  }
+  return out;
+}
+
 // The sphere |p| = radius as a signed distance (negative inside).
 struct SphereSurface : ImplicitSurface {
   double radius = 1.0;
