@@ -171,6 +171,12 @@ std::vector<Field> make_table() {
            "the spectral involution is tried unless a symmetry map from the partial maps has a distortion of "
            "at most this many r: such a map is already near an isometry and stays first (0 = always tried)",
            0.0, 100.0, &P::spectral_map_above),
+      integer("spectral_maps", "--spectral-maps", kSymmetryMaps,
+              "the spectral search returns up to this many distinct involutions; beyond the one tried as the "
+              "dense map, each is kept as a further symmetry map under --symmetry-map-max-distortion unless a "
+              "listed map is the same symmetry (a shape with several: the octopus' reflections and half turn); "
+              "above 1 the search runs on every shape",
+              1, 1000, &P::spectral_maps),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "kernel width sigma, a fraction of the diameter: two samples are similar when one lies within "
            "about sigma diam of the other or of its images, C~ = exp(-(S / (sigma diam))^2)", 1e-6,
            100.0, &P::sfe_sigma),
@@ -198,6 +204,20 @@ class JsonReader {
       return;
     }
     fail(std::string("expected '") + c + "'");
+  }
+  // The next key's name (after a comma unless `first`), without moving; empty at the end of
+  // the object or where no key follows.
+  std::string peek_key(bool first) {
+    skip_space();
+    std::size_t at = at_;
+    if (!first) {
+      if (at >= text_.size() || text_[at] != ',') return {};
+      ++at;
+      while (at < text_.size() && std::strchr(" \t\n\r", text_[at]) && text_[at] != '\0') ++at;
+    }
+    if (at >= text_.size() || text_[at] != '"') return {};
+    const std::size_t end = text_.find('"', at + 1);
+    return end == std::string::npos ? std::string() : text_.substr(at + 1, end - at - 1);
   }
   void expect_key(const char* key) {
     expect('"');
@@ -271,12 +291,31 @@ std::string DetectParameters::to_json() const {
   return json + "}";
 }
 
-DetectParameters parameters_from_json(const std::string& json) {
+namespace {
+
+// Whether `key` names a field after `field` in the table.
+bool later_key(const Field& field, const std::string& key) {
+  const std::vector<Field>& table = detect_parameter_table();
+  for (auto it = table.begin() + (&field - table.data()) + 1; it != table.end(); ++it)
+    if (key == it->key) return true;
+  return false;
+}
+
+// parameters_from_json; `missing` counts the table's keys the text lacks (they keep their defaults).
+DetectParameters parse_parameters(const std::string& json, int& missing) {
   DetectParameters parameters;
   JsonReader reader(json);
   reader.expect('{');
   bool first = true;
+  missing = 0;
   for (const Field& field : detect_parameter_table()) {
+    // A text of an older rsym lacks the keys added since: those keep their defaults. Any other
+    // key where this one belongs is an error (expect_key below).
+    const std::string next = reader.peek_key(first);
+    if (next != field.key && (next.empty() || later_key(field, next))) {
+      ++missing;
+      continue;
+    }
     if (!first) reader.expect(',');
     first = false;
     reader.expect_key(field.key);
@@ -296,14 +335,24 @@ DetectParameters parameters_from_json(const std::string& json) {
       }
     }
   }
+  if (first) reader.expect_key(detect_parameter_table().front().key);  // no known key at all: an error
   reader.expect('}');
   reader.expect_end();
   return parameters;
 }
 
+}  // namespace
+
+DetectParameters parameters_from_json(const std::string& json) {
+  int missing = 0;
+  return parse_parameters(json, missing);
+}
+
 bool same_parameters(const std::string& json, const DetectParameters& parameters) {
   try {
-    return parameters_from_json(json).to_json() == parameters.to_json();
+    int missing = 0;
+    const DetectParameters parsed = parse_parameters(json, missing);
+    return missing == 0 && parsed.to_json() == parameters.to_json();
   } catch (const std::invalid_argument&) {
     return false;
   }

@@ -85,6 +85,10 @@ struct DetectParameters {
                                    // distortion is at most this many r (0: not tried)
   double spectral_map_above = 0.15;  // and it is tried unless a kept map's distortion is at most
                                    // this many r (0: always)
+  int spectral_maps = 1;           // involutions the spectral search returns; beyond the one
+                                   // tried as map 0, each joins the symmetry maps under
+                                   // symmetry_map_max_distortion unless a listed map is the
+                                   // same (>1: the search runs on every shape)
   double sfe_sigma = 0.03;         // Section 4.2: C~ = exp(-(S / (sigma diam))^2)
   int sfe_dimensions = 10;         // eigenpairs of the symmetry-factored embedding
   // Several scales in one run (`--radius-fraction 0.1,0.2,0.3`): every radius_fraction, in the
@@ -150,13 +154,15 @@ const std::vector<DetectParameterField>& detect_parameter_table();
 const std::vector<std::string>& detect_parameter_groups();
 
 // Parses a to_json() text (any number form that reads back as the same value, so files written
-// with 17 significant digits read as well): every key of the table, in table order. Fixed and
-// settable fields are set; each derived value must
-// equal the one the parsed fields give. Throws std::invalid_argument with a one-line message.
+// with 17 significant digits read as well): the table's keys in table order. A key the text
+// lacks keeps its default, so the files of an older rsym, written before a parameter existed,
+// still read; an unknown key or one out of order is an error. Fixed and settable fields are
+// set; each derived value must equal the one the parsed fields give. Throws
+// std::invalid_argument with a one-line message.
 DetectParameters parameters_from_json(const std::string& json);
 
 // Whether a stored `parameters` text holds exactly the values of `parameters` (same keys in the
-// same order, every number equal); false when the text does not parse.
+// same order, none missing, every number equal); false when the text does not parse.
 bool same_parameters(const std::string& json, const DetectParameters& parameters);
 
 }  // namespace rsym

@@ -367,30 +367,40 @@ std::vector<SymmetryMap> assembled_symmetry_maps(ShapeState& shape, const std::v
   return maps;
 }
 
-// The involution of the whole surface's spectrum (kernels/spectral_symmetry.h) as a symmetry
-// map without members, measured like the others and kept under spectral_map_max_distortion.
-// It is a hypothesis beside the assembled maps, so a mesh whose whole-surface Laplacian cannot
-// be built or solved (a degenerate face the disks never reached) keeps its results without it.
-std::optional<SymmetryMap> spectral_symmetry_map_of(const ShapeState& shape) {
+// The involutions of the whole surface's spectrum (kernels/spectral_symmetry.h), up to
+// spectral_maps of them, least distorted on the refinement samples first, as symmetry maps
+// without members, their whole-surface distortion measured like the others' (not yet bounded).
+// They are hypotheses beside the assembled maps, so a mesh whose whole-surface Laplacian cannot
+// be built or solved (a degenerate face the disks never reached) keeps its results without them.
+std::vector<SymmetryMap> spectral_symmetry_maps_of(const ShapeState& shape) {
   const DetectParameters& p = shape.job.parameters;
-  std::optional<SpectralSymmetryMap> spectral;
+  std::vector<SpectralSymmetryMap> spectral;
   try {
-    spectral = spectral_symmetry_map(*shape.halfedge, shape.samples.sample_vertex, spectral_symmetry_options(p));
+    spectral = spectral_symmetry_maps(*shape.halfedge, shape.samples.sample_vertex, spectral_symmetry_options(p));
   } catch (const SolverException&) {
-    return std::nullopt;
+    return {};
   } catch (const InvalidInputException&) {
-    return std::nullopt;
+    return {};
   }
-  if (!spectral) return std::nullopt;
-  std::vector<SymmetryMap> maps(1);
-  maps[0].orientation = spectral->orientation;
-  maps[0].image = spectral->image;
-  maps[0].domain_size = static_cast<int>(spectral->image.size());
+  std::vector<SymmetryMap> maps(spectral.size());
+  for (std::size_t i = 0; i < spectral.size(); ++i) {
+    maps[i].orientation = spectral[i].orientation;
+    maps[i].image = std::move(spectral[i].image);
+    maps[i].domain_size = static_cast<int>(maps[i].image.size());
+  }
   SymmetryMapOptions options = symmetry_map_options(p);
-  options.max_distortion = p.spectral_map_max_distortion * p.radius();
+  options.max_distortion = 0;  // measured here, bounded by the caller
+  // The measurement orders the maps by their distortion; a member tag brings back the search's order.
+  for (std::size_t i = 0; i < maps.size(); ++i) maps[i].members = {{static_cast<int>(i), 1}};
   measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, options);
-  if (maps.empty()) return std::nullopt;
-  return std::move(maps[0]);
+  std::vector<SymmetryMap> in_search_order(maps.size());
+  for (SymmetryMap& map : maps) {
+    const std::size_t i = static_cast<std::size_t>(map.members[0].map);
+    map.members.clear();
+    in_search_order[i] = std::move(map);
+  }
+  maps = std::move(in_search_order);
+  return maps;
 }
 
 }  // namespace
@@ -425,9 +435,30 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   if (!kept.empty()) maps = assembled_symmetry_maps(shape, kept, view_map, interrupted);
   if (interrupted && interrupted->load()) return;
   const bool near_isometry = !maps.empty() && maps[0].distortion <= p.spectral_map_above * p.radius();
-  if (p.spectral_map_max_distortion > 0 && !near_isometry)
-    if (std::optional<SymmetryMap> spectral = spectral_symmetry_map_of(shape))
-      maps.insert(maps.begin(), std::move(*spectral));
+  const bool try_first = p.spectral_map_max_distortion > 0 && !near_isometry;
+  if (try_first || p.spectral_maps > 1) {
+    std::vector<SymmetryMap> spectral = spectral_symmetry_maps_of(shape);
+    const SymmetryMapOptions options = symmetry_map_options(p);
+    std::size_t next = 0;
+    if (try_first && !spectral.empty() && spectral[0].distortion <= p.spectral_map_max_distortion * p.radius())
+      maps.insert(maps.begin(), std::move(spectral[next++]));
+    // The further involutions (a shape with several symmetries), under the assembled maps'
+    // bound, unless a listed map is the same symmetry; after map 0, least distorted first.
+    const std::size_t listed = maps.size();
+    for (; p.spectral_maps > 1 && next < spectral.size(); ++next) {
+      SymmetryMap& candidate = spectral[next];
+      if (p.symmetry_map_max_distortion > 0 && !(candidate.distortion <= p.symmetry_map_max_distortion * p.radius()))
+        continue;
+      bool known = false;
+      for (const SymmetryMap& other : maps)
+        known = known || (other.orientation == candidate.orientation &&
+                          dense_maps_agree(shape.table, candidate.image, other.image, options));
+      if (!known) maps.push_back(std::move(candidate));
+    }
+    if (maps.size() > listed)
+      std::stable_sort(maps.begin() + (listed > 0 ? 1 : 0), maps.end(),
+                       [](const SymmetryMap& a, const SymmetryMap& b) { return a.distortion < b.distortion; });
+  }
   if (maps.empty()) return;
   const std::vector<int> nearest_sample = nearest_sample_of_vertex(*shape.halfedge, shape.samples.sample_vertex);
   const std::vector<int>& processed_of_input = shape.prepared.nearest_processed_vertex;

@@ -162,6 +162,9 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   // truth holds several symmetries, such as the rotations of the octopus, one map holds one).
   // Map 0's errors are the dense ones.
   shape.maps_error = dense.error;
+  shape.map_image_count.assign(pairs.size(), 0);
+  for (std::size_t g = 0; g < loaded.map_images.size(); ++g)
+    for (std::size_t i = 0; i < pairs.size(); ++i) shape.map_image_count[i] += loaded.map_images[g][input_pairs[i][0]] >= 0;
   for (std::size_t g = 1; g < loaded.map_images.size(); ++g) {
     const std::vector<int>& images = loaded.map_images[g];
     std::vector<int> map_prediction(pairs.size(), -1);

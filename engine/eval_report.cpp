@@ -117,7 +117,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
       for (std::size_t i = 0; i < shape->several_images.size(); ++i) {
         if (!shape->several_images[i]) continue;
         ++set.several_image_pairs;
-        if (shape->image_count[i] > 0) several_k.push_back(shape->image_count[i]);
+        if (shape->headline_k(i) > 0) several_k.push_back(shape->headline_k(i));
       }
       has_dense_image.insert(has_dense_image.end(), shape->has_dense_image.begin(), shape->has_dense_image.end());
       image_count.insert(image_count.end(), shape->image_count.begin(), shape->image_count.end());
@@ -203,7 +203,8 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
 
   md << "\n## Headline recall per set\n\nOne answer per point where the truth gives x one image (the dense map's); "
         "where it gives several (a rotational orbit, such as the octopus' tentacle tips), one map can hold only one "
-        "of them, and the figure takes the best of x's K reported images instead (median K of those pairs stated).\n\n"
+        "of them, and the figure takes the best of the K images rsym reports for x instead: its sample's images in "
+        "`/discrete/pairs` and its images under the symmetry maps (median K of those pairs stated).\n\n"
      << "| set | pairs | pairs with several true images (median K) | headline recall " << th << " |\n"
      << "|---|---:|---:|---|\n";
   for (const SetSummary& set : sets)

@@ -2,6 +2,7 @@
 // Markdown, CSV and PNG charts.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -38,6 +39,7 @@ struct ShapeEvaluation {
   std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
+  std::vector<int> map_image_count;        // of the G symmetry maps, those that give x an image
   std::vector<char> several_images;        // the truth gives x images more than 2 r apart (rotations)
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
@@ -48,14 +50,17 @@ struct ShapeEvaluation {
   double eval_seconds = 0;  // wall time of this evaluation (reading, truth, kernel)
 
   bool evaluated() const { return status == "ok" || status == "no discrete output"; }
-  // The headline error per pair: the dense map's where the truth gives x one image, the best
-  // of K where it gives several (docs/EVAL.md).
+  // The headline error per pair: the dense map's where the truth gives x one image; where it
+  // gives several, the best of every image rsym reports for x, its sample's K pair images and
+  // its images under the symmetry maps (one map holds one rotation; docs/EVAL.md).
   std::vector<double> headline_error() const {
     std::vector<double> headline = dense_error;
     for (std::size_t i = 0; i < headline.size(); ++i)
-      if (several_images[i]) headline[i] = error[i];
+      if (several_images[i]) headline[i] = std::min(error[i], maps_error[i]);
     return headline;
   }
+  // The number of images the headline chooses from for pair i where x has several true images.
+  int headline_k(std::size_t i) const { return image_count[i] + map_image_count[i]; }
 };
 
 struct EvalReportContext {

@@ -84,6 +84,7 @@ SpectralSymmetryOptions spectral_symmetry_options(const DetectParameters& p) {
   SpectralSymmetryOptions options;
   options.radius = p.radius();
   options.seed = p.seed;
+  options.max_maps = std::max(1, p.spectral_maps);
   return options;
 }
 

@@ -15,6 +15,39 @@
 
 namespace rsym {
 
+namespace {
+
+// The entries 0..n-1 of a row in (distance, entry index) order, as keys whose low 32 bits are
+// the entry: entries come in increasing neighbour, so this is the (distance, neighbour) order,
+// and for distances >= 0 a float's bits order as its value, so one integer key per entry.
+// `hint` (or null) lists the entries in an order close to that one: they are then placed by
+// insertion, which costs little more than a pass when few are out of place; a hint far from
+// the order falls back to a full sort, with the same result (the keys are distinct).
+void distance_order(const float* distance, std::size_t n, const std::int32_t* hint, std::vector<std::uint64_t>& keys) {
+  keys.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t entry = hint ? static_cast<std::size_t>(hint[j]) : j;
+    std::uint32_t bits;
+    std::memcpy(&bits, &distance[entry], sizeof bits);
+    keys[j] = (static_cast<std::uint64_t>(bits) << 32) | entry;
+  }
+  if (hint) {
+    std::size_t moves = 0;
+    const std::size_t max_moves = 8 * n + 64;
+    for (std::size_t j = 1; j < n && moves <= max_moves; ++j) {
+      const std::uint64_t key = keys[j];
+      std::size_t i = j;
+      for (; i > 0 && keys[i - 1] > key; --i) keys[i] = keys[i - 1];
+      keys[i] = key;
+      moves += j - i;
+    }
+    if (moves <= max_moves) return;
+  }
+  std::sort(keys.begin(), keys.end());
+}
+
+}  // namespace
+
 int GeodesicTable::Row::find(int k) const {
   const std::size_t n_entries = neighbor.size();
   if (n_entries == 0) return -1;
@@ -70,7 +103,7 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
   b.angle.reserve(entries);
   b.direction.reserve(2 * entries);
   b.by_distance.reserve(entries);
-  std::vector<std::uint64_t> keys;
+  thread_local std::vector<std::uint64_t> keys;
   for (int r = 0; r < end - begin; ++r) {
     GeodesicRow& row = rows[r];
     const std::size_t n = row.neighbor.size(), start = b.neighbor.size();
@@ -83,17 +116,14 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
       b.direction.push_back(c);
       b.direction.push_back(s);
     }
-    // The (distance, neighbour) order: entries come in increasing neighbour, so it is the
-    // order of (distance, entry index), and for distances >= 0 a float's bits order as its
-    // value: one integer key per entry.
-    keys.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      std::uint32_t bits;
-      std::memcpy(&bits, &row.distance[j], sizeof bits);
-      keys[j] = (static_cast<std::uint64_t>(bits) << 32) | j;
+    if (row.by_distance.empty()) {
+      distance_order(row.distance.data(), n, nullptr, keys);
+      for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
+    } else {
+      if (row.by_distance.size() != n)
+        throw InvalidInputException("geodesic table: a row's distance order does not list each entry once");
+      b.by_distance.insert(b.by_distance.end(), row.by_distance.begin(), row.by_distance.end());
     }
-    std::sort(keys.begin(), keys.end());
-    for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
     // The arrays were reserved whole above, so these pointers stay valid.
     Row& view = rows_[begin + r];
     view.neighbor = ArrayView<std::int32_t>(b.neighbor.data() + start, n);
@@ -105,6 +135,7 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
     row.neighbor.clear();
     row.distance.clear();
     row.angle.clear();
+    row.by_distance.clear();
   }
 }
 
@@ -243,25 +274,52 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
                           const std::vector<int>& sample_of_vertex, int row, double max_distance,
                           GeodesicRow& out) {
   solver.solve(sample_vertex[row], max_distance);
-  thread_local std::vector<int> neighbors;
-  neighbors.clear();
+  // The reached samples, marked in a bitmap over the sample ids and listed in the front's
+  // acceptance order: the set bits, read in order, give the entries in increasing neighbour
+  // without a sort, and the acceptance order, nearly by distance, seeds the distance order.
+  thread_local std::vector<std::uint64_t> marked;
+  thread_local std::vector<std::int32_t> entry_of_sample, reached_entries;
+  thread_local std::vector<std::uint64_t> keys;
+  const std::size_t words = (sample_vertex.size() + 63) / 64;
+  if (marked.size() != words) marked.assign(words, 0);
+  if (entry_of_sample.size() != sample_vertex.size()) entry_of_sample.assign(sample_vertex.size(), -1);
+  reached_entries.clear();
   const HalfedgeMesh& mesh = solver.mesh();
   out.boundary_distance = std::numeric_limits<float>::infinity();
+  std::size_t first_word = words, last_word = 0;
   for (int v : solver.reached()) {
     const int k = sample_of_vertex[v];
-    if (k >= 0 && k != row) neighbors.push_back(k);
+    if (k >= 0 && k != row) {
+      const std::size_t w = static_cast<std::size_t>(k) / 64;
+      marked[w] |= std::uint64_t(1) << (k % 64);
+      first_word = std::min(first_word, w);
+      last_word = std::max(last_word, w);
+      reached_entries.push_back(k);
+    }
     if (mesh.is_boundary_vertex(v))
       out.boundary_distance = std::min(out.boundary_distance, static_cast<float>(solver.distance(v)));
   }
-  std::sort(neighbors.begin(), neighbors.end());
-  out.neighbor.assign(neighbors.begin(), neighbors.end());
-  out.distance.resize(neighbors.size());
-  out.angle.resize(neighbors.size());
-  for (std::size_t j = 0; j < neighbors.size(); ++j) {
-    const int v = sample_vertex[neighbors[j]];
+  out.neighbor.clear();
+  for (std::size_t w = first_word; w <= last_word && w < words; ++w) {
+    for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
+      const int k = static_cast<int>(64 * w) + __builtin_ctzll(bits);
+      entry_of_sample[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(out.neighbor.size());
+      out.neighbor.push_back(k);
+    }
+    marked[w] = 0;
+  }
+  const std::size_t n = out.neighbor.size();
+  out.distance.resize(n);
+  out.angle.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const int v = sample_vertex[static_cast<std::size_t>(out.neighbor[j])];
     out.distance[j] = static_cast<float>(solver.distance(v));
     out.angle[j] = static_cast<float>(solver.source_angle(v));
   }
+  for (std::int32_t& k : reached_entries) k = entry_of_sample[static_cast<std::size_t>(k)];
+  distance_order(out.distance.data(), n, reached_entries.data(), keys);
+  out.by_distance.resize(n);
+  for (std::size_t j = 0; j < n; ++j) out.by_distance[j] = static_cast<std::int32_t>(keys[j] & 0xffffffffu);
 }
 
 void compute_geodesic_block(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,

@@ -53,6 +53,10 @@ struct GeodesicRow {
   // Geodesic distance from the row's sample to the nearest boundary vertex of the mesh, +inf
   // when no boundary lies within R_t (an r-disk touches the boundary iff <= r).
   float boundary_distance = std::numeric_limits<float>::infinity();
+  // Entry indices in (distance, neighbour) order (Row::by_distance), or empty: set_block then
+  // sorts them itself. compute_geodesic_row fills it from the front's acceptance order, which
+  // is nearly that order already.
+  std::vector<std::int32_t> by_distance;
 };
 
 class GeodesicTable {

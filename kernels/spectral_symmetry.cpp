@@ -318,27 +318,27 @@ int map_orientation(const HalfedgeMesh& mesh, const std::vector<int>& sample_ver
 
 }  // namespace
 
-std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
-                                                         const SpectralSymmetryOptions& options) {
+std::vector<SpectralSymmetryMap> spectral_symmetry_maps(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
+                                                        const SpectralSymmetryOptions& options) {
   if (!(options.radius > 0) || !std::isfinite(options.radius))
-    throw std::invalid_argument("spectral_symmetry_map: radius must be finite and > 0");
+    throw std::invalid_argument("spectral_symmetry_maps: radius must be finite and > 0");
   if (options.eigenpairs < 2 || options.search_eigenpairs < 1 || options.search_eigenpairs > options.eigenpairs ||
       options.search_eigenpairs > 20)
-    throw std::invalid_argument("spectral_symmetry_map: need 1 <= search_eigenpairs <= min(20, eigenpairs)");
+    throw std::invalid_argument("spectral_symmetry_maps: need 1 <= search_eigenpairs <= min(20, eigenpairs)");
   if (options.queries < 1 || options.sign_candidates < 0 || options.plain_candidates < 0 || options.sweeps < 0 ||
       options.plane_angles < 1 || options.householder_directions < 0 || options.refinement_iterations < 1 ||
-      options.refinement_samples < 2 || options.motion_landmarks < 1 || options.distortion_landmarks < 1 || !(options.min_motion >= 0) ||
+      options.refinement_samples < 2 || options.max_maps < 1 || options.motion_landmarks < 1 || options.distortion_landmarks < 1 || !(options.min_motion >= 0) ||
       !(options.max_fixed_share >= 0 && options.max_fixed_share <= 1) ||
       !(options.eigenvalue_gap >= 0))
-    throw std::invalid_argument("spectral_symmetry_map: a count or a bound is out of range");
+    throw std::invalid_argument("spectral_symmetry_maps: a count or a bound is out of range");
   for (const int k : options.refinement_sizes)
-    if (k < 1) throw std::invalid_argument("spectral_symmetry_map: refinement sizes must be >= 1");
+    if (k < 1) throw std::invalid_argument("spectral_symmetry_maps: refinement sizes must be >= 1");
 
   const TriangleMesh& triangles = mesh.mesh();
   const int n = triangles.num_vertices();
   const int num_samples = static_cast<int>(sample_vertex.size());
   const int num_pairs = options.eigenpairs;
-  if (n < num_pairs + 2 || num_samples < 4) return std::nullopt;
+  if (n < num_pairs + 2 || num_samples < 4) return {};
 
   // 1. The spectrum, at the samples.
   LaplaceSpectrumOptions spectrum_options;
@@ -346,7 +346,7 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
   const LaplaceSpectrum spectrum = laplace_spectrum(triangles, spectrum_options);
   const Eigen::VectorXd& all_values = spectrum.eigenvalues;
   if (all_values.size() < num_pairs + 1 || !(all_values(1) > 1e-8 * all_values.cwiseAbs().maxCoeff()))
-    return std::nullopt;  // several components: the spectrum mixes their constants
+    return {};  // several components: the spectrum mixes their constants
   const Eigen::VectorXd values = all_values.segment(1, num_pairs);
   const Eigen::VectorXd weight = values.cwiseSqrt().cwiseInverse();
   RowMatrix phi(num_samples, num_pairs);
@@ -531,24 +531,40 @@ std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mes
     candidate.fixed = static_cast<double>(fixed) / m;
   });
 
-  // 5. Selection, and the map on every sample.
-  const Candidate* chosen = nullptr;
+  // 5. Selection, and the maps on every sample: the acceptable candidates least distorted
+  // first, each unlike those chosen before it (refinements from different starts that reach
+  // one symmetry give the same nearest neighbours on most refinement samples).
+  std::vector<const Candidate*> acceptable;
   for (const Candidate& candidate : candidates)
-    if (candidate.motion >= options.min_motion && candidate.fixed <= options.max_fixed_share &&
-        (!chosen || candidate.distortion < chosen->distortion))
-      chosen = &candidate;
-  if (!chosen) return std::nullopt;
-  SpectralSymmetryMap map;
-  map.candidates = static_cast<int>(candidates.size());
-  map.orthogonality = chosen->orthogonality;
-  map.motion = chosen->motion;
-  map.refinement_distortion = chosen->distortion;
-  map.fixed_share = chosen->fixed;
-  const int k = static_cast<int>(chosen->c.rows());
-  const Eigen::VectorXd w = weight.head(k);
-  map.image = nearest_rows(phi.leftCols(k) * chosen->c * w.asDiagonal(), phi.leftCols(k) * w.asDiagonal());
-  map.orientation = map_orientation(mesh, sample_vertex, map.image, options.radius);
-  return map;
+    if (candidate.motion >= options.min_motion && candidate.fixed <= options.max_fixed_share) acceptable.push_back(&candidate);
+  std::stable_sort(acceptable.begin(), acceptable.end(),
+                   [](const Candidate* a, const Candidate* b) { return a->distortion < b->distortion; });
+  std::vector<const Candidate*> chosen;
+  for (const Candidate* candidate : acceptable) {
+    if (static_cast<int>(chosen.size()) >= options.max_maps) break;
+    bool repeated = false;
+    for (const Candidate* other : chosen) {
+      int same = 0;
+      for (int y = 0; y < m; ++y) same += candidate->image[static_cast<std::size_t>(y)] == other->image[static_cast<std::size_t>(y)];
+      repeated = repeated || 2 * same >= m;
+    }
+    if (!repeated) chosen.push_back(candidate);
+  }
+  std::vector<SpectralSymmetryMap> maps;
+  for (const Candidate* candidate : chosen) {
+    SpectralSymmetryMap map;
+    map.candidates = static_cast<int>(candidates.size());
+    map.orthogonality = candidate->orthogonality;
+    map.motion = candidate->motion;
+    map.refinement_distortion = candidate->distortion;
+    map.fixed_share = candidate->fixed;
+    const int k = static_cast<int>(candidate->c.rows());
+    const Eigen::VectorXd w = weight.head(k);
+    map.image = nearest_rows(phi.leftCols(k) * candidate->c * w.asDiagonal(), phi.leftCols(k) * w.asDiagonal());
+    map.orientation = map_orientation(mesh, sample_vertex, map.image, options.radius);
+    maps.push_back(std::move(map));
+  }
+  return maps;
 }
 
 }  // namespace rsym

@@ -32,7 +32,11 @@
 //      candidate is the identity on part of the surface); of the rest the least distorted on the
 //      refinement samples (median |d(l, y) - d(f(l), f(y))| over the first
 //      `distortion_landmarks` landmarks l, as symmetry_maps.h measures whole maps) gives the
-//      map, each sample sent to the nearest neighbour of Phi C w over all samples.
+//      first map, each sample sent to the nearest neighbour of Phi C w over all samples; up to
+//      `max_maps` in all, least distorted first, each giving the same image as a map before it
+//      on fewer than half of the refinement samples. A shape with several involutions (the
+//      reflections and the half turn of a rotational shape) has one candidate per involution
+//      the search reaches.
 // The map is a hypothesis like the assembled ones: the engine measures its whole-surface
 // distortion (symmetry_maps.h) and keeps it only under a bound.
 //
@@ -47,7 +51,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "kernels/halfedge_mesh.h"
@@ -72,6 +75,7 @@ struct SpectralSymmetryOptions {
   int distortion_landmarks = 3;    // the first of them, for the selection's distortion
   double min_motion = 2;           // of r (as the consensus map's, landmark_symmetry_map.h)
   double max_fixed_share = 0.3;
+  int max_maps = 1;                // distinct involutions returned, least distorted first
   std::uint64_t seed = 1;
 };
 
@@ -85,11 +89,12 @@ struct SpectralSymmetryMap {
   int candidates = 0;        // distinct candidates refined
 };
 
-// The spectral involution of the surface `mesh` on its S samples (sample_vertex: their vertex
-// indices), or nothing when the mesh has fewer than eigenpairs + 2 vertices, more than one
-// zero eigenvalue (several components), or every candidate is identity-like. Throws
-// std::invalid_argument on a bad option and SolverException when the eigensolver fails.
-std::optional<SpectralSymmetryMap> spectral_symmetry_map(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
-                                                         const SpectralSymmetryOptions& options);
+// The spectral involutions of the surface `mesh` on its S samples (sample_vertex: their vertex
+// indices), at most options.max_maps, least distorted first; none when the mesh has fewer
+// than eigenpairs + 2 vertices, more than one zero eigenvalue (several components), or every
+// candidate is identity-like. Throws std::invalid_argument on a bad option and SolverException
+// when the eigensolver fails.
+std::vector<SpectralSymmetryMap> spectral_symmetry_maps(const HalfedgeMesh& mesh, const std::vector<int>& sample_vertex,
+                                                        const SpectralSymmetryOptions& options);
 
 }  // namespace rsym

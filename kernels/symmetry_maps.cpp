@@ -30,8 +30,8 @@ bool images_agree(const GeodesicTable& table, int a, int b, double tolerance) {
   return entry >= 0 && row.distance[static_cast<std::size_t>(entry)] <= tolerance;
 }
 
-// True when the dense maps a and b (S images each, -1 outside the domain) are the same map
-// within the options' agreement test (compose_symmetry_maps).
+}  // namespace
+
 bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
                       const SymmetryMapOptions& options) {
   std::vector<int> shared;
@@ -47,7 +47,6 @@ bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, con
   return agreeing >= options.min_agreement * static_cast<double>(checks);
 }
 
-}  // namespace
 
 std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const std::vector<SymmetryMap>& maps,
                                                const SymmetryMapOptions& options, int max_new) {

@@ -90,6 +90,13 @@ std::vector<SymmetryMap> assemble_symmetry_maps(const GeodesicTable& table, cons
 bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, const std::vector<int>& image,
                         const SymmetryMapOptions& options);
 
+// True when the dense maps a and b (S images each, -1 outside the domain) are the same map:
+// of up to options.max_checks evenly spread samples in both domains (at least
+// options.min_overlap), a share of at least options.min_agreement have images within
+// options.agreement_distance of each other (the join test of assembly, on whole maps).
+bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
+                      const SymmetryMapOptions& options);
+
 // The compositions of symmetry maps. The symmetries of a shape form a group, so f o g of two of
 // them is one too: on a shape with an n-fold rotation, one found rotation and its powers give
 // all n, and a mirror composed with the rotations gives the other mirrors (the octopus' eight

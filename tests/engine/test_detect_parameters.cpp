@@ -29,7 +29,7 @@ const char* const kLongFormDefaults =
     "\"wks_tolerance\": 0.14999999999999999, \"best_matches\": 8, \"context_rings\": 8, "
     "\"wks_max_energy_factor\": 1, \"alignments_per_pair\": 2, \"growth_radius_factor\": 5, "
     "\"max_region\": 4000, \"seeds_per_wave\": 16, \"coverage_spacings\": 2, \"seeds_per_source_turn\": 1, "
-    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"symmetry_map_extensions\": 16, \"symmetry_map_min_domain\": 0.5, \"symmetry_map_max_distortion\": 0.59999999999999998, \"symmetry_map_landmarks\": 24, \"symmetry_map_compositions\": 0, \"spectral_map_max_distortion\": 1.1999999999999999, \"spectral_map_above\": 0.14999999999999999, \"sfe_sigma\": 0.029999999999999999, "
+    "\"max_seeds_grown\": 0, \"max_grown_samples\": 250000, \"symmetry_map_extensions\": 16, \"symmetry_map_min_domain\": 0.5, \"symmetry_map_max_distortion\": 0.59999999999999998, \"symmetry_map_landmarks\": 24, \"symmetry_map_compositions\": 0, \"spectral_map_max_distortion\": 1.1999999999999999, \"spectral_map_above\": 0.14999999999999999, \"spectral_maps\": 1, \"sfe_sigma\": 0.029999999999999999, "
     "\"sfe_dimensions\": 10}";
 
 // Every stored field set to a value unlike its default and unlike every other field's, with
@@ -68,7 +68,7 @@ TEST_CASE("the parameter table: the stored JSON keys, in their order", "[engine]
       "alignments_per_pair", "growth_radius_factor", "max_region", "seeds_per_wave", "coverage_spacings",
       "seeds_per_source_turn", "max_seeds_grown", "max_grown_samples", "symmetry_map_extensions", "symmetry_map_min_domain",
       "symmetry_map_max_distortion", "symmetry_map_landmarks", "symmetry_map_compositions",
-      "spectral_map_max_distortion", "spectral_map_above", "sfe_sigma",
+      "spectral_map_max_distortion", "spectral_map_above", "spectral_maps", "sfe_sigma",
       "sfe_dimensions"};
   std::vector<std::string> keys;
   std::set<const void*> seen;
@@ -144,9 +144,20 @@ TEST_CASE("resume compares parameter values, not their text", "[engine][paramete
   changed.slippage_threshold = 0.02;
   CHECK_FALSE(same_parameters(kLongFormDefaults, changed));
 
-  // Not a to_json() text: a key missing, renamed or out of order, a derived value that does
-  // not follow, a wrong number type, trailing text.
+  // The text of an older rsym, written before a parameter existed: it reads, that parameter at
+  // its default, but a run of today does not resume over it.
   std::string text = kLongFormDefaults;
+  const std::string key = "\"spectral_maps\": 1, ";
+  const std::string older = std::string(text).replace(text.find(key), key.size(), "");
+  REQUIRE(older.find("spectral_maps") == std::string::npos);
+  check_same_fields(parameters_from_json(older), defaults);
+  CHECK_FALSE(same_parameters(older, defaults));
+  const std::string older_changed = std::string(older).replace(older.find("\"sfe_dimensions\": 10"), 20, "\"sfe_dimensions\": 7");
+  CHECK(parameters_from_json(older_changed).sfe_dimensions == 7);
+  CHECK(parameters_from_json(older_changed).spectral_maps == 1);
+
+  // Not a to_json() text: a key renamed or out of order, a derived value that does not follow,
+  // a wrong number type, trailing text.
   CHECK_FALSE(same_parameters(text.substr(0, text.size() - 1), defaults));
   CHECK_FALSE(same_parameters(text + "x", defaults));
   CHECK_FALSE(same_parameters("", defaults));
@@ -213,6 +224,11 @@ TEST_CASE("kernel options carry every detect parameter", "[engine][parameters]")
   const SymmetryMapOptions maps = symmetry_map_options(p);
   CHECK(maps.agreement_distance == p.radius());
   CHECK(maps.min_domain_fraction == p.symmetry_map_min_domain);
+
+  const SpectralSymmetryOptions spectral = spectral_symmetry_options(p);
+  CHECK(spectral.radius == p.radius());
+  CHECK(spectral.seed == p.seed);
+  CHECK(spectral.max_maps == p.spectral_maps);
 
   SymmetryFactoredEmbeddingOptions embedding = symmetry_factored_embedding_options(p, 1 << 20);
   CHECK(embedding.sigma == p.sfe_sigma);

@@ -71,9 +71,9 @@ struct Synthetic {
     mesh.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
     for (int i = 0; i < 18; ++i) tangent_frames.push_back(0.25 * i);
     std::vector<GeodesicRow> block0(2), block1(1);
-    block0[0] = {{1, 2}, {1.0f, 1.5f}, {0.0f, 1.0f}, 0.75f};
-    block0[1] = {{0}, {1.0f}, {2.0f}, std::numeric_limits<float>::infinity()};
-    block1[0] = {{}, {}, {}, 2.0f};
+    block0[0] = {{1, 2}, {1.0f, 1.5f}, {0.0f, 1.0f}, 0.75f, {}};
+    block0[1] = {{0}, {1.0f}, {2.0f}, std::numeric_limits<float>::infinity(), {}};
+    block1[0] = {{}, {}, {}, 2.0f, {}};
     table.set_block(0, block0);
     table.set_block(1, block1);
     for (int s = 0; s < 3; ++s)
