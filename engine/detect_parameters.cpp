@@ -55,6 +55,12 @@ Field with_rule(Field field) {
   return field;
 }
 
+// A field added after results files existed (DetectParameterField::absent_in_older_files).
+Field added_later(Field field) {
+  field.absent_in_older_files = true;
+  return field;
+}
+
 Field derived(const char* key, const char* help, double (DetectParameters::*value)() const) {
   Field field{key, nullptr, kDerived, help};
   field.json_value = value;
@@ -171,12 +177,12 @@ std::vector<Field> make_table() {
            "the spectral involution is tried unless a symmetry map from the partial maps has a distortion of "
            "at most this many r: such a map is already near an isometry and stays first (0 = always tried)",
            0.0, 100.0, &P::spectral_map_above),
-      integer("spectral_maps", "--spectral-maps", kSymmetryMaps,
+      added_later(integer("spectral_maps", "--spectral-maps", kSymmetryMaps,
               "the spectral search returns up to this many distinct involutions; beyond the one tried as the "
               "dense map, each is kept as a further symmetry map under --symmetry-map-max-distortion unless a "
               "listed map is the same symmetry (a shape with several: the octopus' reflections and half turn); "
               "above 1 the search runs on every shape",
-              1, 1000, &P::spectral_maps),
+              1, 1000, &P::spectral_maps)),
       real("sfe_sigma", "--sfe-sigma", kEmbedding, "kernel width sigma, a fraction of the diameter: two samples are similar when one lies within "
            "about sigma diam of the other or of its images, C~ = exp(-(S / (sigma diam))^2)", 1e-6,
            100.0, &P::sfe_sigma),
@@ -205,8 +211,8 @@ class JsonReader {
     }
     fail(std::string("expected '") + c + "'");
   }
-  // The next key's name (after a comma unless `first`), without moving; empty at the end of
-  // the object or where no key follows.
+  // The next key's name (after a comma unless `first`), without consuming it; empty at the end
+  // of the object or where no key follows.
   std::string peek_key(bool first) {
     skip_space();
     std::size_t at = at_;
@@ -312,7 +318,7 @@ DetectParameters parse_parameters(const std::string& json, int& missing) {
     // A text of an older rsym lacks the keys added since: those keep their defaults. Any other
     // key where this one belongs is an error (expect_key below).
     const std::string next = reader.peek_key(first);
-    if (next != field.key && (next.empty() || later_key(field, next))) {
+    if (field.absent_in_older_files && next != field.key && (next.empty() || later_key(field, next))) {
       ++missing;
       continue;
     }
@@ -335,7 +341,6 @@ DetectParameters parse_parameters(const std::string& json, int& missing) {
       }
     }
   }
-  if (first) reader.expect_key(detect_parameter_table().front().key);  // no known key at all: an error
   reader.expect('}');
   reader.expect_end();
   return parameters;

@@ -136,6 +136,9 @@ struct DetectParameterField {
   const char* help;
   double min = 0, max = 0;    // accepted range of a settable entry (inclusive)
   bool show_default = true;   // false when the default is a sentinel ("use the rule")
+  // Added after results files existed: a stored text without it reads it at its default,
+  // which is the behaviour of the rsym that wrote the file.
+  bool absent_in_older_files = false;
   // The stored field (exactly one of these, or none for a derived entry).
   double DetectParameters::*real = nullptr;
   int DetectParameters::*integer = nullptr;
@@ -154,9 +157,10 @@ const std::vector<DetectParameterField>& detect_parameter_table();
 const std::vector<std::string>& detect_parameter_groups();
 
 // Parses a to_json() text (any number form that reads back as the same value, so files written
-// with 17 significant digits read as well): the table's keys in table order. A key the text
-// lacks keeps its default, so the files of an older rsym, written before a parameter existed,
-// still read; an unknown key or one out of order is an error. Fixed and settable fields are
+// with 17 significant digits read as well): the table's keys in table order. A key marked
+// absent_in_older_files that the text lacks keeps its default, so the files of an older rsym,
+// written before that parameter existed, still read; any other key missing, an unknown key or
+// one out of order is an error. Fixed and settable fields are
 // set; each derived value must equal the one the parsed fields give. Throws
 // std::invalid_argument with a one-line message.
 DetectParameters parameters_from_json(const std::string& json);

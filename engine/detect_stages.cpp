@@ -369,7 +369,8 @@ std::vector<SymmetryMap> assembled_symmetry_maps(ShapeState& shape, const std::v
 
 // The involutions of the whole surface's spectrum (kernels/spectral_symmetry.h), up to
 // spectral_maps of them, least distorted on the refinement samples first, as symmetry maps
-// without members, their whole-surface distortion measured like the others' (not yet bounded).
+// without members, each with its whole-surface distortion (not yet bounded). The first is
+// measured on its own, as the one candidate for map 0, so the others do not reorder it.
 // They are hypotheses beside the assembled maps, so a mesh whose whole-surface Laplacian cannot
 // be built or solved (a degenerate face the disks never reached) keeps its results without them.
 std::vector<SymmetryMap> spectral_symmetry_maps_of(const ShapeState& shape) {
@@ -382,25 +383,20 @@ std::vector<SymmetryMap> spectral_symmetry_maps_of(const ShapeState& shape) {
   } catch (const InvalidInputException&) {
     return {};
   }
-  std::vector<SymmetryMap> maps(spectral.size());
-  for (std::size_t i = 0; i < spectral.size(); ++i) {
-    maps[i].orientation = spectral[i].orientation;
-    maps[i].image = std::move(spectral[i].image);
-    maps[i].domain_size = static_cast<int>(maps[i].image.size());
+  std::vector<SymmetryMap> first, others;
+  for (SpectralSymmetryMap& candidate : spectral) {
+    SymmetryMap map;
+    map.orientation = candidate.orientation;
+    map.image = std::move(candidate.image);
+    map.domain_size = static_cast<int>(map.image.size());
+    (first.empty() ? first : others).push_back(std::move(map));
   }
   SymmetryMapOptions options = symmetry_map_options(p);
   options.max_distortion = 0;  // measured here, bounded by the caller
-  // The measurement orders the maps by their distortion; a member tag brings back the search's order.
-  for (std::size_t i = 0; i < maps.size(); ++i) maps[i].members = {{static_cast<int>(i), 1}};
-  measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, maps, options);
-  std::vector<SymmetryMap> in_search_order(maps.size());
-  for (SymmetryMap& map : maps) {
-    const std::size_t i = static_cast<std::size_t>(map.members[0].map);
-    map.members.clear();
-    in_search_order[i] = std::move(map);
-  }
-  maps = std::move(in_search_order);
-  return maps;
+  measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, first, options);
+  measure_symmetry_map_distortion(*shape.halfedge, shape.samples.sample_vertex, others, options);
+  first.insert(first.end(), std::make_move_iterator(others.begin()), std::make_move_iterator(others.end()));
+  return first;
 }
 
 }  // namespace
@@ -424,6 +420,9 @@ std::vector<SymmetryMap> spectral_symmetry_maps_of(const ShapeState& shape) {
 // map, ahead of the assembled ones: chained partial maps can drift on part of a posed shape
 // (a limb sent to the wrong limb) while their median distortion stays that of a right map,
 // and the spectrum sees the shape at once (docs/DISCRETE.md has the whole-set comparison).
+// With spectral_maps N > 1 the spectral search runs on every shape and returns up to N
+// distinct involutions; those not tried as map 0 join the maps under the assembled maps'
+// distortion bound unless a listed map of the same orientation agrees with them.
 void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* interrupted) {
   const DetectParameters& p = shape.job.parameters;
   std::vector<const GrownMap*> kept;
@@ -435,15 +434,18 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
   if (!kept.empty()) maps = assembled_symmetry_maps(shape, kept, view_map, interrupted);
   if (interrupted && interrupted->load()) return;
   const bool near_isometry = !maps.empty() && maps[0].distortion <= p.spectral_map_above * p.radius();
-  const bool try_first = p.spectral_map_max_distortion > 0 && !near_isometry;
-  if (try_first || p.spectral_maps > 1) {
+  if (p.spectral_map_max_distortion > 0 && (!near_isometry || p.spectral_maps > 1)) {
     std::vector<SymmetryMap> spectral = spectral_symmetry_maps_of(shape);
-    const SymmetryMapOptions options = symmetry_map_options(p);
     std::size_t next = 0;
-    if (try_first && !spectral.empty() && spectral[0].distortion <= p.spectral_map_max_distortion * p.radius())
-      maps.insert(maps.begin(), std::move(spectral[next++]));
-    // The further involutions (a shape with several symmetries), under the assembled maps'
-    // bound, unless a listed map is the same symmetry; after map 0, least distorted first.
+    if (!near_isometry && !spectral.empty()) {  // the first is tried as map 0, under its own bound
+      if (spectral[0].distortion <= p.spectral_map_max_distortion * p.radius())
+        maps.insert(maps.begin(), std::move(spectral[0]));
+      next = 1;
+    }
+    // The further involutions (a shape with several symmetries) join under the assembled maps'
+    // bound unless a listed map is the same symmetry, after map 0, least distorted first; a
+    // shape with no other map takes the least distorted of them as map 0.
+    const SymmetryMapOptions options = symmetry_map_options(p);
     const std::size_t listed = maps.size();
     for (; p.spectral_maps > 1 && next < spectral.size(); ++next) {
       SymmetryMap& candidate = spectral[next];

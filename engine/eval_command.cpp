@@ -162,15 +162,15 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   // truth holds several symmetries, such as the rotations of the octopus, one map holds one).
   // Map 0's errors are the dense ones.
   shape.maps_error = dense.error;
-  shape.map_image_count.assign(pairs.size(), 0);
-  for (std::size_t g = 0; g < loaded.map_images.size(); ++g)
-    for (std::size_t i = 0; i < pairs.size(); ++i) shape.map_image_count[i] += loaded.map_images[g][input_pairs[i][0]] >= 0;
+  shape.map_image_count.assign(shape.has_dense_image.begin(), shape.has_dense_image.end());
   for (std::size_t g = 1; g < loaded.map_images.size(); ++g) {
     const std::vector<int>& images = loaded.map_images[g];
     std::vector<int> map_prediction(pairs.size(), -1);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const int image = images[input_pairs[i][0]];
-      if (image >= 0) map_prediction[i] = loaded.nearest_processed_vertex[image];
+      if (image < 0) continue;
+      map_prediction[i] = loaded.nearest_processed_vertex[image];
+      ++shape.map_image_count[i];
     }
     const PredictionEvaluationResult by_map = evaluate_predictions(mesh, pairs, map_prediction, options);
     for (std::size_t i = 0; i < pairs.size(); ++i) shape.maps_error[i] = std::min(shape.maps_error[i], by_map.error[i]);

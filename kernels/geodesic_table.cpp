@@ -90,6 +90,13 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
   for (const GeodesicRow& row : rows) {
     if (row.distance.size() != row.neighbor.size() || row.angle.size() != row.neighbor.size())
       throw InvalidInputException("geodesic table: a row's neighbours, distances and angles differ in count");
+    if (!row.by_distance.empty()) {
+      if (row.by_distance.size() != row.neighbor.size())
+        throw InvalidInputException("geodesic table: a row's distance order does not have one index per entry");
+      for (const std::int32_t j : row.by_distance)
+        if (j < 0 || static_cast<std::size_t>(j) >= row.neighbor.size())
+          throw InvalidInputException("geodesic table: a row's distance order lists an index outside the row");
+    }
     entries += row.neighbor.size();
   }
   // Appended rather than sized first: the arrays are written once, not zeroed and then written.
@@ -120,8 +127,6 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
       distance_order(row.distance.data(), n, nullptr, keys);
       for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
     } else {
-      if (row.by_distance.size() != n)
-        throw InvalidInputException("geodesic table: a row's distance order does not list each entry once");
       b.by_distance.insert(b.by_distance.end(), row.by_distance.begin(), row.by_distance.end());
     }
     // The arrays were reserved whole above, so these pointers stay valid.
@@ -277,6 +282,10 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
   // The reached samples, marked in a bitmap over the sample ids and listed in the front's
   // acceptance order: the set bits, read in order, give the entries in increasing neighbour
   // without a sort, and the acceptance order, nearly by distance, seeds the distance order.
+  // Reading the bits costs the span of the row's sample ids over 64 (samples are numbered in
+  // their random drawing order, so about S / 64 words), far below a sort of the row at the
+  // sample counts of real meshes. Nothing allocates between setting a bit and clearing it, so
+  // the per-thread bitmap stays clear whatever throws.
   thread_local std::vector<std::uint64_t> marked;
   thread_local std::vector<std::int32_t> entry_of_sample, reached_entries;
   thread_local std::vector<std::uint64_t> keys;
@@ -284,6 +293,9 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
   if (marked.size() != words) marked.assign(words, 0);
   if (entry_of_sample.size() != sample_vertex.size()) entry_of_sample.assign(sample_vertex.size(), -1);
   reached_entries.clear();
+  reached_entries.reserve(solver.reached().size());
+  out.neighbor.clear();
+  out.neighbor.reserve(solver.reached().size());
   const HalfedgeMesh& mesh = solver.mesh();
   out.boundary_distance = std::numeric_limits<float>::infinity();
   std::size_t first_word = words, last_word = 0;
@@ -299,7 +311,6 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
     if (mesh.is_boundary_vertex(v))
       out.boundary_distance = std::min(out.boundary_distance, static_cast<float>(solver.distance(v)));
   }
-  out.neighbor.clear();
   for (std::size_t w = first_word; w <= last_word && w < words; ++w) {
     for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
       const int k = static_cast<int>(64 * w) + __builtin_ctzll(bits);

@@ -55,7 +55,7 @@ struct GeodesicRow {
   float boundary_distance = std::numeric_limits<float>::infinity();
   // Entry indices in (distance, neighbour) order (Row::by_distance), or empty: set_block then
   // sorts them itself. compute_geodesic_row fills it from the front's acceptance order, which
-  // is nearly that order already.
+  // is nearly that order already. set_block checks its size and range and trusts its order.
   std::vector<std::int32_t> by_distance;
 };
 

@@ -34,6 +34,7 @@ bool images_agree(const GeodesicTable& table, int a, int b, double tolerance) {
 
 bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
                       const SymmetryMapOptions& options) {
+  if (a.size() != b.size()) throw std::invalid_argument("dense_maps_agree: the maps have different sample counts");
   std::vector<int> shared;
   for (std::size_t x = 0; x < a.size(); ++x)
     if (a[x] >= 0 && b[x] >= 0) shared.push_back(static_cast<int>(x));
@@ -46,7 +47,6 @@ bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, con
   }
   return agreeing >= options.min_agreement * static_cast<double>(checks);
 }
-
 
 std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const std::vector<SymmetryMap>& maps,
                                                const SymmetryMapOptions& options, int max_new) {

@@ -93,7 +93,8 @@ bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, c
 // True when the dense maps a and b (S images each, -1 outside the domain) are the same map:
 // of up to options.max_checks evenly spread samples in both domains (at least
 // options.min_overlap), a share of at least options.min_agreement have images within
-// options.agreement_distance of each other (the join test of assembly, on whole maps).
+// options.agreement_distance of each other (the join test of assembly, on whole maps). Throws
+// std::invalid_argument when a and b differ in length.
 bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
                       const SymmetryMapOptions& options);
 

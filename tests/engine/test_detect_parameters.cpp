@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -147,14 +148,27 @@ TEST_CASE("resume compares parameter values, not their text", "[engine][paramete
   // The text of an older rsym, written before a parameter existed: it reads, that parameter at
   // its default, but a run of today does not resume over it.
   std::string text = kLongFormDefaults;
-  const std::string key = "\"spectral_maps\": 1, ";
-  const std::string older = std::string(text).replace(text.find(key), key.size(), "");
-  REQUIRE(older.find("spectral_maps") == std::string::npos);
+  DetectParameters later = defaults;
+  later.spectral_maps = 7;
+  const std::string key = "\"spectral_maps\": 7, ";
+  const std::string with_later = later.to_json();
+  REQUIRE(with_later.find(key) != std::string::npos);
+  const std::string older = std::string(with_later).replace(with_later.find(key), key.size(), "");
+  CHECK(parameters_from_json(with_later).spectral_maps == 7);
   check_same_fields(parameters_from_json(older), defaults);
+  CHECK(parameters_from_json(older).spectral_maps == DetectParameters().spectral_maps);
   CHECK_FALSE(same_parameters(older, defaults));
-  const std::string older_changed = std::string(older).replace(older.find("\"sfe_dimensions\": 10"), 20, "\"sfe_dimensions\": 7");
-  CHECK(parameters_from_json(older_changed).sfe_dimensions == 7);
-  CHECK(parameters_from_json(older_changed).spectral_maps == 1);
+  CHECK(same_parameters(defaults.to_json(), defaults));
+  // Only the keys added since results files existed may be absent.
+  CHECK_THROWS_WITH(parameters_from_json(std::string(text).replace(text.find("\"sfe_sigma\""),
+                                                                 std::strlen("\"sfe_sigma\": 0.029999999999999999, "), "")),
+                    Catch::Contains("expected key \"sfe_sigma\""));
+  CHECK_THROWS_AS(parameters_from_json("{}"), std::invalid_argument);
+  // Two keys swapped.
+  const std::string swapped = std::string(text).replace(text.find("\"spectral_map_above\": 0.14999999999999999, \"spectral_maps\": 1"),
+                                                        std::strlen("\"spectral_map_above\": 0.14999999999999999, \"spectral_maps\": 1"),
+                                                        "\"spectral_maps\": 1, \"spectral_map_above\": 0.14999999999999999");
+  CHECK_THROWS_AS(parameters_from_json(swapped), std::invalid_argument);
 
   // Not a to_json() text: a key renamed or out of order, a derived value that does not follow,
   // a wrong number type, trailing text.

@@ -122,8 +122,8 @@ PredictionEvaluationResult dense_result(const fs::path& results, const std::vect
 
 // Writes /discrete/symmetry_maps into a results file whose input mesh is `input`: map 0 the
 // mirror x -> -x on the input vertices with y > 0 (-1 elsewhere: a partial domain), map 1 the
-// same on y > 0.5.
-void add_mirror_maps(const fs::path& results, const TriangleMesh& input) {
+// same on y <= 0, or with second_mirrors_y the mirror y -> -y on every vertex.
+void add_mirror_maps(const fs::path& results, const TriangleMesh& input, bool second_mirrors_y = false) {
   const int n = input.num_vertices();
   std::vector<std::int32_t> images(2 * static_cast<std::size_t>(n), -1);
   std::vector<std::int32_t> info = {-1, 0, 0, 0, -1, 0, 0, 0};
@@ -132,8 +132,16 @@ void add_mirror_maps(const fs::path& results, const TriangleMesh& input) {
     mirror.x() = -mirror.x();
     const int image = nearest_vertex(input.vertices, mirror);
     // Map 0 on the half y > 0, map 1 on the other half: only together do they cover the mesh.
+    // With second_mirrors_y, map 1 is instead the mirror y -> -y on the whole mesh.
     for (int g = 0; g < 2; ++g)
-      if ((input.vertices(u, 1) > 0) == (g == 0)) images[static_cast<std::size_t>(g) * n + u] = image, ++info[4 * g + 3];
+      if ((input.vertices(u, 1) > 0) == (g == 0) && !(g == 1 && second_mirrors_y))
+        images[static_cast<std::size_t>(g) * n + u] = image, ++info[4 * g + 3];
+    if (second_mirrors_y) {
+      Eigen::RowVector3d other = input.vertices.row(u);
+      other.y() = -other.y();
+      images[static_cast<std::size_t>(n) + u] = nearest_vertex(input.vertices, other);
+      ++info[7];
+    }
   }
   Hdf5Writer edit(results.string(), Hdf5Writer::Mode::Edit);
   edit.write_dataset(result_schema::discrete::kSymmetryMaps, images, static_cast<std::size_t>(n));
@@ -392,14 +400,17 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(std::stol(read_csv(results / "eval" / "report.csv").at(0).at("near_pairs")) == 0);
   }
 
-  SECTION("where the truth gives a point several images, the headline figure is the best of K") {
+  SECTION("where the truth gives a point several images and the maps hold the same one, the headline figure is the best of K") {
     const auto row = eval_mirror_output("orbits", eval).second;
     REQUIRE(std::stol(row.at("truth_pairs")) == f.orbit_pairs);
     CHECK(std::stol(row.at("several_image_pairs")) == f.orbit_pairs);
     for (const char* t : {"0.05", "0.1", "0.2"}) {
       INFO("threshold " << t);
-      CHECK(row.at(std::string("headline_recall_") + t) == row.at(std::string("recall_") + t));
-      // The mirror pairs hold one of each landmark's three images: a third of the pairs at most.
+      // The pairs and both maps hold the same image, the x mirror: one of each landmark's three
+      // images, so the headline is the pairs' best of K up to the maps' vertex snap.
+      const double headline = std::stod(row.at(std::string("headline_recall_") + t));
+      CHECK(headline >= std::stod(row.at(std::string("recall_") + t)) - 1e-9);
+      CHECK(headline <= 1.0 / 3.0 + 1e-5);
       CHECK(std::stod(row.at(std::string("recall_") + t)) <= 1.0 / 3.0 + 1e-9);
     }
     CHECK(std::stod(row.at("recall_0.05")) > 0.25);
@@ -407,6 +418,34 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
     CHECK(md.find("## Headline recall per set") != std::string::npos);
     CHECK(md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (") !=
           std::string::npos);
+  }
+
+  SECTION("where the truth gives a point several images, the headline figure counts the symmetry maps' images too") {
+    // The pairs and map 0 hold the x mirror, map 1 the y mirror: two of each landmark's three images.
+    add_mirror_pairs(results / "orbits" / "egg.h5");
+    add_mirror_maps(results / "orbits" / "egg.h5", f.mesh, true);
+    const CommandResult r = run_command(eval + " --only 'orbits/*'", dir / "run");
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == kExitSuccess);
+    const auto row = read_csv(results / "eval" / "report.csv").at(0);
+    REQUIRE(std::stol(row.at("several_image_pairs")) == f.orbit_pairs);
+    for (const char* t : {"0.05", "0.1", "0.2"}) {
+      INFO("threshold " << t);
+      const double headline = std::stod(row.at(std::string("headline_recall_") + t));
+      const double pairs = std::stod(row.at(std::string("recall_") + t));
+      const double maps = std::stod(row.at(std::string("maps_recall_") + t));
+      CHECK(headline >= pairs - 1e-9);
+      CHECK(headline >= maps - 1e-9);
+      CHECK(headline <= 2.0 / 3.0 + 1e-5);  // the CSV has 6 digits
+      CHECK(pairs <= 1.0 / 3.0 + 1e-9);
+    }
+    CHECK(std::stod(row.at("headline_recall_0.05")) > 0.55);
+    // K counts the pair images and the two maps' images: the median is at least 2.
+    const std::string md = read_text(results / "eval" / "report.md");
+    const std::size_t at = md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (");
+    REQUIRE(at != std::string::npos);
+    const std::size_t open = md.find('(', at);
+    CHECK(std::stod(md.substr(open + 1)) >= 2.0);
   }
 
   SECTION("images within 2 r of each other are one image: the headline figure stays the dense map's") {

@@ -194,6 +194,22 @@ TEST_CASE("GeodesicTable rejects rows whose arrays differ in length and blocks o
   CHECK_THROWS_AS(table.set_block(0, three), InvalidInputException);
   std::vector<GeodesicRow> two(2);
   CHECK_NOTHROW(table.set_block(2, two));  // the last block holds rows 8 and 9
+  // A row's own distance order must hold one index per entry, each within the row.
+  GeodesicRow ordered;
+  ordered.neighbor = {1, 2, 3};
+  ordered.distance = {0.3f, 0.1f, 0.2f};
+  ordered.angle = {0.0f, 1.0f, 2.0f};
+  ordered.by_distance = {1, 2};
+  std::vector<GeodesicRow> block(4, GeodesicRow{});
+  block[0] = ordered;
+  CHECK_THROWS_AS(table.set_block(0, block), InvalidInputException);
+  ordered.by_distance = {1, 2, 3};
+  block[0] = ordered;
+  CHECK_THROWS_AS(table.set_block(0, block), InvalidInputException);
+  ordered.by_distance = {1, 2, 0};
+  block[0] = ordered;
+  CHECK_NOTHROW(table.set_block(0, block));
+  CHECK(std::vector<int>(table.row(0).by_distance, table.row(0).by_distance + 3) == std::vector<int>{1, 2, 0});
 }
 
 TEST_CASE("GeodesicTable::keep_only_distances keeps what the embedding reads", "[geodesic-table]") {

@@ -1,6 +1,7 @@
-// The spectral involution of kernels/spectral_symmetry.h on shapes whose isometries are known:
+// The spectral involutions of kernels/spectral_symmetry.h on a shape whose isometries are known:
 // a triaxial ellipsoid (the mirrors in its coordinate planes, the half turns about its axes and
-// the point reflection; all involutions) and its independence of the thread count.
+// the point reflection; all involutions), one or several of them, and their independence of the
+// thread count.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
