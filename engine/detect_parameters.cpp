@@ -218,8 +218,7 @@ class JsonReader {
     std::size_t at = at_;
     if (!first) {
       if (at >= text_.size() || text_[at] != ',') return {};
-      ++at;
-      while (at < text_.size() && std::strchr(" \t\n\r", text_[at]) && text_[at] != '\0') ++at;
+      at = space_end(at + 1);
     }
     if (at >= text_.size() || text_[at] != '"') return {};
     const std::size_t end = text_.find('"', at + 1);
@@ -254,9 +253,12 @@ class JsonReader {
   }
 
  private:
-  void skip_space() {
-    while (at_ < text_.size() && std::strchr(" \t\n\r", text_[at_]) && text_[at_] != '\0') ++at_;
+  // The first position from `at` that is not white space.
+  std::size_t space_end(std::size_t at) const {
+    while (at < text_.size() && std::strchr(" \t\n\r", text_[at]) && text_[at] != '\0') ++at;
+    return at;
   }
+  void skip_space() { at_ = space_end(at_); }
   const std::string& text_;
   std::size_t at_ = 0;
 };

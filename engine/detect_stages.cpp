@@ -451,11 +451,7 @@ void assemble_symmetry_maps_stage(ShapeState& shape, const std::atomic<bool>* in
       SymmetryMap& candidate = spectral[next];
       if (p.symmetry_map_max_distortion > 0 && !(candidate.distortion <= p.symmetry_map_max_distortion * p.radius()))
         continue;
-      bool known = false;
-      for (const SymmetryMap& other : maps)
-        known = known || (other.orientation == candidate.orientation &&
-                          dense_maps_agree(shape.table, candidate.image, other.image, options));
-      if (!known) maps.push_back(std::move(candidate));
+      if (!symmetry_map_listed(shape.table, candidate, maps, options)) maps.push_back(std::move(candidate));
     }
     if (maps.size() > listed)
       std::stable_sort(maps.begin() + (listed > 0 ? 1 : 0), maps.end(),

@@ -17,13 +17,14 @@ namespace rsym {
 
 namespace {
 
-// The entries 0..n-1 of a row in (distance, entry index) order, as keys whose low 32 bits are
-// the entry: entries come in increasing neighbour, so this is the (distance, neighbour) order,
-// and for distances >= 0 a float's bits order as its value, so one integer key per entry.
+// The entries 0..n-1 of a row in (distance, entry index) order, into `order`: entries come in
+// increasing neighbour, so this is the (distance, neighbour) order. Sorted as keys whose low 32
+// bits are the entry (for distances >= 0 a float's bits order as its value), `keys` the scratch.
 // `hint` (or null) lists the entries in an order close to that one: they are then placed by
 // insertion, which costs little more than a pass when few are out of place; a hint far from
 // the order falls back to a full sort, with the same result (the keys are distinct).
-void distance_order(const float* distance, std::size_t n, const std::int32_t* hint, std::vector<std::uint64_t>& keys) {
+void distance_order(const float* distance, std::size_t n, const std::int32_t* hint, std::vector<std::uint64_t>& keys,
+                    std::vector<std::int32_t>& order) {
   keys.resize(n);
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t entry = hint ? static_cast<std::size_t>(hint[j]) : j;
@@ -31,9 +32,9 @@ void distance_order(const float* distance, std::size_t n, const std::int32_t* hi
     std::memcpy(&bits, &distance[entry], sizeof bits);
     keys[j] = (static_cast<std::uint64_t>(bits) << 32) | entry;
   }
+  std::size_t moves = 0;
+  const std::size_t max_moves = 8 * n + 64;
   if (hint) {
-    std::size_t moves = 0;
-    const std::size_t max_moves = 8 * n + 64;
     for (std::size_t j = 1; j < n && moves <= max_moves; ++j) {
       const std::uint64_t key = keys[j];
       std::size_t i = j;
@@ -41,9 +42,10 @@ void distance_order(const float* distance, std::size_t n, const std::int32_t* hi
       keys[i] = key;
       moves += j - i;
     }
-    if (moves <= max_moves) return;
   }
-  std::sort(keys.begin(), keys.end());
+  if (!hint || moves > max_moves) std::sort(keys.begin(), keys.end());
+  order.resize(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::int32_t>(keys[j] & 0xffffffffu);
 }
 
 }  // namespace
@@ -123,12 +125,8 @@ void GeodesicTable::set_block(int block, std::vector<GeodesicRow>& rows) {
       b.direction.push_back(c);
       b.direction.push_back(s);
     }
-    if (row.by_distance.empty()) {
-      distance_order(row.distance.data(), n, nullptr, keys);
-      for (std::uint64_t key : keys) b.by_distance.push_back(static_cast<std::int32_t>(key & 0xffffffffu));
-    } else {
-      b.by_distance.insert(b.by_distance.end(), row.by_distance.begin(), row.by_distance.end());
-    }
+    if (row.by_distance.empty()) distance_order(row.distance.data(), n, nullptr, keys, row.by_distance);
+    b.by_distance.insert(b.by_distance.end(), row.by_distance.begin(), row.by_distance.end());
     // The arrays were reserved whole above, so these pointers stay valid.
     Row& view = rows_[begin + r];
     view.neighbor = ArrayView<std::int32_t>(b.neighbor.data() + start, n);
@@ -311,7 +309,7 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
     if (mesh.is_boundary_vertex(v))
       out.boundary_distance = std::min(out.boundary_distance, static_cast<float>(solver.distance(v)));
   }
-  for (std::size_t w = first_word; w <= last_word && w < words; ++w) {
+  for (std::size_t w = first_word; w <= last_word; ++w) {
     for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
       const int k = static_cast<int>(64 * w) + __builtin_ctzll(bits);
       entry_of_sample[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(out.neighbor.size());
@@ -328,9 +326,7 @@ void compute_geodesic_row(LocalGeodesicSolver& solver, const std::vector<int>& s
     out.angle[j] = static_cast<float>(solver.source_angle(v));
   }
   for (std::int32_t& k : reached_entries) k = entry_of_sample[static_cast<std::size_t>(k)];
-  distance_order(out.distance.data(), n, reached_entries.data(), keys);
-  out.by_distance.resize(n);
-  for (std::size_t j = 0; j < n; ++j) out.by_distance[j] = static_cast<std::int32_t>(keys[j] & 0xffffffffu);
+  distance_order(out.distance.data(), n, reached_entries.data(), keys, out.by_distance);
 }
 
 void compute_geodesic_block(LocalGeodesicSolver& solver, const std::vector<int>& sample_vertex,

@@ -48,6 +48,13 @@ bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, con
   return agreeing >= options.min_agreement * static_cast<double>(checks);
 }
 
+bool symmetry_map_listed(const GeodesicTable& table, const SymmetryMap& map, const std::vector<SymmetryMap>& listed,
+                         const SymmetryMapOptions& options) {
+  for (const SymmetryMap& other : listed)
+    if (other.orientation == map.orientation && dense_maps_agree(table, map.image, other.image, options)) return true;
+  return false;
+}
+
 std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const std::vector<SymmetryMap>& maps,
                                                const SymmetryMapOptions& options, int max_new) {
   const std::size_t num_samples = static_cast<std::size_t>(table.num_rows());
@@ -77,10 +84,7 @@ std::vector<SymmetryMap> compose_symmetry_maps(const GeodesicTable& table, const
           h.domain_size += h.image[x] >= 0;
         }
         if (h.domain_size < min_domain || (h.orientation == 1 && dense_maps_agree(table, h.image, identity, options))) continue;
-        bool known = false;
-        for (const SymmetryMap& other : listed)
-          known = known || (other.orientation == h.orientation && dense_maps_agree(table, h.image, other.image, options));
-        if (known) continue;
+        if (symmetry_map_listed(table, h, listed, options)) continue;
         h.members = f.members;
         h.members.insert(h.members.end(), g.members.begin(), g.members.end());
         listed.push_back(h);

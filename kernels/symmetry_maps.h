@@ -98,6 +98,11 @@ bool partial_map_agrees(const GeodesicTable& table, const PartialMapView& map, c
 bool dense_maps_agree(const GeodesicTable& table, const std::vector<int>& a, const std::vector<int>& b,
                       const SymmetryMapOptions& options);
 
+// True when a map of `listed` has map's orientation and agrees with it (dense_maps_agree): the
+// same symmetry found twice.
+bool symmetry_map_listed(const GeodesicTable& table, const SymmetryMap& map, const std::vector<SymmetryMap>& listed,
+                         const SymmetryMapOptions& options);
+
 // The compositions of symmetry maps. The symmetries of a shape form a group, so f o g of two of
 // them is one too: on a shape with an n-fold rotation, one found rotation and its powers give
 // all n, and a mirror composed with the rotations gives the other mirrors (the octopus' eight
