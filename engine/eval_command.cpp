@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -25,6 +26,7 @@
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
+#include "kernels/nearest_sample.h"
 
 namespace rsym {
 namespace {
@@ -37,8 +39,6 @@ struct LoadedResults {
   std::vector<int> nearest_processed_vertex;  // input vertex -> processed vertex
   std::vector<int> sample_vertex;
   std::vector<std::uint8_t> slippability;
-  std::vector<std::vector<int>> sample_images;  // from the discrete pairs
-  std::vector<int> image_count;  // S: distinct image samples of each sample
   bool has_discrete = false;
   long discrete_pairs = 0;
   // G x V_input: the image input vertex of each input vertex under symmetry map g, -1 outside
@@ -55,23 +55,62 @@ LoadedResults load_results(const std::string& path, int scale) {
   loaded.mesh = std::move(results.mesh);
   loaded.sample_vertex = std::move(results.sample_vertex);
   loaded.nearest_processed_vertex = file.mesh().nearest_processed_vertex;
-  const std::size_t num_samples = loaded.sample_vertex.size();
   loaded.slippability = file.slippage().slippability;
 
-  loaded.sample_images.resize(num_samples);
   loaded.has_discrete = file.has_discrete();
   if (loaded.has_discrete) {
     const ResultDiscrete& discrete = file.discrete();
     const SymmetricPairTable& pairs = discrete.pairs;
     loaded.discrete_pairs = static_cast<long>(pairs.size());
-    for (std::size_t p = 0; p < pairs.size(); ++p)
-      loaded.sample_images[static_cast<std::size_t>(pairs.sample[p])].push_back(pairs.image[p]);
     for (const SymmetryMapRecord& map : discrete.symmetry_maps) loaded.map_images.push_back(map.image);
   }
-  loaded.image_count = sample_image_counts(file, static_cast<int>(num_samples));
   loaded.radius = file.header().radius;
   loaded.stage_seconds = file.stage_seconds(timing_stage_names());
   return loaded;
+}
+
+// Per evaluated pair whose x has several true images (ShapeEvaluation::several_image_precision):
+// the share of x's distinct reported images, its source sample's images and its images under
+// the symmetry maps (processed vertices), within `within` (mesh units) of one of x's true images
+// (input vertices in truth_images[x]); NaN for the other pairs and where x has no image.
+std::vector<double> several_image_precision(const HalfedgeMesh& mesh, const LoadedResults& loaded,
+                                            const std::vector<std::array<int, 2>>& input_pairs,
+                                            const std::unordered_map<int, std::vector<int>>& truth_images,
+                                            const std::vector<int>& source_sample,
+                                            const std::vector<std::vector<int>>& sample_images,
+                                            const std::vector<char>& several, double within) {
+  std::vector<double> precision(input_pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  // The images of each distinct x, and every (true image, image) pair to measure.
+  std::map<int, std::vector<int>> images_of;
+  for (std::size_t i = 0; i < input_pairs.size(); ++i) {
+    const int x = input_pairs[i][0];
+    if (!several[i] || images_of.count(x)) continue;
+    std::vector<int>& images = images_of[x];
+    if (source_sample[i] >= 0)
+      for (const int y : sample_images[static_cast<std::size_t>(source_sample[i])])
+        images.push_back(loaded.sample_vertex[static_cast<std::size_t>(y)]);
+    for (const std::vector<int>& map : loaded.map_images)
+      if (map[static_cast<std::size_t>(x)] >= 0) images.push_back(loaded.nearest_processed_vertex[map[static_cast<std::size_t>(x)]]);
+    std::sort(images.begin(), images.end());
+    images.erase(std::unique(images.begin(), images.end()), images.end());
+  }
+  std::vector<std::array<int, 2>> measured;
+  for (const auto& [x, images] : images_of)
+    for (const int t : truth_images.at(x))
+      for (const int y : images) measured.push_back({loaded.nearest_processed_vertex[t], y});
+  const std::vector<double> distance = capped_pair_distances(mesh, measured, within);
+  std::map<int, double> share;
+  std::size_t k = 0;
+  for (const auto& [x, images] : images_of) {
+    std::vector<char> right(images.size(), 0);
+    for (std::size_t t = 0; t < truth_images.at(x).size(); ++t)
+      for (std::size_t j = 0; j < images.size(); ++j, ++k)
+        if (distance[k] <= within) right[j] = 1;
+    if (!images.empty()) share[x] = static_cast<double>(std::count(right.begin(), right.end(), 1)) / images.size();
+  }
+  for (std::size_t i = 0; i < input_pairs.size(); ++i)
+    if (several[i] && share.count(input_pairs[i][0])) precision[i] = share.at(input_pairs[i][0]);
+  return precision;
 }
 
 // The status of each shape in RESULTS/summary.ndjson, to say why a results file is missing.
@@ -146,8 +185,21 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
     pairs.resize(kept);
   }
 
+  // The images of each evaluated pair's source sample: under every mapped disk containing it.
+  std::vector<std::vector<int>> sample_images(loaded.sample_vertex.size());
+  if (loaded.discrete_pairs > 0) {
+    const std::vector<int> nearest = nearest_sample_of_vertex(mesh, loaded.sample_vertex);
+    std::vector<int> sources;
+    for (const std::array<int, 2>& pair : pairs)
+      if (nearest[static_cast<std::size_t>(pair[0])] >= 0) sources.push_back(nearest[static_cast<std::size_t>(pair[0])]);
+    std::sort(sources.begin(), sources.end());
+    sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+    const ResultFileReader file(results_path, scale);
+    std::vector<std::vector<int>> images = sample_disk_images(file, sources);
+    for (std::size_t q = 0; q < sources.size(); ++q) sample_images[static_cast<std::size_t>(sources[q])] = std::move(images[q]);
+  }
   const SymmetryEvaluationResult result =
-      evaluate_symmetry(mesh, pairs, loaded.sample_vertex, loaded.slippability, loaded.sample_images, options);
+      evaluate_symmetry(mesh, pairs, loaded.sample_vertex, loaded.slippability, sample_images, options);
   // The dense map's prediction for x: its image under symmetry map 0, on the processed mesh.
   std::vector<int> prediction(pairs.size(), -1);
   shape.has_dense_image.assign(pairs.size(), 0);
@@ -179,7 +231,8 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
       summarize_recall(shape.maps_error, std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.image_count.resize(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i)
-    shape.image_count[i] = result.source_sample[i] < 0 ? 0 : loaded.image_count[result.source_sample[i]];
+    shape.image_count[i] =
+        result.source_sample[i] < 0 ? 0 : static_cast<int>(sample_images[static_cast<std::size_t>(result.source_sample[i])].size());
 
   shape.status = loaded.has_discrete ? "ok" : "no discrete output";
   shape.vertices = loaded.mesh.num_vertices();
@@ -196,6 +249,9 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.dense_recall = dense.recall;
   shape.several_images.resize(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i) shape.several_images[i] = has_several_images.count(input_pairs[i][0]) > 0;
+  shape.several_image_precision =
+      several_image_precision(mesh, loaded, input_pairs, truth_images, result.source_sample, sample_images,
+                              shape.several_images, options.thresholds.back() * result.sqrt_area);
   shape.headline_recall =
       summarize_recall(shape.headline_error(), std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.stage_seconds = loaded.stage_seconds;

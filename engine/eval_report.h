@@ -35,12 +35,16 @@ struct ShapeEvaluation {
   // Per evaluated truth pair:
   std::vector<double> error;               // best of K (SymmetryEvaluationResult::error)
   std::vector<std::uint8_t> slippability;  // of its source sample
-  std::vector<int> image_count;            // K: distinct image samples of its source sample
+  std::vector<int> image_count;            // K: distinct images of its source sample (mapped disks)
   std::vector<double> dense_error;         // the dense map's (PredictionEvaluationResult::error)
   std::vector<char> has_dense_image;       // x has an image under symmetry map 0
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
   std::vector<int> map_image_count;        // of the G symmetry maps, those that give x an image
   std::vector<char> several_images;        // the truth gives x images more than 2 r apart (rotations)
+  // Where x has several true images and rsym reports some (headline_k > 0): the share of those
+  // images (its sample's and the maps', distinct vertices) within the last threshold of one of
+  // x's true images, the precision of the best of K; NaN elsewhere.
+  std::vector<double> several_image_precision;
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)
   SymmetryRecall maps_recall;              // best of the symmetry maps (overall only)
@@ -51,8 +55,9 @@ struct ShapeEvaluation {
 
   bool evaluated() const { return status == "ok" || status == "no discrete output"; }
   // The headline error per pair: the dense map's where the truth gives x one image; where it
-  // gives several, the best of every image rsym reports for x, its sample's K pair images and
-  // its images under the symmetry maps (one map holds one rotation; docs/EVAL.md).
+  // gives several, the best of every image rsym reports for x, its sample's K images (under the
+  // mapped disks containing it) and its images under the symmetry maps (one map holds one
+  // rotation; docs/EVAL.md).
   std::vector<double> headline_error() const {
     std::vector<double> headline = dense_error;
     for (std::size_t i = 0; i < headline.size(); ++i)

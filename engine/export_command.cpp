@@ -1,5 +1,6 @@
 #include "engine/export_command.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -20,7 +21,8 @@
 namespace rsym {
 namespace {
 
-constexpr const char* kPairColumns[] = {"input_vertex", "image_input_vertex", "map"};
+constexpr std::array<const char*, 3> kPairColumns = {"input_vertex", "image_input_vertex", "map"};
+constexpr std::array<const char*, 2> kImageColumns = {"input_vertex", "image_input_vertex"};
 constexpr std::uint8_t kNoSlippability = 255;  // a vertex no sample reaches
 
 // The PLY's vertex properties, per output vertex of `mesh` (its nearest sample's values).
@@ -116,22 +118,45 @@ std::string map_text(const std::vector<int>& image) {
   return text;
 }
 
-std::string pairs_csv(const std::vector<std::array<int, 3>>& rows) {
-  std::string text = std::string(kPairColumns[0]) + "," + kPairColumns[1] + "," + kPairColumns[2] + "\n";
-  for (const auto& row : rows)
-    text += std::to_string(row[0]) + "," + std::to_string(row[1]) + "," + std::to_string(row[2]) + "\n";
+namespace {
+
+// A header line of the columns, then one comma-separated line per row.
+template <std::size_t N>
+std::string rows_csv(const std::array<const char*, N>& columns, const std::vector<std::array<int, N>>& rows) {
+  std::string text;
+  for (std::size_t c = 0; c < N; ++c) text += std::string(c ? "," : "") + columns[c];
+  text += "\n";
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < N; ++c) text += (c ? "," : "") + std::to_string(row[c]);
+    text += "\n";
+  }
   return text;
 }
 
-std::string pairs_json(const std::vector<std::array<int, 3>>& rows) {
-  std::string text = std::string("{\"columns\": [\"") + kPairColumns[0] + "\", \"" + kPairColumns[1] + "\", \"" +
-                     kPairColumns[2] + "\"],\n \"rows\": [";
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    text += std::string(i ? ",\n  " : "\n  ") + "[" + std::to_string(rows[i][0]) + ", " + std::to_string(rows[i][1]) +
-            ", " + std::to_string(rows[i][2]) + "]";
+// {"columns": [...], "rows": [[...], ...]}.
+template <std::size_t N>
+std::string rows_json(const std::array<const char*, N>& columns, const std::vector<std::array<int, N>>& rows) {
+  std::string text = "{\"columns\": [";
+  for (std::size_t c = 0; c < N; ++c) text += std::string(c ? ", " : "") + "\"" + columns[c] + "\"";
+  text += "],\n \"rows\": [";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    text += std::string(i ? ",\n  " : "\n  ") + "[";
+    for (std::size_t c = 0; c < N; ++c) text += (c ? ", " : "") + std::to_string(rows[i][c]);
+    text += "]";
+  }
   text += rows.empty() ? "]}\n" : "\n ]}\n";
   return text;
 }
+
+}  // namespace
+
+std::string pairs_csv(const std::vector<std::array<int, 3>>& rows) { return rows_csv(kPairColumns, rows); }
+
+std::string pairs_json(const std::vector<std::array<int, 3>>& rows) { return rows_json(kPairColumns, rows); }
+
+std::string images_csv(const std::vector<std::array<int, 2>>& rows) { return rows_csv(kImageColumns, rows); }
+
+std::string images_json(const std::vector<std::array<int, 2>>& rows) { return rows_json(kImageColumns, rows); }
 
 void add_export_command(CLI::App& app, ExportCommand& export_command) {
   CLI::App* command = app.add_subcommand(
@@ -143,8 +168,9 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
       ->capture_default_str();
   command->add_option("--field", export_command.field,
                       "ply colours: slippability, or sfe (needs --from); map: a text file of symmetry map --map, "
-                      "one line per input vertex (its image's input vertex id, -1 where undefined)")
-      ->check(CLI::IsMember({"slippability", "sfe", "map"}))
+                      "one line per input vertex (its image's input vertex id, -1 where undefined); images (with "
+                      "--format csv or json): every input vertex's images under the mapped disks that contain it")
+      ->check(CLI::IsMember({"slippability", "sfe", "map", "images"}))
       ->capture_default_str();
   command->add_option("--map", export_command.map,
                       "--field map: which symmetry map (row of /discrete/symmetry_maps, 0 = the largest domain)")
@@ -159,6 +185,8 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
   command->callback([&export_command, format] {
     if (export_command.field == "map" && format->count() > 0)
       throw CLI::ValidationError("--format", "--field map writes a map file; --format does not apply");
+    if (export_command.field == "images" && export_command.format == "ply")
+      throw CLI::ValidationError("--field", "--field images writes rows: give --format csv or json");
     if (export_command.field != "map" && export_command.map != 0)
       throw CLI::ValidationError("--map", "--map needs --field map");
     if (export_command.format == "ply" && export_command.field == "sfe" && !export_command.from.given())
@@ -168,7 +196,9 @@ void add_export_command(CLI::App& app, ExportCommand& export_command) {
                     {{"rsym export cat0.h5 -o cat0.ply", "the input mesh with every per-vertex field"},
                      {"rsym export cat0.h5 --field sfe --from-input 1200 -o sfe.ply", "coloured by SFE distance"},
                      {"rsym export cat0.h5 --format csv -o pairs.csv", "the pairs on input vertex ids"},
-                     {"rsym export cat0.h5 --field map -o cat0.map", "the dense symmetry map, a line per vertex"}});
+                     {"rsym export cat0.h5 --field map -o cat0.map", "the dense symmetry map, a line per vertex"},
+                     {"rsym export cat0.h5 --format csv --field images -o images.csv",
+                      "each vertex's images under the mapped disks containing it"}});
   export_command.command = command;
 }
 
@@ -179,13 +209,21 @@ int run_export_command(const ExportCommand& export_command) {
     check_output_is_not_input(export_command.output_path, {results_path});
     const ResultFileReader file(results_path, export_command.scale);
     if (export_command.field == "map") return export_map(file, export_command);
-    if (export_command.field != "slippability" && export_command.field != "sfe")
+    if (export_command.field != "slippability" && export_command.field != "sfe" && export_command.field != "images")
       throw InvalidInputException(results_path + ": unknown field '" + export_command.field +
-                                  "' (available: slippability, sfe, map)");
+                                  "' (available: slippability, sfe, map, images)");
     if (export_command.format == "ply") return export_ply(file, export_command);
     if (export_command.format != "csv" && export_command.format != "json")
       throw InvalidInputException(results_path + ": unknown format '" + export_command.format +
                                   "' (available: ply, csv, json)");
+    if (export_command.field == "images") {
+      const std::vector<std::array<int, 2>> rows = input_vertex_disk_images(file);
+      write_text_file_atomic(export_command.output_path,
+                             export_command.format == "csv" ? images_csv(rows) : images_json(rows));
+      std::printf("wrote %s: %zu distinct (vertex, image) rows on input vertex ids (%s)\n",
+                  export_command.output_path.c_str(), rows.size(), export_command.format.c_str());
+      return static_cast<int>(kExitSuccess);
+    }
     const std::vector<std::array<int, 3>> rows = input_vertex_pairs(file);
     write_text_file_atomic(export_command.output_path,
                            export_command.format == "csv" ? pairs_csv(rows) : pairs_json(rows));

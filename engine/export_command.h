@@ -1,4 +1,4 @@
-// `rsym export OUT.h5 -o FILE [--format ply|csv|json] [--field slippability|sfe|map]
+// `rsym export OUT.h5 -o FILE [--format ply|csv|json] [--field slippability|sfe|map|images]
 // [--map K] [--from VERTEX | --from-input VERTEX]`: the results on the user's own mesh.
 //
 //   ply   the mesh in the INPUT file's units; on the input's vertex ids when the processed
@@ -15,6 +15,9 @@
 //   csv   the distinct detected pairs on input-file vertex ids, sorted: a header line
 //         `input_vertex,image_input_vertex,map`, then one row per pair.
 //   json  the same rows: {"columns": [...], "rows": [[input_vertex, image_input_vertex, map], ...]}.
+// --field images with csv or json: the distinct rows input_vertex,image_input_vertex, every image of
+// each input vertex under the mapped disks of /discrete/pairs that contain it (its nearest
+// sample's; engine/vertex_fields.h, sample_disk_images): the images `rsym eval`'s best of K scores.
 // --field map writes a text file instead (no --format): one line per input vertex u, the 0-based
 // input vertex id of u's image under symmetry map K (--map, default 0: the largest domain;
 // /discrete/symmetry_maps), -1 where the map is undefined.
@@ -51,6 +54,9 @@ int run_export_command(const ExportCommand& export_command);
 // The csv and json texts of input_vertex_pairs (engine/vertex_fields.h), as written.
 std::string pairs_csv(const std::vector<std::array<int, 3>>& rows);
 std::string pairs_json(const std::vector<std::array<int, 3>>& rows);
+// The same for input_vertex_disk_images: columns input_vertex, image_input_vertex.
+std::string images_csv(const std::vector<std::array<int, 2>>& rows);
+std::string images_json(const std::vector<std::array<int, 2>>& rows);
 // The map file's text: image[u] (an input vertex id or -1) on line u.
 std::string map_text(const std::vector<int>& image);
 

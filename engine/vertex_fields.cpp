@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "kernels/disk_images.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
@@ -163,6 +164,34 @@ std::vector<int> sample_image_counts(const ResultFileReader& file, int num_sampl
   for (const auto& [sample, image] : distinct)
     if (sample >= 0 && sample < num_samples) ++counts[sample];
   return counts;
+}
+
+std::vector<std::vector<int>> sample_disk_images(const ResultFileReader& file, const std::vector<int>& queries) {
+  if (!file.has_discrete() || file.discrete().pairs.size() == 0) return std::vector<std::vector<int>>(queries.size());
+  const SymmetricPairTable& pairs = file.discrete().pairs;
+  DiskImageOptions options;
+  options.radius = file.header().radius;
+  return mapped_disk_images(read_geodesic_table(file), pairs.sample, pairs.image, pairs.map, queries, options);
+}
+
+std::vector<std::array<int, 2>> input_vertex_disk_images(const ResultFileReader& file) {
+  std::vector<std::array<int, 2>> rows;
+  if (!file.has_discrete()) return rows;
+  const ResultsMesh results = read_results_mesh(file);
+  const std::vector<int>& input_vertex = checked_input_vertex(file);
+  const std::vector<int>& nearest_processed = file.mesh().nearest_processed_vertex;
+  std::vector<int> every_sample(results.sample_vertex.size());
+  for (std::size_t s = 0; s < every_sample.size(); ++s) every_sample[s] = static_cast<int>(s);
+  const std::vector<std::vector<int>> images = sample_disk_images(file, every_sample);
+  for (std::size_t u = 0; u < nearest_processed.size(); ++u) {
+    const int sample = results.vertex_sample[static_cast<std::size_t>(nearest_processed[u])];
+    if (sample < 0) continue;
+    for (const int y : images[static_cast<std::size_t>(sample)])
+      rows.push_back({static_cast<int>(u), input_vertex[static_cast<std::size_t>(results.sample_vertex[static_cast<std::size_t>(y)])]});
+  }
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return rows;
 }
 
 std::vector<std::array<int, 3>> input_vertex_pairs(const ResultFileReader& file) {

@@ -94,6 +94,17 @@ const std::vector<int>& checked_input_vertex(const ResultFileReader& file);
 // Per sample, the number of distinct images it has over /discrete/pairs (0 without /discrete).
 std::vector<int> sample_image_counts(const ResultFileReader& file, int num_samples);
 
+// Per sample of `queries`, its distinct images under every mapped disk of /discrete/pairs that
+// contains it (kernels/disk_images.h, on the file's /geodesics and radius r), increasing; all
+// empty without /discrete or pairs. What `rsym export --field images` writes and `rsym eval`'s
+// best of K scores.
+std::vector<std::vector<int>> sample_disk_images(const ResultFileReader& file, const std::vector<int>& queries);
+
+// The distinct (input_vertex, image_input_vertex) rows of sample_disk_images over every sample:
+// each input vertex takes the images of its nearest processed vertex's nearest sample (along
+// edges), each image sample mapped to its input vertex; sorted. Empty without /discrete.
+std::vector<std::array<int, 2>> input_vertex_disk_images(const ResultFileReader& file);
+
 // The distinct (input_vertex, image_input_vertex, map) rows of /discrete/pairs, the samples
 // mapped to input-file vertices through /samples/vertex and /mesh/input_vertex, sorted
 // lexicographically. Empty without /discrete.

@@ -455,4 +455,23 @@ std::vector<std::optional<double>> ResultFileReader::stage_seconds(const std::ve
   return seconds;
 }
 
+GeodesicTable read_geodesic_table(const ResultFileReader& file) {
+  const ResultGeodesics& g = file.geodesics();
+  const std::size_t num_samples = g.offsets.size() - 1;
+  std::vector<GeodesicRow> rows(num_samples);
+  for (std::size_t i = 0; i < num_samples; ++i) {
+    GeodesicRow& row = rows[i];
+    const std::size_t begin = static_cast<std::size_t>(g.offsets[i]), end = static_cast<std::size_t>(g.offsets[i + 1]);
+    row.neighbor.assign(g.neighbor.begin() + begin, g.neighbor.begin() + end);
+    row.distance.assign(g.distance.begin() + begin, g.distance.begin() + end);
+    row.angle.reserve(end - begin);
+    for (std::size_t e = begin; e < end; ++e) row.angle.push_back(std::atan2(g.direction[2 * e + 1], g.direction[2 * e]));
+    for (std::size_t k = 1; k < row.neighbor.size(); ++k)
+      if (row.neighbor[k] <= row.neighbor[k - 1])
+        throw InvalidInputException(file.path() + ": /geodesics row " + std::to_string(i) +
+                                    " does not list its neighbours in increasing order");
+  }
+  return GeodesicTable::from_rows(std::move(rows), g.max_distance);
+}
+
 }  // namespace rsym

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "io/result_file.h"
+#include "kernels/geodesic_table.h"
 #include "kernels/triangle_mesh.h"
 
 namespace rsym {
@@ -158,5 +159,10 @@ class ResultFileReader {
   mutable std::optional<ResultDiscrete> discrete_;
   mutable std::optional<ResultEmbedding> embedding_;
 };
+
+// The file's /geodesics as the engine's geodesic table (kernels/geodesic_table.h): the same
+// rows, each entry's angle atan2 of its stored (cos, sin). Throws as geodesics() does, and
+// InvalidInputException naming the file when a row's neighbours are not increasing.
+GeodesicTable read_geodesic_table(const ResultFileReader& file);
 
 }  // namespace rsym

@@ -4,8 +4,8 @@
 // sqrt(surface area); results are fractions of pairs whose error is below thresholds.
 //
 // rsym predicts images for samples, not vertices: x is represented by its nearest sample s
-// (nearest_sample.h), and the predictions for x are the image samples reported for s (the
-// (epsilon, r)-symmetric sample pairs of /discrete/pairs). A pair's error is the smallest
+// (nearest_sample.h), and the predictions for x are the image samples given for s (rsym eval
+// gives s's images under every mapped disk of /discrete/pairs that contains it, disk_images.h). A pair's error is the smallest
 // error over those predictions ("T(x) is among x's reported images within the threshold"),
 // +inf when s has none ("best of K", K the number of images of s). evaluate_predictions
 // scores a single prediction per pair instead (a dense map's image of x), with the same

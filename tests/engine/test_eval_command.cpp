@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 #include "engine/dataset_manifest.h"
@@ -21,6 +22,7 @@
 #include "io/result_file.h"
 #include "io/result_reader.h"
 #include "io/symmetry_truth.h"
+#include "kernels/disk_images.h"
 #include "kernels/halfedge_mesh.h"
 #include "kernels/nearest_sample.h"
 #include "kernels/shape_generators.h"
@@ -71,8 +73,9 @@ const std::map<std::string, std::string>& row_of(const std::vector<std::map<std:
   return rows.front();
 }
 
-// The shape's evaluation recomputed from its results file with the kernel, as rsym eval
-// should do it: truth (input vertices) -> processed vertices -> evaluate_symmetry.
+// The shape's evaluation recomputed from its results file with the kernels, as rsym eval
+// should do it: truth (input vertices) -> processed vertices; each sample's images those of the
+// mapped disks containing it (mapped_disk_images on the file's table) -> evaluate_symmetry.
 SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vector<std::array<int, 2>>& input_pairs) {
   const ResultFileReader file(results.string());
   const TriangleMesh& mesh = file.mesh().mesh;
@@ -82,7 +85,11 @@ SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vecto
   std::vector<std::vector<int>> images(samples.size());
   if (file.has_discrete()) {
     const SymmetricPairTable& rows = file.discrete().pairs;
-    for (std::size_t r = 0; r < rows.size(); ++r) images[rows.sample[r]].push_back(rows.image[r]);
+    std::vector<int> every_sample(samples.size());
+    std::iota(every_sample.begin(), every_sample.end(), 0);
+    DiskImageOptions options;
+    options.radius = file.header().radius;
+    images = mapped_disk_images(read_geodesic_table(file), rows.sample, rows.image, rows.map, every_sample, options);
   }
   std::vector<std::array<int, 2>> pairs;
   for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
@@ -414,6 +421,8 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
       CHECK(std::stod(row.at(std::string("recall_") + t)) <= 1.0 / 3.0 + 1e-9);
     }
     CHECK(std::stod(row.at("recall_0.05")) > 0.25);
+    // Every image chosen from is the x mirror of x, one of its true images.
+    CHECK(std::stod(row.at("several_image_precision")) > 0.95);
     const std::string md = read_text(results / "eval" / "report.md");
     CHECK(md.find("## Headline recall per set") != std::string::npos);
     CHECK(md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (") !=
@@ -440,6 +449,7 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
       CHECK(pairs <= 1.0 / 3.0 + 1e-9);
     }
     CHECK(std::stod(row.at("headline_recall_0.05")) > 0.55);
+    CHECK(std::stod(row.at("several_image_precision")) > 0.95);  // both mirrors are true images
     // K counts the pair images and the two maps' images: the median is at least 2.
     const std::string md = read_text(results / "eval" / "report.md");
     const std::size_t at = md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (");

@@ -3,13 +3,16 @@
 // permutation here), and the processed mesh with an input_vertex property otherwise; its scalar
 // properties (slippability, mu1..mu3, sfe_distance, image_count) are the nearest sample's; the
 // csv and json pair lists are the distinct pairs on input ids, sorted; --from-input names the
-// same point as --from; --field map writes a symmetry map on input ids, one line per vertex.
+// same point as --from; --field map writes a symmetry map on input ids, one line per vertex;
+// --field images (on a detect result of the cube) lists every vertex's disk images, the pairs among them.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <sstream>
 
 #include "engine/exit_codes.h"
 #include "engine/export_command.h"
@@ -223,4 +226,57 @@ TEST_CASE("export map: one line per input vertex, the image under symmetry map K
   CHECK(none.err.find("old.h5: no symmetry maps") != std::string::npos);
   CHECK(std::count(none.err.begin(), none.err.end(), '\n') == 1);
   CHECK_FALSE(fs::exists(dir / "old.map"));
+}
+
+TEST_CASE("export images: every vertex's images under the mapped disks containing it, a superset of the pairs",
+          "[export]") {
+  const fs::path dir = fresh_directory("export-images");
+  const fs::path results = dir / "cube.h5";
+  REQUIRE(run_command(rsym_binary() + " detect -q builtin:cube -o " + results.string(), dir / "run").exit_code ==
+          kExitSuccess);
+  REQUIRE(run_export(results, "--format csv", dir / "pairs.csv").exit_code == kExitSuccess);
+  const CommandResult r = run_export(results, "--format csv --field images", dir / "images.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == kExitSuccess);
+  CHECK(r.out.find("(vertex, image) rows on input vertex ids") != std::string::npos);
+  // Rows of "a,b[,c]" lines after the header.
+  const auto rows_of = [](const std::string& text, std::string& header) {
+    std::vector<std::array<int, 2>> rows;
+    std::istringstream in(text);
+    std::getline(in, header);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream fields(line);
+      std::string a, b;
+      std::getline(fields, a, ',');
+      std::getline(fields, b, ',');
+      rows.push_back({std::stoi(a), std::stoi(b)});
+    }
+    return rows;
+  };
+  std::string pairs_header, images_header;
+  std::vector<std::array<int, 2>> pairs = rows_of(read_text(dir / "pairs.csv"), pairs_header);
+  const std::vector<std::array<int, 2>> images = rows_of(read_text(dir / "images.csv"), images_header);
+  CHECK(images_header == "input_vertex,image_input_vertex");
+  REQUIRE(!pairs.empty());
+  CHECK(std::is_sorted(images.begin(), images.end()));
+  CHECK(std::adjacent_find(images.begin(), images.end()) == images.end());
+  // A pair's sample sits at its input vertex, whose nearest sample is itself: its images keep
+  // every pair image. A vertex also lies in disks of other maps than its own pairs', and in
+  // disks whose centre has no other pair: more rows, more vertices with an image.
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& pair : pairs) CHECK(std::binary_search(images.begin(), images.end(), pair));
+  const auto distinct_sources = [](const std::vector<std::array<int, 2>>& rows) {
+    std::vector<int> sources;
+    for (const auto& row : rows) sources.push_back(row[0]);
+    return std::set<int>(sources.begin(), sources.end()).size();
+  };
+  CHECK(distinct_sources(images) > distinct_sources(pairs));
+  CHECK(images.size() > pairs.size() + pairs.size() / 4);
+  REQUIRE(run_export(results, "--format json --field images", dir / "images.json").exit_code == kExitSuccess);
+  CHECK(read_text(dir / "images.json").rfind("{\"columns\": [\"input_vertex\", \"image_input_vertex\"],", 0) == 0);
+  CHECK(images_json({}) == "{\"columns\": [\"input_vertex\", \"image_input_vertex\"],\n \"rows\": []}\n");
+  // Rows need --format csv or json.
+  CHECK(run_export(results, "--field images", dir / "images.ply").exit_code == kExitUsage);
+  CHECK_FALSE(fs::exists(dir / "images.ply"));
 }

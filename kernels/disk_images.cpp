@@ -1,0 +1,163 @@
+#include "kernels/disk_images.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace rsym {
+namespace {
+
+// A disk centre of one map within r of the query: pair (centre, image) at distance d from it.
+struct Centre {
+  int map;
+  float distance;
+  int centre;
+  int image;
+  bool operator<(const Centre& o) const {
+    if (map != o.map) return map < o.map;
+    if (distance != o.distance) return distance < o.distance;
+    if (centre != o.centre) return centre < o.centre;
+    return image < o.image;
+  }
+};
+
+// d(a, b) from a's row (0 when a == b), or -1 when b is farther than R_t.
+float table_distance(const GeodesicTable& table, int a, int b) {
+  if (a == b) return 0.0f;
+  const int entry = table.find(a, b);
+  return entry < 0 ? -1.0f : table.row(a).distance[static_cast<std::size_t>(entry)];
+}
+
+// The sample y that best keeps d(y, f(c)) = d(x, c) over the references (refs[0] the anchor
+// s*, nearest x), searched among f(s*) and its row entries whose distance from f(s*) is within
+// `slack` of d(x, s*); -1 when none has every reference in its row.
+int place_image(const GeodesicTable& table, const std::vector<Centre>& refs, double slack) {
+  const Centre& anchor = refs.front();
+  int best = -1;
+  double best_score = std::numeric_limits<double>::infinity();
+  const auto consider = [&](int y) {
+    double score = 0;
+    for (const Centre& ref : refs) {
+      const float d = table_distance(table, y, ref.image);
+      if (d < 0) return;
+      const double residual = static_cast<double>(d) - ref.distance;
+      score += residual * residual;
+      if (score >= best_score) return;
+    }
+    best_score = score;
+    best = y;
+  };
+  if (anchor.distance <= slack) consider(anchor.image);
+  const GeodesicTable::Row& row = table.row(anchor.image);
+  for (std::size_t e = 0; e < row.size(); ++e)
+    if (std::abs(static_cast<double>(row.distance[e]) - anchor.distance) <= slack) consider(row.neighbor[e]);
+  return best;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, const std::vector<int>& pair_sample,
+                                                 const std::vector<int>& pair_image, const std::vector<int>& pair_map,
+                                                 const std::vector<int>& queries, const DiskImageOptions& options) {
+  const int num_samples = table.num_rows();
+  if (!(options.radius > 0) || !(2 * options.radius <= table.max_distance() * (1 + 1e-6)))
+    throw std::invalid_argument("mapped disk images: the radius must be > 0 and at most half the table radius");
+  if (options.max_references < 1) throw std::invalid_argument("mapped disk images: max_references must be >= 1");
+  if (pair_image.size() != pair_sample.size() || pair_map.size() != pair_sample.size())
+    throw std::invalid_argument("mapped disk images: the pair columns differ in length");
+  const auto in_range = [&](int s) { return s >= 0 && s < num_samples; };
+  for (std::size_t p = 0; p < pair_sample.size(); ++p)
+    if (!in_range(pair_sample[p]) || !in_range(pair_image[p]))
+      throw std::invalid_argument("mapped disk images: pair " + std::to_string(p) + " has a sample out of range");
+  for (const int q : queries)
+    if (!in_range(q)) throw std::invalid_argument("mapped disk images: query " + std::to_string(q) + " out of range");
+
+  // The pairs by sample (counting sort: each sample's pairs in file order).
+  std::vector<std::size_t> offset(static_cast<std::size_t>(num_samples) + 1, 0);
+  for (const int s : pair_sample) ++offset[static_cast<std::size_t>(s) + 1];
+  for (int s = 0; s < num_samples; ++s) offset[s + 1] += offset[s];
+  std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+  std::vector<int> by_sample(pair_sample.size());
+  for (std::size_t p = 0; p < pair_sample.size(); ++p) by_sample[fill[pair_sample[p]]++] = static_cast<int>(p);
+
+  const float radius = static_cast<float>(options.radius);
+  const double slack = 0.5 * options.radius;
+  const std::size_t max_refs = static_cast<std::size_t>(options.max_references);
+  std::vector<std::vector<int>> images(queries.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<Centre> centres, refs, spread;
+    std::vector<char> used;
+    for (std::size_t q = range.begin(); q != range.end(); ++q) {
+      const int x = queries[q];
+      centres.clear();
+      const auto add_centre = [&](int c, float d) {
+        for (std::size_t k = offset[c]; k < offset[c + 1]; ++k) {
+          const int p = by_sample[k];
+          centres.push_back({pair_map[p], d, c, pair_image[p]});
+        }
+      };
+      add_centre(x, 0.0f);
+      const GeodesicTable::Row& row = table.row(x);
+      for (std::size_t e = 0; e < row.size(); ++e)
+        if (row.distance[e] <= radius) add_centre(row.neighbor[e], row.distance[e]);
+      std::sort(centres.begin(), centres.end());
+      std::vector<int>& out = images[q];
+      // Per map: x's own pair images exactly (it is a centre), then up to two images in all
+      // (f and f^-1), each anchored at the nearest centre not yet explained by an earlier one.
+      for (std::size_t begin = 0; begin < centres.size();) {
+        std::size_t end = begin;
+        while (end < centres.size() && centres[end].map == centres[begin].map) ++end;
+        used.assign(end - begin, 0);
+        // Marks the unused centres that lie where anchor's neighbourhood puts them; returns them.
+        const auto explain = [&](std::size_t a) {
+          const Centre& anchor = centres[begin + a];
+          refs.clear();
+          for (std::size_t k = a; k < used.size(); ++k) {
+            const Centre& c = centres[begin + k];
+            if (used[k]) continue;
+            if (k != a) {
+              const float dc = table_distance(table, anchor.centre, c.centre);
+              const float di = table_distance(table, anchor.image, c.image);
+              if (dc < 0 || di < 0 || std::abs(static_cast<double>(di) - dc) > slack) continue;
+            }
+            used[k] = 1;
+            refs.push_back(c);
+          }
+        };
+        int placed = 0;
+        for (std::size_t k = 0; k < used.size() && centres[begin + k].distance == 0.0f; ++k) {
+          out.push_back(centres[begin + k].image);
+          if (used[k]) continue;
+          explain(k);
+          ++placed;
+        }
+        for (; placed < 2; ++placed) {
+          std::size_t a = 0;
+          while (a < used.size() && used[a]) ++a;
+          if (a == used.size()) break;
+          explain(a);
+          // At most max_refs references, evenly over their distances from x (the anchor first).
+          if (refs.size() > max_refs) {
+            spread.clear();
+            for (std::size_t k = 0; k < max_refs; ++k)
+              spread.push_back(refs[max_refs == 1 ? 0 : k * (refs.size() - 1) / (max_refs - 1)]);
+            refs.swap(spread);
+          }
+          const int y = place_image(table, refs, slack);
+          if (y >= 0) out.push_back(y);
+        }
+        begin = end;
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    }
+  });
+  return images;
+}
+
+}  // namespace rsym
