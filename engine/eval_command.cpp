@@ -69,19 +69,26 @@ LoadedResults load_results(const std::string& path, int scale) {
   return loaded;
 }
 
-// Per evaluated pair whose x has several true images (ShapeEvaluation::several_image_precision):
-// the share of x's distinct reported images, its source sample's images and its images under
-// the symmetry maps (processed vertices), within `within` (mesh units) of one of x's true images
-// (input vertices in truth_images[x]); NaN for the other pairs and where x has no image.
-std::vector<double> several_image_precision(const HalfedgeMesh& mesh, const LoadedResults& loaded,
-                                            const std::vector<std::array<int, 2>>& input_pairs,
-                                            const std::unordered_map<int, std::vector<int>>& truth_images,
-                                            const std::vector<int>& source_sample,
-                                            const std::vector<std::vector<int>>& sample_images,
-                                            const std::vector<char>& several, double within) {
-  std::vector<double> precision(input_pairs.size(), std::numeric_limits<double>::quiet_NaN());
-  // The images of each distinct x, and every (true image, image) pair to measure.
-  std::map<int, std::vector<int>> images_of;
+// The images x chooses from where it has several true images, as distinct places: its source
+// sample's images and its images under the symmetry maps (processed vertices), grouped so that
+// images within 2 r of a place's first image are that place (the rule that makes two true images
+// one). Per evaluated pair whose x has several true images: the number of places and the share
+// of them holding an image within `within` (mesh units) of one of x's true images (input
+// vertices in truth_images[x]); 0 and NaN for the other pairs and where x has no image.
+struct SeveralImagePlaces {
+  std::vector<int> places;
+  std::vector<double> precision;
+};
+SeveralImagePlaces several_image_places(const HalfedgeMesh& mesh, const LoadedResults& loaded,
+                                        const std::vector<std::array<int, 2>>& input_pairs,
+                                        const std::unordered_map<int, std::vector<int>>& truth_images,
+                                        const std::vector<int>& source_sample,
+                                        const std::vector<std::vector<int>>& sample_images,
+                                        const std::vector<char>& several, double within) {
+  SeveralImagePlaces out;
+  out.places.assign(input_pairs.size(), 0);
+  out.precision.assign(input_pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  std::map<int, std::vector<int>> images_of;  // x -> its distinct image vertices, increasing
   for (std::size_t i = 0; i < input_pairs.size(); ++i) {
     const int x = input_pairs[i][0];
     if (!several[i] || images_of.count(x)) continue;
@@ -94,23 +101,52 @@ std::vector<double> several_image_precision(const HalfedgeMesh& mesh, const Load
     std::sort(images.begin(), images.end());
     images.erase(std::unique(images.begin(), images.end()), images.end());
   }
-  std::vector<std::array<int, 2>> measured;
-  for (const auto& [x, images] : images_of)
-    for (const int t : truth_images.at(x))
-      for (const int y : images) measured.push_back({loaded.nearest_processed_vertex[t], y});
-  const std::vector<double> distance = capped_pair_distances(mesh, measured, within);
-  std::map<int, double> share;
-  std::size_t k = 0;
+  // Every (image, image) and (true image, image) distance needed, each solve capped.
+  std::vector<std::array<int, 2>> apart, right;
   for (const auto& [x, images] : images_of) {
-    std::vector<char> right(images.size(), 0);
-    for (std::size_t t = 0; t < truth_images.at(x).size(); ++t)
-      for (std::size_t j = 0; j < images.size(); ++j, ++k)
-        if (distance[k] <= within) right[j] = 1;
-    if (!images.empty()) share[x] = static_cast<double>(std::count(right.begin(), right.end(), 1)) / images.size();
+    for (std::size_t a = 0; a < images.size(); ++a)
+      for (std::size_t b = a + 1; b < images.size(); ++b) apart.push_back({images[a], images[b]});
+    for (const int t : truth_images.at(x))
+      for (const int y : images) right.push_back({loaded.nearest_processed_vertex[t], y});
   }
-  for (std::size_t i = 0; i < input_pairs.size(); ++i)
-    if (several[i] && share.count(input_pairs[i][0])) precision[i] = share.at(input_pairs[i][0]);
-  return precision;
+  const double same = 2 * loaded.radius;
+  const std::vector<double> apart_distance = capped_pair_distances(mesh, apart, same);
+  const std::vector<double> right_distance = capped_pair_distances(mesh, right, within);
+  std::map<int, std::pair<int, double>> figures;  // x -> (places, precision)
+  std::size_t ka = 0, kr = 0;
+  for (const auto& [x, images] : images_of) {
+    const std::size_t n = images.size();
+    std::vector<char> is_right(n, 0);
+    for (std::size_t t = 0; t < truth_images.at(x).size(); ++t)
+      for (std::size_t j = 0; j < n; ++j, ++kr)
+        if (right_distance[kr] <= within) is_right[j] = 1;
+    // near[a][b] for a < b, in the order `apart` listed them.
+    std::vector<char> near(n * n, 0);
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b, ++ka) near[a * n + b] = near[b * n + a] = apart_distance[ka] <= same;
+    std::vector<int> place(n, -1);
+    std::vector<std::size_t> first;  // each place's first image
+    std::vector<char> place_right;
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t q = 0; q < first.size() && place[j] < 0; ++q)
+        if (near[first[q] * n + j]) place[j] = static_cast<int>(q);
+      if (place[j] < 0) {
+        place[j] = static_cast<int>(first.size());
+        first.push_back(j);
+        place_right.push_back(0);
+      }
+      if (is_right[j]) place_right[static_cast<std::size_t>(place[j])] = 1;
+    }
+    if (n > 0)
+      figures[x] = {static_cast<int>(first.size()),
+                    static_cast<double>(std::count(place_right.begin(), place_right.end(), 1)) / first.size()};
+  }
+  for (std::size_t i = 0; i < input_pairs.size(); ++i) {
+    if (!several[i] || !figures.count(input_pairs[i][0])) continue;
+    out.places[i] = figures.at(input_pairs[i][0]).first;
+    out.precision[i] = figures.at(input_pairs[i][0]).second;
+  }
+  return out;
 }
 
 // The status of each shape in RESULTS/summary.ndjson, to say why a results file is missing.
@@ -249,9 +285,11 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   shape.dense_recall = dense.recall;
   shape.several_images.resize(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i) shape.several_images[i] = has_several_images.count(input_pairs[i][0]) > 0;
-  shape.several_image_precision =
-      several_image_precision(mesh, loaded, input_pairs, truth_images, result.source_sample, sample_images,
-                              shape.several_images, options.thresholds.back() * result.sqrt_area);
+  SeveralImagePlaces places = several_image_places(mesh, loaded, input_pairs, truth_images, result.source_sample,
+                                                   sample_images, shape.several_images,
+                                                   options.thresholds.back() * result.sqrt_area);
+  shape.several_image_places = std::move(places.places);
+  shape.several_image_precision = std::move(places.precision);
   shape.headline_recall =
       summarize_recall(shape.headline_error(), std::vector<std::uint8_t>(pairs.size(), kNoSlippability), options);
   shape.stage_seconds = loaded.stage_seconds;

@@ -32,6 +32,7 @@ struct SetSummary {
   SymmetryRecall headline_recall;  // dense, best of K where x has several true images, pooled
   long several_image_pairs = 0;    // pairs whose x has several true images
   double several_image_median_k = std::numeric_limits<double>::quiet_NaN();  // their median K
+  double several_image_places = std::numeric_limits<double>::quiet_NaN();     // median of their places
   double several_image_precision = std::numeric_limits<double>::quiet_NaN();  // mean over them
   CoverageFigures coverage;
   double median_symmetry_maps = std::numeric_limits<double>::quiet_NaN();  // per evaluated shape
@@ -96,7 +97,8 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
   }
   const std::size_t num_stages = timing_stage_names().size();
   for (SetSummary& set : sets) {
-    std::vector<double> error, dense_error, maps_error, headline_error, several_k, several_precision, maps;
+    std::vector<double> error, dense_error, maps_error, headline_error, several_k, several_places, several_precision,
+        maps;
     std::vector<std::uint8_t> slippability;
     std::vector<char> has_dense_image;
     std::vector<int> image_count;
@@ -120,7 +122,9 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
         if (!shape->several_images[i]) continue;
         ++set.several_image_pairs;
         if (shape->headline_k(i) > 0) several_k.push_back(shape->headline_k(i));
-        if (!std::isnan(shape->several_image_precision[i])) several_precision.push_back(shape->several_image_precision[i]);
+        if (std::isnan(shape->several_image_precision[i])) continue;
+        several_places.push_back(shape->several_image_places[i]);
+        several_precision.push_back(shape->several_image_precision[i]);
       }
       has_dense_image.insert(has_dense_image.end(), shape->has_dense_image.begin(), shape->has_dense_image.end());
       image_count.insert(image_count.end(), shape->image_count.begin(), shape->image_count.end());
@@ -138,6 +142,7 @@ std::vector<SetSummary> summarize_sets(const std::vector<ShapeEvaluation>& shape
     set.headline_recall =
         summarize_recall(headline_error, std::vector<std::uint8_t>(headline_error.size(), kNoSlippability), options);
     set.several_image_median_k = median(several_k);
+    set.several_image_places = median(several_places);
     if (!several_precision.empty())
       set.several_image_precision =
           std::accumulate(several_precision.begin(), several_precision.end(), 0.0) / several_precision.size();
@@ -185,7 +190,7 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
         "distorted, `/discrete/symmetry_maps`); no image counts as not recovered. **Best of K**: the nearest of the K "
         "images of x's sample under the mapped disks of `/discrete/pairs` that contain it (median K in its column). Dense coverage: pairs whose x has "
         "a dense image; dense precision: among those, the fraction within " << threshold_name(thresholds.back())
-     << "; pair coverage: pairs whose sample lies in a mapped disk. **Best of maps**: the nearest of x's images under all the "
+     << "; pair coverage: pairs whose sample has such an image. **Best of maps**: the nearest of x's images under all the "
         "shape's symmetry maps (their number in the column before it; for truth that holds several symmetries, such as "
         "the rotations of the octopus, one map holds one). Set figures pool the pairs of the set's shapes.\n\n";
   if (context.min_pair_distance_factor > 0)
@@ -210,16 +215,17 @@ std::string markdown_report(const std::vector<ShapeEvaluation>& shapes, const st
   md << "\n## Headline recall per set\n\nOne answer per point where the truth gives x one image (the dense map's); "
         "where it gives several (a rotational orbit, such as the octopus' tentacle tips), one map can hold only one "
         "of them, and the figure takes the best of the K images rsym reports for x instead: its images under "
-        "the mapped disks that contain it (`/discrete/pairs`) and the symmetry maps (median K of those pairs stated, "
-        "and the share of the K images within " << threshold_name(thresholds.back())
-     << " of one of x's true images: their precision).\n\n"
-     << "| set | pairs | pairs with several true images (median K) | their images' precision@"
+        "the mapped disks that contain it (`/discrete/pairs`) and the symmetry maps (median K of those pairs stated; "
+        "places: the distinct places among them, images within 2 r of each other one place; precision: the share of "
+        "the places with an image within " << threshold_name(thresholds.back()) << " of one of x's true images).\n\n"
+     << "| set | pairs | pairs with several true images (median K) | their median places | places' precision@"
      << threshold_name(thresholds.back()) << " | headline recall " << th << " |\n"
-     << "|---|---:|---:|---:|---|\n";
+     << "|---|---:|---:|---:|---:|---|\n";
   for (const SetSummary& set : sets)
     md << "| " << set.name << " | " << set.recall.overall.pairs << " | " << set.several_image_pairs
        << (set.several_image_pairs ? " (" + cell(set.several_image_median_k, 1) + ")" : std::string()) << " | "
-       << cell(set.several_image_precision, 3) << " | " << fractions_cell(set.headline_recall.overall) << " |\n";
+       << cell(set.several_image_places, 1) << " | " << cell(set.several_image_precision, 3) << " | "
+       << fractions_cell(set.headline_recall.overall) << " |\n";
 
   md << "\n## Best-of-K recall by slippability of the source sample (" << th << ", pairs in parentheses)\n\n"
      << "| set | 0-slippable | 1-slippable | 2-slippable | 3-slippable |\n|---|---|---|---|---|\n";
@@ -297,7 +303,7 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
   for (double t : options.thresholds) csv << ",maps_recall_" << threshold_name(t);
   csv << ",several_image_pairs";
   for (double t : options.thresholds) csv << ",headline_recall_" << threshold_name(t);
-  csv << ",several_image_precision";
+  csv << ",several_image_places,several_image_precision";
   for (int c = 0; c < 4; ++c)
     for (double t : options.thresholds) csv << ",recall_slip" << c << "_" << threshold_name(t);
   for (int c = 0; c < 4; ++c) csv << ",pairs_slip" << c;
@@ -331,10 +337,12 @@ std::string csv_report(const std::vector<ShapeEvaluation>& shapes, const Symmetr
     for (std::size_t k = 0; k < options.thresholds.size(); ++k)
       number(ok ? s.headline_recall.overall.fraction[k] : NAN, 6);
     {
-      std::vector<double> values;
-      for (const double v : s.several_image_precision)
-        if (!std::isnan(v)) values.push_back(v);
-      number(values.empty() ? NAN : std::accumulate(values.begin(), values.end(), 0.0) / values.size(), 6);
+      std::vector<double> places, precision;
+      for (std::size_t i = 0; i < s.several_image_precision.size(); ++i)
+        if (!std::isnan(s.several_image_precision[i]))
+          places.push_back(s.several_image_places[i]), precision.push_back(s.several_image_precision[i]);
+      number(median(places), 1);
+      number(precision.empty() ? NAN : std::accumulate(precision.begin(), precision.end(), 0.0) / precision.size(), 6);
     }
     for (int c = 0; c < 4; ++c)
       for (std::size_t k = 0; k < options.thresholds.size(); ++k)

@@ -41,9 +41,11 @@ struct ShapeEvaluation {
   std::vector<double> maps_error;          // the nearest image of x under the G symmetry maps
   std::vector<int> map_image_count;        // of the G symmetry maps, those that give x an image
   std::vector<char> several_images;        // the truth gives x images more than 2 r apart (rotations)
-  // Where x has several true images and rsym reports some (headline_k > 0): the share of those
-  // images (its sample's and the maps', distinct vertices) within the last threshold of one of
-  // x's true images, the precision of the best of K; NaN elsewhere.
+  // Where x has several true images and rsym reports some: the distinct places among the images
+  // it chooses from (its sample's and the maps'; images within 2 r of a place's first are that
+  // place), and the share of them holding an image within the last threshold of one of x's true
+  // images, the precision of the best of K; 0 and NaN elsewhere.
+  std::vector<int> several_image_places;
   std::vector<double> several_image_precision;
   SymmetryRecall recall;                   // best of K
   SymmetryRecall dense_recall;             // dense map (overall only)

@@ -7,7 +7,8 @@
 //         input_units_mesh). Per vertex: colours of --field, and the scalar properties
 //         slippability (uchar, 255 where no sample reaches), mu1..mu3 (float, the smallest
 //         normalized eigenvalues of Eq. 9), sfe_distance (float, when --from or --from-input is
-//         given) and image_count (int, the distinct images of the vertex's sample). Each vertex
+//         given) and image_count (int, the distinct pair images of the vertex's sample, the
+//         disk centres' own; --field images lists the disks' images). Each vertex
 //         takes its nearest sample's values.
 //           slippability  white 0, red 1, green 2, blue 3 (the paper's scheme).
 //           sfe           the SFE distance from the --from point, blue (small) to red (the

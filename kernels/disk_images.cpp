@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -33,29 +34,64 @@ float table_distance(const GeodesicTable& table, int a, int b) {
   return entry < 0 ? -1.0f : table.row(a).distance[static_cast<std::size_t>(entry)];
 }
 
-// The sample y that best keeps d(y, f(c)) = d(x, c) over the references (refs[0] the anchor
-// s*, nearest x), searched among f(s*) and its row entries whose distance from f(s*) is within
-// `slack` of d(x, s*); -1 when none has every reference in its row.
-int place_image(const GeodesicTable& table, const std::vector<Centre>& refs, double slack) {
+// The image of x under the map of `refs` (refs[0] the anchor s*, the centre nearest x, at
+// distance d(x, s*) > 0; orientation o of the map), placed as region growing places a point: the
+// map's rotation theta from s*'s frame into f(s*)'s is the circular mean over the other
+// references c of angle_{f(s*)}(f(c)) - o angle_{s*}(c), and x's polar coordinates at s*,
+// (d(x, s*), alpha), predict the point (d(x, s*), o alpha + theta) of f(s*)'s tangent plane.
+// Among f(s*) and its row's samples within `slack` of that point in the plane (the nearest of
+// them always), the one that best keeps d(y, f(c)) = d(x, c) over the references is the image.
+// -1 without a second reference to fix theta or when x is not in s*'s row.
+int place_image(const GeodesicTable& table, int x, const std::vector<Centre>& refs, int orientation, double slack) {
   const Centre& anchor = refs.front();
+  const GeodesicTable::Row& from = table.row(anchor.centre);
+  const GeodesicTable::Row& to = table.row(anchor.image);
+  std::complex<double> rotation(0, 0);
+  for (std::size_t k = 1; k < refs.size(); ++k) {
+    const int ec = from.find(refs[k].centre), ei = to.find(refs[k].image);
+    if (ec < 0 || ei < 0) continue;
+    rotation += std::polar(1.0, static_cast<double>(to.angle[static_cast<std::size_t>(ei)]) -
+                                    orientation * static_cast<double>(from.angle[static_cast<std::size_t>(ec)]));
+  }
+  const int ex = from.find(x);
+  if (std::abs(rotation) == 0 || ex < 0) return -1;
+  const double rho = anchor.distance;
+  const double phi = orientation * static_cast<double>(from.angle[static_cast<std::size_t>(ex)]) + std::arg(rotation);
+  // Squared distance in f(s*)'s tangent plane from the predicted point to a sample at (d, a).
+  const auto planar = [&](double d, double a) { return d * d + rho * rho - 2 * d * rho * std::cos(a - phi); };
+  struct Candidate {
+    double planar;
+    int sample;
+  };
+  std::vector<Candidate> near;
+  near.push_back({rho * rho, anchor.image});
+  for (std::size_t e = 0; e < to.size(); ++e)
+    if (to.distance[e] <= rho + 2 * slack) near.push_back({planar(to.distance[e], to.angle[e]), to.neighbor[e]});
+  double nearest = near.front().planar;
+  for (const Candidate& c : near) nearest = std::min(nearest, c.planar);
+  const double reach = std::sqrt(nearest) + slack;
   int best = -1;
-  double best_score = std::numeric_limits<double>::infinity();
-  const auto consider = [&](int y) {
+  double best_score = std::numeric_limits<double>::infinity(), best_planar = 0;
+  for (const Candidate& c : near) {
+    if (c.planar > reach * reach) continue;
     double score = 0;
+    bool measured = true;
     for (const Centre& ref : refs) {
-      const float d = table_distance(table, y, ref.image);
-      if (d < 0) return;
+      const float d = table_distance(table, c.sample, ref.image);
+      if (d < 0) {
+        measured = false;
+        break;
+      }
       const double residual = static_cast<double>(d) - ref.distance;
       score += residual * residual;
-      if (score >= best_score) return;
     }
-    best_score = score;
-    best = y;
-  };
-  if (anchor.distance <= slack) consider(anchor.image);
-  const GeodesicTable::Row& row = table.row(anchor.image);
-  for (std::size_t e = 0; e < row.size(); ++e)
-    if (std::abs(static_cast<double>(row.distance[e]) - anchor.distance) <= slack) consider(row.neighbor[e]);
+    if (!measured) score = std::numeric_limits<double>::max();  // kept only when nothing is measured
+    if (best < 0 || score < best_score || (score == best_score && c.planar < best_planar)) {
+      best = c.sample;
+      best_score = score;
+      best_planar = c.planar;
+    }
+  }
   return best;
 }
 
@@ -63,6 +99,7 @@ int place_image(const GeodesicTable& table, const std::vector<Centre>& refs, dou
 
 std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, const std::vector<int>& pair_sample,
                                                  const std::vector<int>& pair_image, const std::vector<int>& pair_map,
+                                                 const std::vector<int>& map_orientation,
                                                  const std::vector<int>& queries, const DiskImageOptions& options) {
   const int num_samples = table.num_rows();
   if (!(options.radius > 0) || !(2 * options.radius <= table.max_distance() * (1 + 1e-6)))
@@ -71,9 +108,14 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
   if (pair_image.size() != pair_sample.size() || pair_map.size() != pair_sample.size())
     throw std::invalid_argument("mapped disk images: the pair columns differ in length");
   const auto in_range = [&](int s) { return s >= 0 && s < num_samples; };
-  for (std::size_t p = 0; p < pair_sample.size(); ++p)
+  for (std::size_t p = 0; p < pair_sample.size(); ++p) {
     if (!in_range(pair_sample[p]) || !in_range(pair_image[p]))
       throw std::invalid_argument("mapped disk images: pair " + std::to_string(p) + " has a sample out of range");
+    if (pair_map[p] < 0 || static_cast<std::size_t>(pair_map[p]) >= map_orientation.size())
+      throw std::invalid_argument("mapped disk images: pair " + std::to_string(p) + " names no map");
+  }
+  for (const int o : map_orientation)
+    if (o != 1 && o != -1) throw std::invalid_argument("mapped disk images: a map orientation is not +1 or -1");
   for (const int q : queries)
     if (!in_range(q)) throw std::invalid_argument("mapped disk images: query " + std::to_string(q) + " out of range");
 
@@ -130,7 +172,8 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
           }
         };
         int placed = 0;
-        for (std::size_t k = 0; k < used.size() && centres[begin + k].distance == 0.0f; ++k) {
+        for (std::size_t k = 0; k < used.size(); ++k) {
+          if (centres[begin + k].centre != x) continue;
           out.push_back(centres[begin + k].image);
           if (used[k]) continue;
           explain(k);
@@ -141,14 +184,35 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
           while (a < used.size() && used[a]) ++a;
           if (a == used.size()) break;
           explain(a);
-          // At most max_refs references, evenly over their distances from x (the anchor first).
+          // x in a single disk of the map: the map's other centres around s* (within r of it and
+          // where its neighbourhood puts them) fix its rotation there.
+          if (refs.size() < 2) {
+            const Centre anchor = refs.front();
+            const GeodesicTable::Row& around = table.row(anchor.centre);
+            for (std::size_t e = 0; e < around.size() && refs.size() < max_refs; ++e) {
+              if (around.distance[e] > radius) continue;
+              const int c = around.neighbor[e];
+              const float dx = table_distance(table, x, c);
+              if (dx < 0) continue;
+              for (std::size_t k = offset[c]; k < offset[c + 1] && refs.size() < max_refs; ++k) {
+                const int p = by_sample[k];
+                if (pair_map[p] != anchor.map) continue;
+                const float di = table_distance(table, anchor.image, pair_image[p]);
+                if (di < 0 || std::abs(static_cast<double>(di) - around.distance[e]) > slack) continue;
+                refs.push_back({anchor.map, dx, c, pair_image[p]});
+              }
+            }
+          }
+          // At most max_refs references, evenly over their ranks by distance from x (the anchor
+          // first).
           if (refs.size() > max_refs) {
             spread.clear();
             for (std::size_t k = 0; k < max_refs; ++k)
               spread.push_back(refs[max_refs == 1 ? 0 : k * (refs.size() - 1) / (max_refs - 1)]);
             refs.swap(spread);
           }
-          const int y = place_image(table, refs, slack);
+          const int y = place_image(table, x, refs, map_orientation[static_cast<std::size_t>(centres[begin].map)],
+                                    0.5 * slack);
           if (y >= 0) out.push_back(y);
         }
         begin = end;

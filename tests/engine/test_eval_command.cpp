@@ -89,7 +89,8 @@ SymmetryEvaluationResult kernel_result(const fs::path& results, const std::vecto
     std::iota(every_sample.begin(), every_sample.end(), 0);
     DiskImageOptions options;
     options.radius = file.header().radius;
-    images = mapped_disk_images(read_geodesic_table(file), rows.sample, rows.image, rows.map, every_sample, options);
+    images = mapped_disk_images(read_geodesic_table(file), rows.sample, rows.image, rows.map,
+                                file.discrete().maps.orientation, every_sample, options);
   }
   std::vector<std::array<int, 2>> pairs;
   for (const auto& [x, tx] : input_pairs) pairs.push_back({to_processed[x], to_processed[tx]});
@@ -421,8 +422,9 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
       CHECK(std::stod(row.at(std::string("recall_") + t)) <= 1.0 / 3.0 + 1e-9);
     }
     CHECK(std::stod(row.at("recall_0.05")) > 0.25);
-    // Every image chosen from is the x mirror of x, one of its true images.
-    CHECK(std::stod(row.at("several_image_precision")) > 0.95);
+    // Every image chosen from is the x mirror of x, one of its true images: one place, right.
+    CHECK(std::stod(row.at("several_image_places")) == 1.0);
+    CHECK(std::stod(row.at("several_image_precision")) == 1.0);
     const std::string md = read_text(results / "eval" / "report.md");
     CHECK(md.find("## Headline recall per set") != std::string::npos);
     CHECK(md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (") !=
@@ -449,7 +451,9 @@ TEST_CASE("eval reports recall consistent with the kernel, missing shapes and ba
       CHECK(pairs <= 1.0 / 3.0 + 1e-9);
     }
     CHECK(std::stod(row.at("headline_recall_0.05")) > 0.55);
-    CHECK(std::stod(row.at("several_image_precision")) > 0.95);  // both mirrors are true images
+    // Two places, the two mirrors, both true images.
+    CHECK(std::stod(row.at("several_image_places")) == 2.0);
+    CHECK(std::stod(row.at("several_image_precision")) == 1.0);
     // K counts the pair images and the two maps' images: the median is at least 2.
     const std::string md = read_text(results / "eval" / "report.md");
     const std::size_t at = md.find("| orbits | " + std::to_string(f.orbit_pairs) + " | " + std::to_string(f.orbit_pairs) + " (");
