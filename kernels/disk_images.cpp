@@ -155,7 +155,7 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
         std::size_t end = begin;
         while (end < centres.size() && centres[end].map == centres[begin].map) ++end;
         used.assign(end - begin, 0);
-        // Marks the unused centres that lie where anchor's neighbourhood puts them; returns them.
+        // Marks the unused centres that lie where the anchor's neighbourhood puts them, into refs.
         const auto explain = [&](std::size_t a) {
           const Centre& anchor = centres[begin + a];
           refs.clear();
