@@ -26,7 +26,6 @@
 #include "io/symmetry_truth.h"
 #include "kernels/errors.h"
 #include "kernels/halfedge_mesh.h"
-#include "kernels/nearest_sample.h"
 
 namespace rsym {
 namespace {
@@ -38,6 +37,7 @@ struct LoadedResults {
   TriangleMesh mesh;
   std::vector<int> nearest_processed_vertex;  // input vertex -> processed vertex
   std::vector<int> sample_vertex;
+  std::vector<int> vertex_sample;  // processed vertex -> nearest sample along edges, -1 if none
   std::vector<std::uint8_t> slippability;
   bool has_discrete = false;
   long discrete_pairs = 0;
@@ -48,12 +48,12 @@ struct LoadedResults {
   std::vector<std::optional<double>> stage_seconds;
 };
 
-LoadedResults load_results(const std::string& path, int scale) {
-  const ResultFileReader file(path, scale);
+LoadedResults load_results(const ResultFileReader& file) {
   LoadedResults loaded;
   ResultsMesh results = read_results_mesh(file);
   loaded.mesh = std::move(results.mesh);
   loaded.sample_vertex = std::move(results.sample_vertex);
+  loaded.vertex_sample = std::move(results.vertex_sample);
   loaded.nearest_processed_vertex = file.mesh().nearest_processed_vertex;
   loaded.slippability = file.slippage().slippability;
 
@@ -124,18 +124,13 @@ SeveralImagePlaces several_image_places(const HalfedgeMesh& mesh, const LoadedRe
     std::vector<char> near(n * n, 0);
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b, ++ka) near[a * n + b] = near[b * n + a] = apart_distance[ka] <= same;
-    std::vector<int> place(n, -1);
     std::vector<std::size_t> first;  // each place's first image
     std::vector<char> place_right;
     for (std::size_t j = 0; j < n; ++j) {
-      for (std::size_t q = 0; q < first.size() && place[j] < 0; ++q)
-        if (near[first[q] * n + j]) place[j] = static_cast<int>(q);
-      if (place[j] < 0) {
-        place[j] = static_cast<int>(first.size());
-        first.push_back(j);
-        place_right.push_back(0);
-      }
-      if (is_right[j]) place_right[static_cast<std::size_t>(place[j])] = 1;
+      std::size_t q = 0;
+      while (q < first.size() && !near[first[q] * n + j]) ++q;
+      if (q == first.size()) first.push_back(j), place_right.push_back(0);
+      if (is_right[j]) place_right[q] = 1;
     }
     if (n > 0)
       figures[x] = {static_cast<int>(first.size()),
@@ -165,9 +160,10 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   ShapeEvaluation shape;
   shape.set = entry.set;
   shape.shape = entry.shape;
-  const LoadedResults loaded = load_results(results_path, scale);
+  const ResultFileReader file(results_path, scale);
+  const LoadedResults loaded = load_results(file);
   std::vector<std::string> truth_files;
-  for (const std::string& file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, file));
+  for (const std::string& truth_file : entry.truth_files) truth_files.push_back(resolve_data_path(data_root, truth_file));
   const SymmetryTruth truth = read_symmetry_truth(entry.truth_format, truth_files,
                                                   static_cast<long>(loaded.nearest_processed_vertex.size()));
   // Pair k of the sampled ones is truth pair floor(k n / max_pairs): deterministic, spread
@@ -224,13 +220,12 @@ ShapeEvaluation evaluate_shape(const ManifestEntry& entry, const std::string& re
   // The images of each evaluated pair's source sample: under every mapped disk containing it.
   std::vector<std::vector<int>> sample_images(loaded.sample_vertex.size());
   if (loaded.discrete_pairs > 0) {
-    const std::vector<int> nearest = nearest_sample_of_vertex(mesh, loaded.sample_vertex);
     std::vector<int> sources;
     for (const std::array<int, 2>& pair : pairs)
-      if (nearest[static_cast<std::size_t>(pair[0])] >= 0) sources.push_back(nearest[static_cast<std::size_t>(pair[0])]);
+      if (loaded.vertex_sample[static_cast<std::size_t>(pair[0])] >= 0)
+        sources.push_back(loaded.vertex_sample[static_cast<std::size_t>(pair[0])]);
     std::sort(sources.begin(), sources.end());
     sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
-    const ResultFileReader file(results_path, scale);
     std::vector<std::vector<int>> images = sample_disk_images(file, sources);
     for (std::size_t q = 0; q < sources.size(); ++q) sample_images[static_cast<std::size_t>(sources[q])] = std::move(images[q]);
   }

@@ -216,19 +216,20 @@ int run_export_command(const ExportCommand& export_command) {
     if (export_command.format != "csv" && export_command.format != "json")
       throw InvalidInputException(results_path + ": unknown format '" + export_command.format +
                                   "' (available: ply, csv, json)");
+    const bool csv = export_command.format == "csv";
+    std::string text, what;
     if (export_command.field == "images") {
       const std::vector<std::array<int, 2>> rows = input_vertex_disk_images(file);
-      write_text_file_atomic(export_command.output_path,
-                             export_command.format == "csv" ? images_csv(rows) : images_json(rows));
-      std::printf("wrote %s: %zu distinct (vertex, image) rows on input vertex ids (%s)\n",
-                  export_command.output_path.c_str(), rows.size(), export_command.format.c_str());
-      return static_cast<int>(kExitSuccess);
+      text = csv ? images_csv(rows) : images_json(rows);
+      what = std::to_string(rows.size()) + " distinct (vertex, image) rows";
+    } else {
+      const std::vector<std::array<int, 3>> rows = input_vertex_pairs(file);
+      text = csv ? pairs_csv(rows) : pairs_json(rows);
+      what = std::to_string(rows.size()) + " distinct pairs";
     }
-    const std::vector<std::array<int, 3>> rows = input_vertex_pairs(file);
-    write_text_file_atomic(export_command.output_path,
-                           export_command.format == "csv" ? pairs_csv(rows) : pairs_json(rows));
-    std::printf("wrote %s: %zu distinct pairs on input vertex ids (%s)\n", export_command.output_path.c_str(),
-                rows.size(), export_command.format.c_str());
+    write_text_file_atomic(export_command.output_path, text);
+    std::printf("wrote %s: %s on input vertex ids (%s)\n", export_command.output_path.c_str(), what.c_str(),
+                export_command.format.c_str());
     return static_cast<int>(kExitSuccess);
   });
 }

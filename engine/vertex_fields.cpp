@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
@@ -169,13 +170,14 @@ std::vector<int> sample_image_counts(const ResultFileReader& file, int num_sampl
 std::vector<std::vector<int>> sample_disk_images(const ResultFileReader& file, const std::vector<int>& queries) {
   if (!file.has_discrete() || file.discrete().pairs.size() == 0) return std::vector<std::vector<int>>(queries.size());
   const ResultDiscrete& discrete = file.discrete();
-  const GeodesicTable table = read_geodesic_table(file);
   DiskImageOptions options;
   options.radius = file.header().radius;
-  if (!(options.radius > 0) || 2 * options.radius > table.max_distance() * (1 + 1e-6))
-    throw InvalidInputException(file.path() + ": the radius r is not in (0, R_t / 2] of /geodesics, so its disks' images cannot be placed");
-  return mapped_disk_images(table, discrete.pairs.sample, discrete.pairs.image, discrete.pairs.map,
-                            discrete.maps.orientation, queries, options);
+  try {
+    return mapped_disk_images(read_geodesic_table(file), discrete.pairs.sample, discrete.pairs.image,
+                              discrete.pairs.map, discrete.maps.orientation, queries, options);
+  } catch (const std::invalid_argument& error) {  // a radius, map id or orientation the file gets wrong
+    throw InvalidInputException(file.path() + ": " + error.what());
+  }
 }
 
 std::vector<std::array<int, 2>> input_vertex_disk_images(const ResultFileReader& file) {

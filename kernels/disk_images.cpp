@@ -34,6 +34,12 @@ float table_distance(const GeodesicTable& table, int a, int b) {
   return entry < 0 ? -1.0f : table.row(a).distance[static_cast<std::size_t>(entry)];
 }
 
+// A sample near the predicted image point.
+struct Candidate {
+  double planar;  // squared distance from the predicted point in f(s*)'s tangent plane
+  int sample;
+};
+
 // The image of x under the map of `refs` (refs[0] the anchor s*, the centre nearest x, at
 // distance d(x, s*) > 0; orientation o of the map), placed as region growing places a point: the
 // map's rotation theta from s*'s frame into f(s*)'s is the circular mean over the other
@@ -41,8 +47,9 @@ float table_distance(const GeodesicTable& table, int a, int b) {
 // (d(x, s*), alpha), predict the point (d(x, s*), o alpha + theta) of f(s*)'s tangent plane.
 // Among f(s*) and its row's samples within `slack` of that point in the plane (the nearest of
 // them always), the one that best keeps d(y, f(c)) = d(x, c) over the references is the image.
-// -1 without a second reference to fix theta or when x is not in s*'s row.
-int place_image(const GeodesicTable& table, int x, const std::vector<Centre>& refs, int orientation, double slack) {
+// -1 without a second reference to fix theta or when x is not in s*'s row. `near` is scratch.
+int place_image(const GeodesicTable& table, int x, const std::vector<Centre>& refs, int orientation, double slack,
+                std::vector<Candidate>& near) {
   const Centre& anchor = refs.front();
   const GeodesicTable::Row& from = table.row(anchor.centre);
   const GeodesicTable::Row& to = table.row(anchor.image);
@@ -59,11 +66,7 @@ int place_image(const GeodesicTable& table, int x, const std::vector<Centre>& re
   const double phi = orientation * static_cast<double>(from.angle[static_cast<std::size_t>(ex)]) + std::arg(rotation);
   // Squared distance in f(s*)'s tangent plane from the predicted point to a sample at (d, a).
   const auto planar = [&](double d, double a) { return d * d + rho * rho - 2 * d * rho * std::cos(a - phi); };
-  struct Candidate {
-    double planar;
-    int sample;
-  };
-  std::vector<Candidate> near;
+  near.clear();
   near.push_back({rho * rho, anchor.image});
   for (std::size_t e = 0; e < to.size(); ++e)
     if (to.distance[e] <= rho + 2 * slack) near.push_back({planar(to.distance[e], to.angle[e]), to.neighbor[e]});
@@ -134,6 +137,7 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size()), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<Centre> centres, refs, spread;
     std::vector<char> used;
+    std::vector<Candidate> near;
     for (std::size_t q = range.begin(); q != range.end(); ++q) {
       const int x = queries[q];
       centres.clear();
@@ -212,7 +216,7 @@ std::vector<std::vector<int>> mapped_disk_images(const GeodesicTable& table, con
             refs.swap(spread);
           }
           const int y = place_image(table, x, refs, map_orientation[static_cast<std::size_t>(centres[begin].map)],
-                                    0.5 * slack);
+                                    0.5 * slack, near);
           if (y >= 0) out.push_back(y);
         }
         begin = end;
